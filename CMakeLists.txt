@@ -1,0 +1,54 @@
+# SPDX-License-Identifier: MIT
+# rkg: robot knowledge-graph server. One library per module; dependencies point
+# server -> executor -> query -> storage, and drivers know nothing of RDF.
+cmake_minimum_required(VERSION 3.25)
+project(rkg VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RKG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(RKG_BUILD_TESTS "Build the test suite" ON)
+option(RKG_WITH_KORTEX "Build the real Kinova Kortex driver (needs the Kortex SDK)" OFF)
+set(RKG_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(RKG_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(RKG_SANITIZE)
+  add_compile_options(-fsanitize=${RKG_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${RKG_SANITIZE})
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SERD REQUIRED IMPORTED_TARGET serd-0)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Headers are included as "module/header.h" from the repository root.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+
+# Modules in dependency order; a module folder joins the build once it has a CMakeLists.txt.
+foreach(module storage query drivers executor server)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(RKG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

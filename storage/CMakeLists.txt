@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# rkg_storage: RDF terms, dictionary, the SQLite quad store, bulk load, RDF syntaxes.
+add_library(rkg_storage
+  term.cpp
+)
+target_link_libraries(rkg_storage PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::SERD PkgConfig::XXHASH)

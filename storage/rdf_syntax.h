@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// Reading and writing the RDF 1.1 syntaxes (N-Triples, N-Quads, Turtle, TriG) through serd.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "storage/term.h"
+
+namespace rkg::storage {
+
+enum class RdfSyntax { NTriples, NQuads, Turtle, TriG };
+
+/// The syntax a file name's extension names (.nt .nq .ttl .trig), if any.
+std::optional<RdfSyntax> syntaxFromExtension(std::string_view path);
+/// The syntax a short name names ("nt", "ntriples", "nq", "ttl", "turtle", "trig"), if any.
+std::optional<RdfSyntax> syntaxFromName(std::string_view name);
+/// The syntax a media type names (application/n-triples, text/turtle, ...), if any.
+std::optional<RdfSyntax> syntaxFromMediaType(std::string_view mediaType);
+std::string_view mediaType(RdfSyntax syntax);
+
+/// Bad RDF input: the message says what is wrong, `line` and `column` (1-based) say where.
+class SyntaxError : public std::runtime_error {
+ public:
+  SyntaxError(const std::string& message, unsigned line, unsigned column)
+      : std::runtime_error(message), line(line), column(column) {}
+  unsigned line;
+  unsigned column;
+};
+
+struct ParseOptions {
+  RdfSyntax syntax = RdfSyntax::Turtle;
+  /// Base IRI for resolving relative IRIs (empty: none; a relative IRI is then an error).
+  std::string baseIri;
+  /// Prepended to every blank-node label so that labels are scoped to one document.
+  std::string blankPrefix;
+};
+
+/// Receives each parsed statement. `graph` has an empty value for the default graph.
+/// The views are valid only during the call.
+using StatementSink = std::function<void(const TermView& subject, const TermView& predicate,
+                                         const TermView& object, const TermView& graph)>;
+
+/// Parses a whole document; throws SyntaxError at the first error (statements already
+/// delivered to the sink must then be discarded by the caller: loads are all-or-nothing).
+/// Returns the number of statements delivered.
+std::uint64_t parseFile(const std::string& path, const ParseOptions& options,
+                        const StatementSink& sink);
+std::uint64_t parseString(std::string_view text, const ParseOptions& options,
+                          const StatementSink& sink);
+std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseOptions& options,
+                          const StatementSink& sink);
+
+}  // namespace rkg::storage

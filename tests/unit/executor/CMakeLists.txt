@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+foreach(part bt perception control)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

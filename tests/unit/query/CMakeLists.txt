@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+foreach(stage parse algebra expr results opt eval update)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()
