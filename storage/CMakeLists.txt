@@ -2,5 +2,9 @@
 # rkg_storage: RDF terms, dictionary, the SQLite quad store, bulk load, RDF syntaxes.
 add_library(rkg_storage
   term.cpp
+  rdf_syntax.cpp
+  rdf_writer.cpp
+  isomorphism.cpp
+  iri.cpp
 )
 target_link_libraries(rkg_storage PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::SERD PkgConfig::XXHASH)

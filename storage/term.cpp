@@ -11,8 +11,10 @@ Term Term::blank(std::string_view label) {
 }
 
 Term Term::literal(std::string_view lexical, std::string_view datatype) {
-  return Term{TermKind::Literal, std::string(lexical),
-              std::string(datatype.empty() ? vocab::kXsdString : datatype), {}};
+  return Term{TermKind::Literal,
+              std::string(lexical),
+              std::string(datatype.empty() ? vocab::kXsdString : datatype),
+              {}};
 }
 
 Term Term::langLiteral(std::string_view lexical, std::string_view lang) {
@@ -30,13 +32,27 @@ Term Term::fromView(TermView v) {
 void appendEscapedString(std::string& out, std::string_view s) {
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
           static const char* hex = "0123456789ABCDEF";
@@ -70,7 +86,9 @@ static void appendIri(std::string& out, std::string_view iri) {
 
 void appendNTriples(std::string& out, TermView t) {
   switch (t.kind) {
-    case TermKind::Iri: appendIri(out, t.value); break;
+    case TermKind::Iri:
+      appendIri(out, t.value);
+      break;
     case TermKind::Blank:
       out += "_:";
       out += t.value;

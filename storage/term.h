@@ -60,7 +60,9 @@ struct Term {
   bool isBlank() const { return kind == TermKind::Blank; }
   bool isLiteral() const { return kind == TermKind::Literal; }
   /// A literal whose datatype is xsd:string (written without datatype or language).
-  bool isSimpleLiteral() const { return isLiteral() && lang.empty() && datatype == vocab::kXsdString; }
+  bool isSimpleLiteral() const {
+    return isLiteral() && lang.empty() && datatype == vocab::kXsdString;
+  }
 
   bool operator==(const Term&) const = default;
   auto operator<=>(const Term&) const = default;

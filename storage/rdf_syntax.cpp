@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: MIT
+// serd-based parsing of N-Triples/N-Quads/Turtle/TriG into term views, and serialization.
+#include "storage/rdf_syntax.h"
+
+#include "storage/iri.h"
+
+#include <serd/serd.h>
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstring>
+#include <memory>
+#include <optional>
+
+namespace rkg::storage {
+
+namespace {
+
+std::string_view lower(std::string_view s, std::string& buf) {
+  buf.assign(s);
+  std::transform(buf.begin(), buf.end(), buf.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return buf;
+}
+
+bool endsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+SerdSyntax toSerd(RdfSyntax s) {
+  switch (s) {
+    case RdfSyntax::NTriples:
+      return SERD_NTRIPLES;
+    case RdfSyntax::NQuads:
+      return SERD_NQUADS;
+    case RdfSyntax::Turtle:
+      return SERD_TURTLE;
+    case RdfSyntax::TriG:
+      return SERD_TRIG;
+  }
+  return SERD_TURTLE;
+}
+
+std::string_view view(const SerdNode* n) {
+  return n ? std::string_view(reinterpret_cast<const char*>(n->buf), n->n_bytes)
+           : std::string_view();
+}
+
+/// Per-document parse state shared with serd's C callbacks.
+struct ParseState {
+  const ParseOptions* options = nullptr;
+  const StatementSink* sink = nullptr;
+  SerdEnv* env = nullptr;
+  std::string base;  // current base IRI, resolved
+  std::uint64_t count = 0;
+  std::optional<SyntaxError> error;
+  std::string callbackError;  // an exception thrown by the sink, re-thrown after serd returns
+  // Scratch buffers that own expanded IRIs for the duration of one statement.
+  std::string bufs[5];
+};
+
+/// Expands a CURIE or resolves a relative IRI into `buf`; returns false when impossible.
+bool expandIri(ParseState& st, const SerdNode* n, std::string& buf, std::string_view& out) {
+  std::string_view v = view(n);
+  if (n->type == SERD_URI) {
+    if (st.options->syntax == RdfSyntax::NTriples || st.options->syntax == RdfSyntax::NQuads ||
+        hasIriScheme(v)) {
+      out = v;
+      return true;
+    }
+    if (st.base.empty()) return false;
+    buf = resolveIri(st.base, v);
+    out = buf;
+    return true;
+  }
+  SerdChunk prefix{}, suffix{};
+  if (serd_env_expand(st.env, n, &prefix, &suffix) != SERD_SUCCESS) return false;
+  buf.assign(reinterpret_cast<const char*>(prefix.buf), prefix.len);
+  buf.append(reinterpret_cast<const char*>(suffix.buf), suffix.len);
+  out = buf;
+  return true;
+}
+
+bool toView(ParseState& st, const SerdNode* n, std::string& buf, TermView& out) {
+  switch (n->type) {
+    case SERD_URI:
+    case SERD_CURIE:
+      out.kind = TermKind::Iri;
+      return expandIri(st, n, buf, out.value);
+    case SERD_BLANK:
+      out.kind = TermKind::Blank;
+      out.value = view(n);
+      return true;
+    case SERD_LITERAL:
+      out.kind = TermKind::Literal;
+      out.value = view(n);
+      return true;
+    default:
+      return false;
+  }
+}
+
+SerdStatus onBase(void* handle, const SerdNode* uri) {
+  auto* st = static_cast<ParseState*>(handle);
+  std::string_view v = view(uri);
+  if (hasIriScheme(v)) {
+    st->base.assign(v);
+  } else if (!st->base.empty()) {
+    st->base = resolveIri(st->base, v);
+  } else {
+    st->callbackError = "relative base IRI without an enclosing base";
+    return SERD_ERR_BAD_ARG;
+  }
+  return SERD_SUCCESS;
+}
+
+SerdStatus onPrefix(void* handle, const SerdNode* name, const SerdNode* uri) {
+  auto* st = static_cast<ParseState*>(handle);
+  std::string_view v = view(uri);
+  if (hasIriScheme(v)) return serd_env_set_prefix(st->env, name, uri);
+  if (st->base.empty()) {
+    st->callbackError = "relative prefix IRI without a base";
+    return SERD_ERR_BAD_ARG;
+  }
+  std::string resolved = resolveIri(st->base, v);
+  SerdNode r = serd_node_from_string(SERD_URI, reinterpret_cast<const uint8_t*>(resolved.c_str()));
+  return serd_env_set_prefix(st->env, name, &r);
+}
+
+SerdStatus onStatement(void* handle, SerdStatementFlags, const SerdNode* graph,
+                       const SerdNode* subject, const SerdNode* predicate, const SerdNode* object,
+                       const SerdNode* datatype, const SerdNode* lang) {
+  auto* st = static_cast<ParseState*>(handle);
+  TermView s, p, o, g;
+  if (!toView(*st, subject, st->bufs[0], s) || !toView(*st, predicate, st->bufs[1], p) ||
+      !toView(*st, object, st->bufs[2], o) ||
+      (graph && graph->buf && !toView(*st, graph, st->bufs[3], g))) {
+    st->callbackError = "cannot resolve an IRI (undefined prefix or relative IRI without base)";
+    return SERD_ERR_BAD_CURIE;
+  }
+  if (o.kind == TermKind::Literal) {
+    if (lang && lang->buf) {
+      o.lang = view(lang);
+      o.datatype = vocab::kRdfLangString;
+    } else if (datatype && datatype->buf) {
+      if (!expandIri(*st, datatype, st->bufs[4], o.datatype)) {
+        st->callbackError = "cannot resolve a datatype IRI";
+        return SERD_ERR_BAD_CURIE;
+      }
+    } else {
+      o.datatype = vocab::kXsdString;
+    }
+  }
+  for (const TermView* t : {&s, &p, &o, &g}) {
+    if (!isValidUtf8(t->value)) {
+      st->callbackError = "invalid Unicode (a surrogate or malformed UTF-8) in a term";
+      return SERD_ERR_BAD_SYNTAX;
+    }
+  }
+  try {
+    (*st->sink)(s, p, o, g);
+  } catch (const std::exception& e) {
+    st->callbackError = e.what();
+    return SERD_ERR_UNKNOWN;
+  }
+  ++st->count;
+  return SERD_SUCCESS;
+}
+
+SerdStatus onError(void* handle, const SerdError* error) {
+  auto* st = static_cast<ParseState*>(handle);
+  if (st->error) return SERD_SUCCESS;
+  char msg[512];
+  va_list args;
+  va_copy(args, *error->args);
+  std::vsnprintf(msg, sizeof msg, error->fmt, args);
+  va_end(args);
+  std::string m(msg);
+  while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+  st->error.emplace(m, error->line, error->col);
+  return SERD_SUCCESS;
+}
+
+struct ReaderDeleter {
+  void operator()(SerdReader* r) const { serd_reader_free(r); }
+};
+struct EnvDeleter {
+  void operator()(SerdEnv* e) const { serd_env_free(e); }
+};
+
+template <typename ReadFn>
+std::uint64_t parseWith(const ParseOptions& options, const StatementSink& sink, ReadFn&& read) {
+  ParseState st;
+  st.options = &options;
+  st.sink = &sink;
+  std::unique_ptr<SerdEnv, EnvDeleter> env(serd_env_new(nullptr));
+  st.base = options.baseIri;
+  st.env = env.get();
+  std::unique_ptr<SerdReader, ReaderDeleter> reader(serd_reader_new(
+      toSerd(options.syntax), &st, nullptr, onBase, onPrefix, onStatement, nullptr));
+  serd_reader_set_strict(reader.get(), true);
+  serd_reader_set_error_sink(reader.get(), onError, &st);
+  if (!options.blankPrefix.empty())
+    serd_reader_add_blank_prefix(reader.get(),
+                                 reinterpret_cast<const uint8_t*>(options.blankPrefix.c_str()));
+  SerdStatus status = read(reader.get());
+  if (st.error) throw *st.error;
+  if (!st.callbackError.empty()) throw SyntaxError(st.callbackError, 0, 0);
+  if (status != SERD_SUCCESS && status != SERD_FAILURE)
+    throw SyntaxError(reinterpret_cast<const char*>(serd_strerror(status)), 0, 0);
+  return st.count;
+}
+
+}  // namespace
+
+std::optional<RdfSyntax> syntaxFromExtension(std::string_view path) {
+  std::string buf;
+  std::string_view p = lower(path, buf);
+  if (endsWith(p, ".gz")) p = p.substr(0, p.size() - 3);
+  if (endsWith(p, ".nt")) return RdfSyntax::NTriples;
+  if (endsWith(p, ".nq")) return RdfSyntax::NQuads;
+  if (endsWith(p, ".ttl")) return RdfSyntax::Turtle;
+  if (endsWith(p, ".trig")) return RdfSyntax::TriG;
+  return std::nullopt;
+}
+
+std::optional<RdfSyntax> syntaxFromName(std::string_view name) {
+  std::string buf;
+  std::string_view n = lower(name, buf);
+  if (n == "nt" || n == "ntriples" || n == "n-triples") return RdfSyntax::NTriples;
+  if (n == "nq" || n == "nquads" || n == "n-quads") return RdfSyntax::NQuads;
+  if (n == "ttl" || n == "turtle") return RdfSyntax::Turtle;
+  if (n == "trig") return RdfSyntax::TriG;
+  return std::nullopt;
+}
+
+std::optional<RdfSyntax> syntaxFromMediaType(std::string_view mediaType) {
+  std::string buf;
+  std::string_view m = lower(mediaType, buf);
+  if (auto semi = m.find(';'); semi != std::string_view::npos) m = m.substr(0, semi);
+  while (!m.empty() && m.back() == ' ') m.remove_suffix(1);
+  while (!m.empty() && m.front() == ' ') m.remove_prefix(1);
+  if (m == "application/n-triples" || m == "text/plain") return RdfSyntax::NTriples;
+  if (m == "application/n-quads") return RdfSyntax::NQuads;
+  if (m == "text/turtle" || m == "application/x-turtle") return RdfSyntax::Turtle;
+  if (m == "application/trig" || m == "application/x-trig") return RdfSyntax::TriG;
+  return std::nullopt;
+}
+
+std::string_view mediaType(RdfSyntax syntax) {
+  switch (syntax) {
+    case RdfSyntax::NTriples:
+      return "application/n-triples";
+    case RdfSyntax::NQuads:
+      return "application/n-quads";
+    case RdfSyntax::Turtle:
+      return "text/turtle";
+    case RdfSyntax::TriG:
+      return "application/trig";
+  }
+  return "text/turtle";
+}
+
+std::uint64_t parseFile(const std::string& path, const ParseOptions& options,
+                        const StatementSink& sink) {
+  std::FILE* f = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
+  if (!f) throw SyntaxError("cannot open " + path + ": " + std::strerror(errno), 0, 0);
+  struct Closer {
+    std::FILE* f;
+    ~Closer() {
+      if (f != stdin) std::fclose(f);
+    }
+  } closer{f};
+  return parseStream(f, path, options, sink);
+}
+
+std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseOptions& options,
+                          const StatementSink& sink) {
+  return parseWith(options, sink, [&](SerdReader* r) {
+    return serd_reader_read_file_handle(r, file, reinterpret_cast<const uint8_t*>(name.c_str()));
+  });
+}
+
+std::uint64_t parseString(std::string_view text, const ParseOptions& options,
+                          const StatementSink& sink) {
+  std::string copy(text);  // serd needs a NUL-terminated buffer
+  return parseWith(options, sink, [&](SerdReader* r) {
+    return serd_reader_read_string(r, reinterpret_cast<const uint8_t*>(copy.c_str()));
+  });
+}
+
+}  // namespace rkg::storage
