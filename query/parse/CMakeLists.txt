@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: MIT
 # rkg_query_parse: SPARQL 1.1 Query/Update lexer, recursive-descent parser and AST.
 add_library(rkg_query_parse
-  iri.cpp
-  lexer.cpp
+  detail/lexer.cpp
   parser.cpp
 )
 target_link_libraries(rkg_query_parse PUBLIC rkg_storage)

@@ -93,8 +93,8 @@ struct Path {
     NegatedSet
   };
   Kind kind = Kind::Link;
-  std::string iri;              // Link only
-  std::vector<Path> children;   // Inverse/ZeroOrMore/OneOrMore/ZeroOrOne: one; Seq/Alt: >= 2
+  std::string iri;             // Link only
+  std::vector<Path> children;  // Inverse/ZeroOrMore/OneOrMore/ZeroOrOne: one; Seq/Alt: >= 2
 
   static Path link(std::string iri) { return Path{Kind::Link, std::move(iri), {}}; }
   static Path unary(Kind k, Path p) {
@@ -140,14 +140,14 @@ enum class ExprKind : std::uint8_t {
 template <class Pattern>
 struct BasicExpr {
   ExprKind kind = ExprKind::Constant;
-  bool distinct = false;       // aggregates and custom functions called with DISTINCT
-  bool star = false;           // COUNT(*)
-  bool hasSeparator = false;   // GROUP_CONCAT with SEPARATOR
-  Node node;                   // Constant / Variable
-  std::string name;            // Builtin name, Function IRI, Aggregate name
-  std::string separator;       // GROUP_CONCAT separator
+  bool distinct = false;      // aggregates and custom functions called with DISTINCT
+  bool star = false;          // COUNT(*)
+  bool hasSeparator = false;  // GROUP_CONCAT with SEPARATOR
+  Node node;                  // Constant / Variable
+  std::string name;           // Builtin name, Function IRI, Aggregate name
+  std::string separator;      // GROUP_CONCAT separator
   std::vector<BasicExpr> args;
-  Box<Pattern> pattern;        // Exists / NotExists
+  Box<Pattern> pattern;  // Exists / NotExists
 
   static BasicExpr constant(Node n) {
     BasicExpr e;
@@ -363,8 +363,7 @@ struct Modify {
 };
 
 struct UpdateOperation {
-  std::variant<Load, Clear, Drop, Create, Transfer, InsertData, DeleteData, DeleteWhere, Modify>
-      v;
+  std::variant<Load, Clear, Drop, Create, Transfer, InsertData, DeleteData, DeleteWhere, Modify> v;
 };
 
 struct Update {

@@ -8,7 +8,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "query/parse/iri.h"
+#include "query/parse/detail/lexer.h"
+#include "storage/iri.h"
 
 namespace rkg::query::parse {
 
@@ -213,7 +214,9 @@ class Parser {
   }
 
   bool is(TokenKind k) const { return tok_.kind == k; }
-  bool isKw(std::string_view kw) const { return tok_.kind == TokenKind::Name && ieq(tok_.text, kw); }
+  bool isKw(std::string_view kw) const {
+    return tok_.kind == TokenKind::Name && ieq(tok_.text, kw);
+  }
   bool isA() const { return tok_.kind == TokenKind::Name && tok_.text == "a"; }
 
   bool accept(TokenKind k) {
@@ -239,8 +242,8 @@ class Parser {
 
   // Absolute IRIs are kept exactly as written; relative ones resolve against the base.
   std::string resolve(std::string_view iri) const {
-    if (base_.empty() || hasScheme(iri)) return std::string(iri);
-    return resolveIri(base_, iri);
+    if (base_.empty() || storage::hasIriScheme(iri)) return std::string(iri);
+    return storage::resolveIri(base_, iri);
   }
 
   // [136] iri ::= IRIREF | PrefixedName
@@ -338,8 +341,7 @@ class Parser {
     if (is(TokenKind::LangTag)) {
       std::string lang = tok_.value;
       next();
-      return Node::literal(std::move(lexical), std::string(vocab::kRdfLangString),
-                           std::move(lang));
+      return Node::literal(std::move(lexical), std::string(vocab::kRdfLangString), std::move(lang));
     }
     if (accept(TokenKind::CaretCaret)) return Node::literal(std::move(lexical), iri());
     return Node::literal(std::move(lexical), std::string(vocab::kXsdString));
@@ -704,8 +706,8 @@ class Parser {
     for (;;) {
       if (is(TokenKind::Nil)) {
         if (!b.vars.empty())
-          errorAt(tok_, "VALUES row has 0 values but " + std::to_string(b.vars.size()) +
-                            " variables");
+          errorAt(tok_,
+                  "VALUES row has 0 values but " + std::to_string(b.vars.size()) + " variables");
         next();
         b.rows.emplace_back();
         continue;
@@ -819,8 +821,7 @@ class Parser {
   }
 
   bool atTriplesStart() const {
-    return is(TokenKind::Var) || atGraphTerm() || is(TokenKind::LBracket) ||
-           is(TokenKind::LParen);
+    return is(TokenKind::Var) || atGraphTerm() || is(TokenKind::LBracket) || is(TokenKind::LParen);
   }
 
   // [54] GroupGraphPatternSub ::= TriplesBlock? ( GraphPatternNotTriples '.'? TriplesBlock? )*
@@ -1230,12 +1231,24 @@ class Parser {
     Expr e = additiveExpression();  // [115] NumericExpression ::= AdditiveExpression
     ExprKind k;
     switch (tok_.kind) {
-      case TokenKind::Equal: k = ExprKind::Equal; break;
-      case TokenKind::NotEqual: k = ExprKind::NotEqual; break;
-      case TokenKind::Less: k = ExprKind::Less; break;
-      case TokenKind::Greater: k = ExprKind::Greater; break;
-      case TokenKind::LessEqual: k = ExprKind::LessEqual; break;
-      case TokenKind::GreaterEqual: k = ExprKind::GreaterEqual; break;
+      case TokenKind::Equal:
+        k = ExprKind::Equal;
+        break;
+      case TokenKind::NotEqual:
+        k = ExprKind::NotEqual;
+        break;
+      case TokenKind::Less:
+        k = ExprKind::Less;
+        break;
+      case TokenKind::Greater:
+        k = ExprKind::Greater;
+        break;
+      case TokenKind::LessEqual:
+        k = ExprKind::LessEqual;
+        break;
+      case TokenKind::GreaterEqual:
+        k = ExprKind::GreaterEqual;
+        break;
       default:
         if (isKw("IN") || isKw("NOT")) {
           bool negated = isKw("NOT");
@@ -1321,19 +1334,25 @@ class Parser {
   //       RDFLiteral | NumericLiteral | BooleanLiteral | Var
   Expr primaryExpression() {
     switch (tok_.kind) {
-      case TokenKind::LParen: return brackettedExpression();
-      case TokenKind::Var: return Expr::variable(var());
-      case TokenKind::String: return Expr::constant(rdfLiteral());
+      case TokenKind::LParen:
+        return brackettedExpression();
+      case TokenKind::Var:
+        return Expr::variable(var());
+      case TokenKind::String:
+        return Expr::constant(rdfLiteral());
       case TokenKind::Integer:
       case TokenKind::Decimal:
-      case TokenKind::Double: return Expr::constant(numericLiteral());
+      case TokenKind::Double:
+        return Expr::constant(numericLiteral());
       case TokenKind::IriRef:
       case TokenKind::PNameLn:
-      case TokenKind::PNameNs: return iriOrFunction();
+      case TokenKind::PNameNs:
+        return iriOrFunction();
       case TokenKind::Name:
         if (atBoolean()) return Expr::constant(booleanLiteral());
         return builtInCall();
-      default: expected("an expression");
+      default:
+        expected("an expression");
     }
   }
 
@@ -1505,8 +1524,9 @@ class Parser {
       if (acceptKw("INSERT")) return {modify(std::move(with), false)};
       expected("DELETE or INSERT after WITH");
     }
-    expected("an update operation (LOAD, CLEAR, DROP, CREATE, ADD, MOVE, COPY, INSERT, DELETE "
-             "or WITH)");
+    expected(
+        "an update operation (LOAD, CLEAR, DROP, CREATE, ADD, MOVE, COPY, INSERT, DELETE "
+        "or WITH)");
   }
 
   // [31] Load ::= 'LOAD' 'SILENT'? iri ( 'INTO' GraphRef )?

@@ -1,28 +1,15 @@
 // SPDX-License-Identifier: MIT
-// The SPARQL 1.1 tokenizer (grammar §19.8, terminals [139]-[173]). Works on a string_view;
-// tokens point into the text unless they needed unescaping.
+// Internal: the SPARQL 1.1 tokenizer (grammar §19.8, terminals [139]-[173]). Works on a
+// string_view; tokens point into the text unless they needed unescaping.
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
-namespace rkg::query::parse {
+#include "query/parse/parser.h"
 
-/// A syntax error with the 1-based position of the offending token.
-class ParseError : public std::runtime_error {
- public:
-  ParseError(const std::string& message, unsigned line, unsigned column)
-      : std::runtime_error("line " + std::to_string(line) + ", column " + std::to_string(column) +
-                           ": " + message),
-        line(line),
-        column(column),
-        detail(message) {}
-  unsigned line;
-  unsigned column;
-  std::string detail;  // the message without the position
-};
+namespace rkg::query::parse {
 
 enum class TokenKind : std::uint8_t {
   Eof,
@@ -35,10 +22,10 @@ enum class TokenKind : std::uint8_t {
   Integer,     // text: lexical form incl. a sign if signed
   Decimal,
   Double,
-  String,      // value: the decoded string
-  Name,        // a bare word: keyword, built-in name, 'a', true/false
-  Anon,        // [ ]
-  Nil,         // ( )
+  String,  // value: the decoded string
+  Name,    // a bare word: keyword, built-in name, 'a', true/false
+  Anon,    // [ ]
+  Nil,     // ( )
   LBrace,
   RBrace,
   LParen,
@@ -73,9 +60,9 @@ struct Token {
   unsigned line = 1;
   std::size_t offset = 0;     // byte offset of the token in the text
   std::size_t lineStart = 0;  // byte offset of the token's line
-  std::string_view text;   // the raw token text
-  std::string value;       // decoded value (see TokenKind)
-  std::string local;       // PNameLn local part
+  std::string_view text;      // the raw token text
+  std::string value;          // decoded value (see TokenKind)
+  std::string local;          // PNameLn local part
 };
 
 /// Describes a token kind for error messages ("'{'", "an IRI", ...).

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The SPARQL 1.1 tokenizer.
-#include "query/parse/lexer.h"
+#include "query/parse/detail/lexer.h"
 
 namespace rkg::query::parse {
 
@@ -37,15 +37,31 @@ bool isPnChars(char32_t c) { return c == '-' || isVarNameChar(c); }
 
 bool isLocalEscapable(char c) {
   switch (c) {
-    case '_': case '~': case '.': case '-': case '!': case '$': case '&': case '\'':
-    case '(': case ')': case '*': case '+': case ',': case ';': case '=': case '/':
-    case '?': case '#': case '@': case '%':
+    case '_':
+    case '~':
+    case '.':
+    case '-':
+    case '!':
+    case '$':
+    case '&':
+    case '\'':
+    case '(':
+    case ')':
+    case '*':
+    case '+':
+    case ',':
+    case ';':
+    case '=':
+    case '/':
+    case '?':
+    case '#':
+    case '@':
+    case '%':
       return true;
     default:
       return false;
   }
 }
-
 
 }  // namespace
 
@@ -118,46 +134,86 @@ unsigned columnOf(std::string_view text, std::size_t lineStart, std::size_t offs
 
 std::string_view describe(TokenKind kind) {
   switch (kind) {
-    case TokenKind::Eof: return "end of input";
-    case TokenKind::IriRef: return "an IRI";
-    case TokenKind::PNameNs: return "a prefix";
-    case TokenKind::PNameLn: return "a prefixed name";
-    case TokenKind::BlankLabel: return "a blank node label";
-    case TokenKind::Var: return "a variable";
-    case TokenKind::LangTag: return "a language tag";
-    case TokenKind::Integer: return "an integer";
-    case TokenKind::Decimal: return "a decimal";
-    case TokenKind::Double: return "a double";
-    case TokenKind::String: return "a string";
-    case TokenKind::Name: return "a keyword";
-    case TokenKind::Anon: return "'[]'";
-    case TokenKind::Nil: return "'()'";
-    case TokenKind::LBrace: return "'{'";
-    case TokenKind::RBrace: return "'}'";
-    case TokenKind::LParen: return "'('";
-    case TokenKind::RParen: return "')'";
-    case TokenKind::LBracket: return "'['";
-    case TokenKind::RBracket: return "']'";
-    case TokenKind::Semicolon: return "';'";
-    case TokenKind::Comma: return "','";
-    case TokenKind::Dot: return "'.'";
-    case TokenKind::Plus: return "'+'";
-    case TokenKind::Minus: return "'-'";
-    case TokenKind::Star: return "'*'";
-    case TokenKind::Slash: return "'/'";
-    case TokenKind::Equal: return "'='";
-    case TokenKind::NotEqual: return "'!='";
-    case TokenKind::Less: return "'<'";
-    case TokenKind::Greater: return "'>'";
-    case TokenKind::LessEqual: return "'<='";
-    case TokenKind::GreaterEqual: return "'>='";
-    case TokenKind::AndAnd: return "'&&'";
-    case TokenKind::OrOr: return "'||'";
-    case TokenKind::Bang: return "'!'";
-    case TokenKind::Caret: return "'^'";
-    case TokenKind::CaretCaret: return "'^^'";
-    case TokenKind::Pipe: return "'|'";
-    case TokenKind::Question: return "'?'";
+    case TokenKind::Eof:
+      return "end of input";
+    case TokenKind::IriRef:
+      return "an IRI";
+    case TokenKind::PNameNs:
+      return "a prefix";
+    case TokenKind::PNameLn:
+      return "a prefixed name";
+    case TokenKind::BlankLabel:
+      return "a blank node label";
+    case TokenKind::Var:
+      return "a variable";
+    case TokenKind::LangTag:
+      return "a language tag";
+    case TokenKind::Integer:
+      return "an integer";
+    case TokenKind::Decimal:
+      return "a decimal";
+    case TokenKind::Double:
+      return "a double";
+    case TokenKind::String:
+      return "a string";
+    case TokenKind::Name:
+      return "a keyword";
+    case TokenKind::Anon:
+      return "'[]'";
+    case TokenKind::Nil:
+      return "'()'";
+    case TokenKind::LBrace:
+      return "'{'";
+    case TokenKind::RBrace:
+      return "'}'";
+    case TokenKind::LParen:
+      return "'('";
+    case TokenKind::RParen:
+      return "')'";
+    case TokenKind::LBracket:
+      return "'['";
+    case TokenKind::RBracket:
+      return "']'";
+    case TokenKind::Semicolon:
+      return "';'";
+    case TokenKind::Comma:
+      return "','";
+    case TokenKind::Dot:
+      return "'.'";
+    case TokenKind::Plus:
+      return "'+'";
+    case TokenKind::Minus:
+      return "'-'";
+    case TokenKind::Star:
+      return "'*'";
+    case TokenKind::Slash:
+      return "'/'";
+    case TokenKind::Equal:
+      return "'='";
+    case TokenKind::NotEqual:
+      return "'!='";
+    case TokenKind::Less:
+      return "'<'";
+    case TokenKind::Greater:
+      return "'>'";
+    case TokenKind::LessEqual:
+      return "'<='";
+    case TokenKind::GreaterEqual:
+      return "'>='";
+    case TokenKind::AndAnd:
+      return "'&&'";
+    case TokenKind::OrOr:
+      return "'||'";
+    case TokenKind::Bang:
+      return "'!'";
+    case TokenKind::Caret:
+      return "'^'";
+    case TokenKind::CaretCaret:
+      return "'^^'";
+    case TokenKind::Pipe:
+      return "'|'";
+    case TokenKind::Question:
+      return "'?'";
   }
   return "a token";
 }
@@ -233,15 +289,24 @@ void Lexer::next(Token& tok) {
     tok.text = text_.substr(start, n);
   };
   switch (c) {
-    case '{': return single(TokenKind::LBrace);
-    case '}': return single(TokenKind::RBrace);
-    case ')': return single(TokenKind::RParen);
-    case ']': return single(TokenKind::RBracket);
-    case ';': return single(TokenKind::Semicolon);
-    case ',': return single(TokenKind::Comma);
-    case '*': return single(TokenKind::Star);
-    case '/': return single(TokenKind::Slash);
-    case '=': return single(TokenKind::Equal);
+    case '{':
+      return single(TokenKind::LBrace);
+    case '}':
+      return single(TokenKind::RBrace);
+    case ')':
+      return single(TokenKind::RParen);
+    case ']':
+      return single(TokenKind::RBracket);
+    case ';':
+      return single(TokenKind::Semicolon);
+    case ',':
+      return single(TokenKind::Comma);
+    case '*':
+      return single(TokenKind::Star);
+    case '/':
+      return single(TokenKind::Slash);
+    case '=':
+      return single(TokenKind::Equal);
     case '(':
     case '[': {
       std::size_t save = pos_;
@@ -322,8 +387,7 @@ void Lexer::next(Token& tok) {
   char32_t cp = decodeUtf8(text_, pos_, len);
   if (len == 0) fail("invalid UTF-8 in query text");
   if (isPnCharsBase(cp)) return lexPrefixedNameOrWord(tok);
-  if (cp < 0x80)
-    fail(std::string("unexpected character '") + c + "'");
+  if (cp < 0x80) fail(std::string("unexpected character '") + c + "'");
   fail("unexpected character '" + std::string(text_.substr(pos_, len)) + "'");
 }
 
@@ -363,8 +427,8 @@ void Lexer::lexIri(Token& tok) {
       pos_ = i + 1;
       return;
     }
-    if (u <= 0x20 || ch == '<' || ch == '"' || ch == '{' || ch == '}' || ch == '|' ||
-        ch == '^' || ch == '`')
+    if (u <= 0x20 || ch == '<' || ch == '"' || ch == '{' || ch == '}' || ch == '|' || ch == '^' ||
+        ch == '`')
       break;
     if (ch == '\\') {
       char e = i + 1 < text_.size() ? text_[i + 1] : '\0';
@@ -392,9 +456,7 @@ void Lexer::lexString(Token& tok) {
   bool isLong = peekc(1) == q && peekc(2) == q;
   pos_ += isLong ? 3 : 1;
   std::size_t chunk = pos_;  // start of a run of unescaped characters
-  auto flush = [&] {
-    tok.value.append(text_.data() + chunk, pos_ - chunk);
-  };
+  auto flush = [&] { tok.value.append(text_.data() + chunk, pos_ - chunk); };
   for (;;) {
     if (pos_ >= text_.size()) {
       pos_ = start;
@@ -423,14 +485,30 @@ void Lexer::lexString(Token& tok) {
       flush();
       char e = peekc(1);
       switch (e) {
-        case 't': tok.value += '\t'; break;
-        case 'b': tok.value += '\b'; break;
-        case 'n': tok.value += '\n'; break;
-        case 'r': tok.value += '\r'; break;
-        case 'f': tok.value += '\f'; break;
-        case '"': tok.value += '"'; break;
-        case '\'': tok.value += '\''; break;
-        case '\\': tok.value += '\\'; break;
+        case 't':
+          tok.value += '\t';
+          break;
+        case 'b':
+          tok.value += '\b';
+          break;
+        case 'n':
+          tok.value += '\n';
+          break;
+        case 'r':
+          tok.value += '\r';
+          break;
+        case 'f':
+          tok.value += '\f';
+          break;
+        case '"':
+          tok.value += '"';
+          break;
+        case '\'':
+          tok.value += '\'';
+          break;
+        case '\\':
+          tok.value += '\\';
+          break;
         case 'u':
         case 'U':
           ++pos_;
@@ -472,8 +550,7 @@ void Lexer::lexNumber(Token& tok, std::size_t start) {
       decimal = true;
       ++pos_;
       while (isDigit(peekc())) ++pos_;
-    } else if ((peekc(1) == 'e' || peekc(1) == 'E') && pos_ > start &&
-               isDigit(text_[pos_ - 1]) &&
+    } else if ((peekc(1) == 'e' || peekc(1) == 'E') && pos_ > start && isDigit(text_[pos_ - 1]) &&
                (isDigit(peekc(2)) || ((peekc(2) == '+' || peekc(2) == '-') && isDigit(peekc(3))))) {
       ++pos_;  // "1.e5"
       decimal = true;
@@ -585,8 +662,7 @@ void Lexer::lexPrefixedNameOrWord(Token& tok) {
   }
   // A bare word: keywords and function names are ASCII letters, digits and '_'.
   i = start;
-  while (i < text_.size() && (isAsciiAlpha(text_[i]) || isDigit(text_[i]) || text_[i] == '_'))
-    ++i;
+  while (i < text_.size() && (isAsciiAlpha(text_[i]) || isDigit(text_[i]) || text_[i] == '_')) ++i;
   if (i == start) fail("unexpected character");
   tok.kind = TokenKind::Name;
   tok.text = text_.substr(start, i - start);

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: MIT
+# W3C SPARQL 1.1 conformance: a reusable manifest reader and the runner CLI.
+add_library(rkg_sparql_test_manifest STATIC manifest.cpp)
+target_link_libraries(rkg_sparql_test_manifest PUBLIC rkg_storage)
+
+add_executable(rkg_sparql_conformance sparql_conformance.cpp)
+target_link_libraries(rkg_sparql_conformance PRIVATE rkg_sparql_test_manifest rkg_query_parse)
+
+if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
+  add_test(NAME conformance.sparql11
+           COMMAND rkg_sparql_conformance --no-skip-list ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
+endif()
