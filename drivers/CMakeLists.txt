@@ -1,0 +1,31 @@
+# SPDX-License-Identifier: MIT
+# rkg_drivers: RobotDriver/Camera interfaces, the virtual clock and the Kinova Gen3 simulator.
+# Knows nothing of RDF; the real Kortex driver joins only with RKG_WITH_KORTEX.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(nlohmann_json 3.2 REQUIRED)
+
+add_library(rkg_drivers
+  clock.cpp
+  types.cpp
+  sim/gen3_kinematics.cpp
+  sim/mesh.cpp
+  sim/scene.cpp
+  sim/gripper.cpp
+  sim/renderer.cpp
+  sim/sim_arm.cpp
+  sim/sim_camera.cpp
+  sim/sim_world.cpp
+)
+# Eigen and OpenCV appear in public headers (camera.h's cv::Mat, the simulator's poses).
+target_link_libraries(rkg_drivers
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
+  PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(rkg_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Scene files shipped with the simulator; tests and tools find them here.
+set(RKG_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes" CACHE INTERNAL "Simulator scene files")
+
+if(RKG_WITH_KORTEX)
+  add_subdirectory(kortex)
+endif()

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+// The simulated Kinova Gen3 with a 2F-85-like gripper: a RobotDriver integrated at the virtual
+// clock's rate (1 kHz), interacting with the scene (grasp, carry, release, table collision).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "drivers/clock.h"
+#include "drivers/robot_driver.h"
+#include "drivers/sim/gen3_kinematics.h"
+#include "drivers/sim/gripper.h"
+#include "drivers/sim/scene.h"
+
+namespace rkg::drivers::sim {
+
+struct ArmOptions {
+  double maxAcceleration = 8.0;  ///< rad/s^2 per joint
+  double damping = 0.02;         ///< damped least squares for twists
+  double maxLinearSpeed = 0.25;  ///< m/s, blocking moves and twist commands
+  double maxAngularSpeed = 1.0;  ///< rad/s
+  double moveTimeout = 20.0;     ///< s of virtual time per blocking move
+  double tableClearance = 0.0;   ///< a pad tip below this height (m) is a collision
+};
+
+class SimArm final : public RobotDriver {
+ public:
+  /// Registers itself on `clock`; `scene` must outlive the arm.
+  SimArm(SimClock& clock, Scene& scene, const ArmOptions& options = {});
+  ~SimArm() override;
+  SimArm(const SimArm&) = delete;
+  SimArm& operator=(const SimArm&) = delete;
+
+  int dof() const override { return Gen3Kinematics::kDof; }
+  JointState jointState() override;
+  Pose toolPose() override;
+  void sendJointVelocities(std::span<const double> velocities) override;
+  void sendTwist(const Twist& twist, ReferenceFrame frame) override;
+  void moveToPose(const Pose& target, const MoveOptions& options = {}) override;
+  void moveRelative(const Pose& delta, ReferenceFrame frame,
+                    const MoveOptions& options = {}) override;
+  void moveToJoints(std::span<const double> target, const MoveOptions& options = {}) override;
+  void setGripper(double position) override;
+  double gripperPosition() override { return gripper_; }
+  void stop() override;
+  void emergencyStop() override;
+  Fault fault() const override { return fault_; }
+  void clearFaults() override;
+
+  /// Places the arm at `q` at rest (no integration), e.g. for a scenario's start.
+  void resetJoints(const Gen3Kinematics::Vector7& q);
+  const Gen3Kinematics::Vector7& joints() const { return q_; }
+  const Gen3Kinematics& kinematics() const { return kin_; }
+  const GripperGeometry& gripper() const { return gripperGeometry_; }
+  Eigen::Isometry3d toolIsometry() const;
+  double gripperOpening() const { return gripperGeometry_.opening(gripper_); }
+  /// The object held by the fingers, or empty.
+  const std::string& heldObject() const { return held_; }
+  /// Virtual seconds spent moving so far.
+  double now() const { return clock_.now(); }
+
+ private:
+  enum class Mode { Idle, JointVelocity, Twist, PoseTarget, JointTarget };
+  void step(double dt);
+  void stepGripper(double dt);
+  void carryHeld();
+  void checkCollision();
+  void requireNoFault(const char* command) const;
+  void latch(Fault f, const std::string& why);
+  /// Steps the clock until the current blocking target is reached; throws on fault/time-out.
+  void runBlocking(double timeout, const char* what);
+
+  SimClock& clock_;
+  Scene& scene_;
+  ArmOptions options_;
+  Gen3Kinematics kin_;
+  GripperGeometry gripperGeometry_;
+  int stepperId_ = -1;
+
+  Gen3Kinematics::Vector7 q_, qdot_;
+  Mode mode_ = Mode::Idle;
+  Gen3Kinematics::Vector7 jointCommand_;
+  Gen3Kinematics::Twist6 twistCommand_;
+  ReferenceFrame twistFrame_ = ReferenceFrame::Base;
+  Eigen::Isometry3d poseTarget_ = Eigen::Isometry3d::Identity();
+  double linearCap_ = 0, angularCap_ = 0, tolerance_ = 0;
+  bool targetReached_ = false;
+  double bestError_ = 0, bestErrorTime_ = 0;
+
+  double gripper_ = 0, gripperTarget_ = 0;
+  bool gripperMoving_ = false;
+  std::string held_;
+  Eigen::Isometry3d heldInTool_ = Eigen::Isometry3d::Identity();
+  double heldWidth_ = 0;
+  Eigen::Vector3d graspToolStart_ = Eigen::Vector3d::Zero();
+  double graspJointStart_ = 0;
+
+  Fault fault_ = Fault::None;
+  std::string faultWhy_;
+};
+
+}  // namespace rkg::drivers::sim

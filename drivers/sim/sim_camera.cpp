@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// Eye-in-hand camera rendering the scene and the gripper.
+#include "drivers/sim/sim_camera.h"
+
+#include <cmath>
+
+namespace rkg::drivers::sim {
+
+Eigen::Isometry3d CameraOptions::defaultMount() {
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.translation() = Eigen::Vector3d(0, -0.08, -0.16);
+  return m;
+}
+
+SimCamera::SimCamera(SimClock& clock, const Scene& scene, const SimArm& arm,
+                     const CameraOptions& options)
+    : clock_(clock), scene_(scene), arm_(arm), options_(options),
+      renderer_(options.intrinsics, options.render) {}
+
+Eigen::Isometry3d SimCamera::worldFromCamera() const {
+  return arm_.toolIsometry() * options_.mount;
+}
+
+Frame SimCamera::renderNow() {
+  const Mesh gripper = arm_.gripper().mesh(arm_.gripperOpening());
+  const std::vector<Renderer::Extra> extras{{&gripper, arm_.toolIsometry()}};
+  Frame f;
+  renderer_.render(scene_, extras, worldFromCamera(), ++sequence_, f);
+  f.timestamp = clock_.now();
+  return f;
+}
+
+Frame SimCamera::grab() {
+  const long slot = static_cast<long>(std::floor(clock_.now() * options_.fps + 1e-9));
+  if (slot != lastSlot_ || last_.color.empty()) {
+    last_ = renderNow();
+    last_.timestamp = slot / options_.fps;
+    lastSlot_ = slot;
+  }
+  return last_;
+}
+
+}  // namespace rkg::drivers::sim
