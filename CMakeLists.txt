@@ -16,6 +16,8 @@ option(RKG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(RKG_BUILD_TESTS "Build the test suite" ON)
 option(RKG_WITH_KORTEX "Build the real Kinova Kortex driver (needs the Kortex SDK)" OFF)
 set(RKG_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+# For partial builds while a module is being written: e.g. -DRKG_ONLY="storage;server".
+set(RKG_ONLY "" CACHE STRING "Build only these module folders (empty: all)")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -24,6 +26,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# GCC 12 reports false -Wrestrict positives inside std::string operator+ at -O3 (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 if(RKG_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -43,7 +49,8 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 
 # Modules in dependency order; a module folder joins the build once it has a CMakeLists.txt.
 foreach(module storage query drivers executor server)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND
+     (NOT RKG_ONLY OR module IN_LIST RKG_ONLY))
     add_subdirectory(${module})
   endif()
 endforeach()

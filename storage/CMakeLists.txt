@@ -6,5 +6,9 @@ add_library(rkg_storage
   rdf_writer.cpp
   isomorphism.cpp
   iri.cpp
+  term_id.cpp
+  quad_store.cpp
+  bulk_loader.cpp
+  detail/sqlite.cpp
 )
 target_link_libraries(rkg_storage PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::SERD PkgConfig::XXHASH)

@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace rkg::storage {
 
@@ -54,7 +56,8 @@ struct ParseState {
   std::string base;  // current base IRI, resolved
   std::uint64_t count = 0;
   std::optional<SyntaxError> error;
-  std::string callbackError;  // an exception thrown by the sink, re-thrown after serd returns
+  std::string callbackError;     // a problem found in a callback
+  std::exception_ptr sinkError;  // an exception thrown by the sink, re-thrown after serd returns
   // Scratch buffers that own expanded IRIs for the duration of one statement.
   std::string bufs[5];
 };
@@ -159,8 +162,8 @@ SerdStatus onStatement(void* handle, SerdStatementFlags, const SerdNode* graph,
   }
   try {
     (*st->sink)(s, p, o, g);
-  } catch (const std::exception& e) {
-    st->callbackError = e.what();
+  } catch (...) {
+    st->sinkError = std::current_exception();
     return SERD_ERR_UNKNOWN;
   }
   ++st->count;
@@ -188,26 +191,53 @@ struct EnvDeleter {
   void operator()(SerdEnv* e) const { serd_env_free(e); }
 };
 
+using ReaderPtr = std::unique_ptr<SerdReader, ReaderDeleter>;
+
+/// A byte source over a memory block, with fread's contract (NUL bytes are data).
+struct MemorySource {
+  const char* data;
+  size_t left;
+  static size_t read(void* buf, size_t size, size_t nmemb, void* stream) {
+    auto* m = static_cast<MemorySource*>(stream);
+    size_t n = std::min(size * nmemb, m->left);
+    std::memcpy(buf, m->data, n);
+    m->data += n;
+    m->left -= n;
+    return size ? n / size : 0;
+  }
+  static int error(void*) { return 0; }
+};
+
+ReaderPtr makeReader(ParseState& st) {
+  const ParseOptions& options = *st.options;
+  ReaderPtr reader(serd_reader_new(toSerd(options.syntax), &st, nullptr, onBase, onPrefix,
+                                   onStatement, nullptr));
+  serd_reader_set_strict(reader.get(), true);
+  serd_reader_set_error_sink(reader.get(), onError, &st);
+  if (!options.blankPrefix.empty())
+    serd_reader_add_blank_prefix(reader.get(),
+                                 reinterpret_cast<const uint8_t*>(options.blankPrefix.c_str()));
+  return reader;
+}
+
+void throwIfFailed(ParseState& st, SerdStatus status) {
+  if (st.sinkError) std::rethrow_exception(st.sinkError);
+  if (st.error) throw *st.error;
+  if (!st.callbackError.empty()) throw SyntaxError(st.callbackError, 0, 0);
+  if (status != SERD_SUCCESS && status != SERD_FAILURE)
+    throw SyntaxError(reinterpret_cast<const char*>(serd_strerror(status)), 0, 0);
+}
+
+/// Runs `read(state)` with a fresh parse state; `read` makes its own reader(s).
 template <typename ReadFn>
 std::uint64_t parseWith(const ParseOptions& options, const StatementSink& sink, ReadFn&& read) {
   ParseState st;
   st.options = &options;
   st.sink = &sink;
   std::unique_ptr<SerdEnv, EnvDeleter> env(serd_env_new(nullptr));
-  st.base = options.baseIri;
   st.env = env.get();
-  std::unique_ptr<SerdReader, ReaderDeleter> reader(serd_reader_new(
-      toSerd(options.syntax), &st, nullptr, onBase, onPrefix, onStatement, nullptr));
-  serd_reader_set_strict(reader.get(), true);
-  serd_reader_set_error_sink(reader.get(), onError, &st);
-  if (!options.blankPrefix.empty())
-    serd_reader_add_blank_prefix(reader.get(),
-                                 reinterpret_cast<const uint8_t*>(options.blankPrefix.c_str()));
-  SerdStatus status = read(reader.get());
-  if (st.error) throw *st.error;
-  if (!st.callbackError.empty()) throw SyntaxError(st.callbackError, 0, 0);
-  if (status != SERD_SUCCESS && status != SERD_FAILURE)
-    throw SyntaxError(reinterpret_cast<const char*>(serd_strerror(status)), 0, 0);
+  st.base = options.baseIri;
+  throwIfFailed(st, read(st));
   return st.count;
 }
 
@@ -276,16 +306,57 @@ std::uint64_t parseFile(const std::string& path, const ParseOptions& options,
 
 std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseOptions& options,
                           const StatementSink& sink) {
-  return parseWith(options, sink, [&](SerdReader* r) {
-    return serd_reader_read_file_handle(r, file, reinterpret_cast<const uint8_t*>(name.c_str()));
+  if (options.syntax == RdfSyntax::NTriples || options.syntax == RdfSyntax::NQuads) {
+    // Line formats are fed in blocks of whole lines, each to a fresh reader: serd 0.30's
+    // N-Quads reader keeps a little memory per statement until the reader is freed, and
+    // blocks keep memory flat. Error lines are offset by the lines of earlier blocks.
+    return parseWith(options, sink, [&](ParseState& st) {
+      unsigned lineOffset = 0;
+      std::string block, carry;
+      std::vector<char> page(size_t{1} << 22);
+      for (;;) {
+        size_t n = std::fread(page.data(), 1, page.size(), file);
+        if (n == 0 && std::ferror(file))
+          throw SyntaxError("cannot read " + name + ": " + std::strerror(errno), 0, 0);
+        block.assign(carry);
+        block.append(page.data(), n);
+        carry.clear();
+        if (n > 0) {
+          auto last = block.rfind('\n');
+          if (last == std::string::npos) {
+            carry.swap(block);
+            continue;
+          }
+          carry.assign(block, last + 1, std::string::npos);
+          block.resize(last + 1);
+        }
+        ReaderPtr reader = makeReader(st);
+        MemorySource src{block.data(), block.size()};
+        SerdStatus status =
+            serd_reader_read_source(reader.get(), MemorySource::read, MemorySource::error, &src,
+                                    reinterpret_cast<const uint8_t*>(name.c_str()), 4096);
+        if (st.error) st.error->line += lineOffset;
+        if (st.error || st.sinkError || !st.callbackError.empty() ||
+            (status != SERD_SUCCESS && status != SERD_FAILURE))
+          return status;
+        lineOffset += static_cast<unsigned>(std::count(block.begin(), block.end(), '\n'));
+        if (n == 0) return SERD_SUCCESS;
+      }
+    });
+  }
+  return parseWith(options, sink, [&](ParseState& st) {
+    ReaderPtr reader = makeReader(st);
+    return serd_reader_read_file_handle(reader.get(), file,
+                                        reinterpret_cast<const uint8_t*>(name.c_str()));
   });
 }
 
 std::uint64_t parseString(std::string_view text, const ParseOptions& options,
                           const StatementSink& sink) {
   std::string copy(text);  // serd needs a NUL-terminated buffer
-  return parseWith(options, sink, [&](SerdReader* r) {
-    return serd_reader_read_string(r, reinterpret_cast<const uint8_t*>(copy.c_str()));
+  return parseWith(options, sink, [&](ParseState& st) {
+    ReaderPtr reader = makeReader(st);
+    return serd_reader_read_string(reader.get(), reinterpret_cast<const uint8_t*>(copy.c_str()));
   });
 }
 

@@ -8,7 +8,9 @@ include(GoogleTest)
 set(RKG_W3C_DIR "${CMAKE_SOURCE_DIR}/../shared/w3c" CACHE PATH "W3C test suites")
 
 foreach(dir unit/storage unit/query unit/drivers unit/executor unit/server conformance integration bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  get_filename_component(leaf ${dir} NAME)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND
+     (NOT RKG_ONLY OR leaf IN_LIST RKG_ONLY OR NOT dir MATCHES "^unit/"))
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,0 +1,247 @@
+// SPDX-License-Identifier: MIT
+// `rkg`: load, dump and inspect an rkg store from the command line.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "storage/bulk_loader.h"
+#include "storage/quad_store.h"
+#include "storage/rdf_writer.h"
+
+using namespace rkg::storage;
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: rkg COMMAND [OPTIONS]
+
+Commands:
+  load    load RDF files into a store
+  dump    write a store's quads as N-Quads, TriG, N-Triples or Turtle
+  stats   print counts of a store
+
+Run `rkg COMMAND --help` for a command's options.
+)";
+
+constexpr const char* kLoadUsage = R"(usage: rkg load --db PATH [--graph IRI] [--format F] FILE...
+
+Loads each FILE (N-Triples .nt, N-Quads .nq, Turtle .ttl, TriG .trig; `-` reads standard
+input) in its own transaction: a file with a syntax error loads nothing and stops the command.
+  --db PATH      the store (created if missing)
+  --graph IRI    put every statement into this named graph
+  --format F     nt, nq, ttl or trig (default: from each file's extension)
+  --base IRI     base IRI for relative IRIs (default: the file's file:// IRI)
+  --quiet        no progress on stderr
+)";
+
+constexpr const char* kDumpUsage =
+    R"(usage: rkg dump --db PATH [--graph IRI] [--format nq|trig|nt|ttl] [--out FILE]
+
+Writes the store (or one graph: an IRI, or `default`) to standard output or FILE.
+Default format: nq (nt/ttl write triples only and are meant for one graph).
+)";
+
+constexpr const char* kStatsUsage = R"(usage: rkg stats --db PATH
+
+Prints quads, terms, named graphs, file size and the largest predicates.
+)";
+
+struct Args {
+  std::map<std::string, std::string> opts;
+  std::vector<std::string> positional;
+  bool help = false;
+};
+
+Args parseArgs(int argc, char** argv, int from, const std::vector<std::string>& flags) {
+  Args a;
+  for (int i = from; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "--help" || s == "-h") {
+      a.help = true;
+    } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
+      std::string name = s.substr(2);
+      if (auto eq = name.find('='); eq != std::string::npos) {
+        a.opts[name.substr(0, eq)] = name.substr(eq + 1);
+      } else if (std::find(flags.begin(), flags.end(), name) != flags.end()) {
+        a.opts[name] = "1";
+      } else if (i + 1 < argc) {
+        a.opts[name] = argv[++i];
+      } else {
+        throw std::runtime_error("option --" + name + " needs a value");
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+long peakRssKiB() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss;
+}
+
+std::string requireDb(const Args& a) {
+  auto it = a.opts.find("db");
+  if (it == a.opts.end()) throw std::runtime_error("--db PATH is required");
+  return it->second;
+}
+
+int cmdLoad(const Args& a) {
+  if (a.help) return std::fputs(kLoadUsage, stdout), 0;
+  std::string db = requireDb(a);
+  if (a.positional.empty()) throw std::runtime_error("no input files (see rkg load --help)");
+  LoadOptions lo;
+  if (auto it = a.opts.find("format"); it != a.opts.end()) {
+    lo.syntax = syntaxFromName(it->second);
+    if (!lo.syntax) throw std::runtime_error("unknown format " + it->second);
+  }
+  if (auto it = a.opts.find("graph"); it != a.opts.end())
+    lo.graph = it->second == "default" ? Term::iri("") : Term::iri(it->second);
+  if (auto it = a.opts.find("base"); it != a.opts.end()) lo.baseIri = it->second;
+  bool quiet = a.opts.count("quiet") > 0;
+  QuadStore store(db);
+  auto t0 = std::chrono::steady_clock::now();
+  auto secondsSince = [](auto t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  std::uint64_t totalStatements = 0, totalAdded = 0;
+  for (const auto& file : a.positional) {
+    if (!lo.syntax && file == "-") throw std::runtime_error("reading stdin needs --format");
+    auto tf = std::chrono::steady_clock::now();
+    if (!quiet)
+      lo.progress = [&](std::uint64_t n) {
+        double s = secondsSince(tf);
+        std::fprintf(stderr, "\r%s: %llu statements, %.0f/s   ", file.c_str(),
+                     static_cast<unsigned long long>(n), n / std::max(s, 1e-9));
+      };
+    WriteTxn txn = store.write();
+    BulkLoader loader(txn);
+    try {
+      loader.load(file, lo);
+    } catch (const SyntaxError& e) {
+      if (!quiet) std::fputs("\n", stderr);
+      std::fprintf(stderr, "rkg load: %s:%u:%u: %s (nothing of this file was loaded)\n",
+                   file.c_str(), e.line, e.column, e.what());
+      return 1;
+    }
+    LoadResult r = loader.finish();
+    txn.commit();
+    totalStatements += r.statements;
+    totalAdded += r.added;
+    if (!quiet) {
+      double s = secondsSince(tf);
+      std::fprintf(stderr, "\r%s: %llu statements (%llu new quads) in %.2f s, %.0f statements/s\n",
+                   file.c_str(), static_cast<unsigned long long>(r.statements),
+                   static_cast<unsigned long long>(r.added), s, r.statements / std::max(s, 1e-9));
+    }
+  }
+  double s = secondsSince(t0);
+  std::fprintf(stderr,
+               "loaded %llu statements (%llu new quads) in %.2f s: %.0f triples/s, peak RSS %ld "
+               "MiB\n",
+               static_cast<unsigned long long>(totalStatements),
+               static_cast<unsigned long long>(totalAdded), s, totalStatements / std::max(s, 1e-9),
+               peakRssKiB() / 1024);
+  return 0;
+}
+
+int cmdDump(const Args& a) {
+  if (a.help) return std::fputs(kDumpUsage, stdout), 0;
+  std::string db = requireDb(a);
+  RdfSyntax syntax = RdfSyntax::NQuads;
+  if (auto it = a.opts.find("format"); it != a.opts.end()) {
+    auto s = syntaxFromName(it->second);
+    if (!s) throw std::runtime_error("unknown format " + it->second);
+    syntax = *s;
+  }
+  std::FILE* out = stdout;
+  if (auto it = a.opts.find("out"); it != a.opts.end()) {
+    out = std::fopen(it->second.c_str(), "wb");
+    if (!out) throw std::runtime_error("cannot write " + it->second + ": " + std::strerror(errno));
+  }
+  StoreOptions so;
+  so.readOnly = true;
+  QuadStore store(db, so);
+  ReadTxn txn = store.read();
+  std::vector<TermId> graphs;
+  if (auto it = a.opts.find("graph"); it != a.opts.end()) {
+    if (it->second == "default") {
+      graphs.push_back(kDefaultGraph);
+    } else {
+      auto g = txn.lookup(Term::iri(it->second));
+      if (!g || !txn.graphExists(*g)) throw std::runtime_error("no graph " + it->second);
+      graphs.push_back(*g);
+    }
+  } else {
+    graphs.push_back(kDefaultGraph);
+    for (TermId g : txn.namedGraphs()) graphs.push_back(g);
+  }
+  RdfWriter writer(
+      syntax, [&](std::string_view chunk) { std::fwrite(chunk.data(), 1, chunk.size(), out); });
+  for (TermId g : graphs) {
+    Term gt = g == kDefaultGraph ? Term{} : txn.decode(g);
+    QuadPattern pat;
+    pat.g = g;
+    QuadCursor c = txn.scan(pat);
+    Quad q;
+    while (c.next(q)) {
+      Term s = txn.decode(q.s), p = txn.decode(q.p), o = txn.decode(q.o);
+      writer.write(s.view(), p.view(), o.view(), gt.view());
+    }
+  }
+  writer.finish();
+  if (out != stdout) std::fclose(out);
+  return 0;
+}
+
+int cmdStats(const Args& a) {
+  if (a.help) return std::fputs(kStatsUsage, stdout), 0;
+  StoreOptions so;
+  so.readOnly = true;
+  QuadStore store(requireDb(a), so);
+  ReadTxn txn = store.read();
+  StoreStats s = txn.stats();
+  std::printf("quads         %llu\nterms         %llu\nnamed graphs  %llu\nfile bytes    %llu\n",
+              static_cast<unsigned long long>(s.quads), static_cast<unsigned long long>(s.terms),
+              static_cast<unsigned long long>(s.namedGraphs),
+              static_cast<unsigned long long>(s.fileBytes));
+  if (!s.predicates.empty()) std::printf("\npredicate quads subjects objects\n");
+  size_t shown = 0;
+  for (const auto& p : s.predicates) {
+    if (shown++ == 20) break;
+    std::printf("%s %llu %llu %llu\n", toNTriples(txn.decode(p.p)).c_str(),
+                static_cast<unsigned long long>(p.quads),
+                static_cast<unsigned long long>(p.subjects),
+                static_cast<unsigned long long>(p.objects));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  std::string cmd = argv[1];
+  try {
+    if (cmd == "load") return cmdLoad(parseArgs(argc, argv, 2, {"quiet"}));
+    if (cmd == "dump") return cmdDump(parseArgs(argc, argv, 2, {}));
+    if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {}));
+    std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rkg %s: %s\n", cmd.c_str(), e.what());
+    return 1;
+  }
+}

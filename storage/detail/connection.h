@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// One SQLite connection with its prepared statements and term caches, and the pool of them.
+#pragma once
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "storage/detail/sqlite.h"
+#include "storage/quad_store.h"
+
+namespace rkg::storage::detail {
+
+/// A prepared scan statement that a cursor borrows from its connection.
+struct StatementSlot {
+  Stmt stmt;
+  bool busy = false;
+};
+
+/// The dictionary key of a term: tag byte, value, separator, datatype or language.
+std::string termKey(const TermView& t, IdTag tag);
+std::int64_t termHash(std::string_view key);
+
+class Connection {
+ public:
+  Connection(const std::string& path, const StoreOptions& options, bool writer);
+
+  Db db;
+  Stmt begin, beginImmediate, commit, rollback, touch;
+  Stmt termByHash, termById;
+  // Writer only.
+  Stmt insertTerm, maxTermId, insertGraph, deleteGraph, graphExists, namedGraphs;
+  Stmt insertQuad, deleteQuad, quadExists;
+
+  StatementSlot& scanStatement(unsigned mask, IndexOrder order, bool count);
+  const Term& decode(TermId id);
+  std::optional<TermId> lookup(const TermView& t);
+  void clearCaches() {
+    decodeCache_.clear();
+    lookupCache_.clear();
+  }
+  bool writer() const { return writer_; }
+  /// Next dictionary sequence number (writer, valid inside a write transaction).
+  std::int64_t nextSeq = 1;
+
+ private:
+  bool writer_;
+  std::unordered_map<unsigned, std::vector<std::unique_ptr<StatementSlot>>> scans_;
+  std::unordered_map<TermId, Term> decodeCache_;
+  std::unordered_map<std::string, TermId> lookupCache_;
+};
+
+/// Read connections are pooled; the one writer connection is handed out under a lock.
+class ConnectionPool {
+ public:
+  ConnectionPool(std::string path, StoreOptions options);
+  Connection* acquireReader();
+  void releaseReader(Connection* c);
+  Connection* acquireWriter();
+  void releaseWriter();
+
+  const std::string path_;
+  const StoreOptions options_;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<std::unique_ptr<Connection>> all_;
+  std::vector<Connection*> idle_;
+  std::unique_ptr<Connection> writer_;
+  bool writerBusy_ = false;
+  std::condition_variable writerCv_;
+};
+
+}  // namespace rkg::storage::detail

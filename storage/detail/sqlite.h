@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// Thin RAII wrappers over the SQLite C API; every return code is checked in one place.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "storage/error.h"
+
+namespace rkg::storage::detail {
+
+/// Throws StorageError with sqlite3_errmsg when `rc` is not one of the accepted codes.
+void check(sqlite3* db, int rc, std::string_view what);
+
+class Stmt {
+ public:
+  Stmt() = default;
+  Stmt(sqlite3* db, std::string_view sql);
+  ~Stmt();
+  Stmt(Stmt&& o) noexcept : db_(o.db_), stmt_(o.stmt_) { o.stmt_ = nullptr; }
+  Stmt& operator=(Stmt&& o) noexcept;
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  void bind(int i, std::int64_t v) { sqlite3_bind_int64(stmt_, i, v); }
+  void bind(int i, std::string_view v) {
+    sqlite3_bind_text(stmt_, i, v.data() ? v.data() : "", static_cast<int>(v.size()),
+                      SQLITE_STATIC);
+  }
+  /// Steps once: true while a row is available, false when done. Throws on error.
+  bool step();
+  /// Runs to completion (for statements without rows).
+  void run() {
+    while (step()) {
+    }
+    reset();
+  }
+  void reset() { sqlite3_reset(stmt_); }
+  std::int64_t int64(int col) const { return sqlite3_column_int64(stmt_, col); }
+  std::string_view text(int col) const {
+    auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
+    return p ? std::string_view(p, static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
+             : std::string_view();
+  }
+  sqlite3_stmt* get() const { return stmt_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+/// An open connection; closes on destruction.
+class Db {
+ public:
+  Db(const std::string& path, bool readOnly);
+  ~Db();
+  Db(const Db&) = delete;
+  Db& operator=(const Db&) = delete;
+  void exec(std::string_view sql);
+  sqlite3* get() const { return db_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace rkg::storage::detail

@@ -1,0 +1,576 @@
+// SPDX-License-Identifier: MIT
+// QuadStore: schema, connection pool, dictionary, scans and the write transaction.
+#include "storage/quad_store.h"
+
+#include <xxhash.h>
+
+#include <filesystem>
+
+#include "storage/detail/connection.h"
+
+namespace rkg::storage {
+
+namespace detail {
+
+namespace {
+
+// The primary key is SPOG; the other orders are covering indexes named after their order.
+constexpr const char* kFrom[4] = {"quads", "quads INDEXED BY q_posg", "quads INDEXED BY q_ospg",
+                                  "quads INDEXED BY q_gspo"};
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS terms(id INTEGER PRIMARY KEY, hash INTEGER NOT NULL,
+  lex TEXT NOT NULL, dt INTEGER NOT NULL DEFAULT 0, lang TEXT NOT NULL DEFAULT '');
+CREATE INDEX IF NOT EXISTS terms_hash ON terms(hash);
+CREATE TABLE IF NOT EXISTS graphs(g INTEGER PRIMARY KEY);
+CREATE TABLE IF NOT EXISTS quads(s INTEGER NOT NULL, p INTEGER NOT NULL, o INTEGER NOT NULL,
+  g INTEGER NOT NULL, PRIMARY KEY(s, p, o, g)) WITHOUT ROWID;
+CREATE INDEX IF NOT EXISTS q_posg ON quads(p, o, s, g);
+CREATE INDEX IF NOT EXISTS q_ospg ON quads(o, s, p, g);
+CREATE INDEX IF NOT EXISTS q_gspo ON quads(g, s, p, o);
+CREATE TABLE IF NOT EXISTS pstats(p INTEGER PRIMARY KEY, quads INTEGER, subjects INTEGER,
+  objects INTEGER);
+INSERT OR IGNORE INTO meta VALUES('schema_version', 1);
+)sql";
+
+constexpr unsigned kS = 1, kP = 2, kO = 4, kG = 8, kNamed = 16, kRange = 32;
+
+unsigned maskOf(const QuadPattern& q) {
+  return (q.s ? kS : 0) | (q.p ? kP : 0) | (q.o ? kO : 0) | (q.g ? kG : 0) |
+         (!q.g && q.namedGraphsOnly ? kNamed : 0) | (q.objectRange && !q.o ? kRange : 0);
+}
+
+IndexOrder indexFor(unsigned m) {
+  bool S = m & kS, P = m & kP, O = m & kO, G = m & kG, R = m & kRange;
+  if (S && P && O) return IndexOrder::SPOG;
+  if (G) {
+    if (S) return IndexOrder::GSPO;
+    if (P && (O || R)) return IndexOrder::POSG;
+    if (O) return IndexOrder::OSPG;
+    return IndexOrder::GSPO;
+  }
+  if (S) return (O && !P) ? IndexOrder::OSPG : IndexOrder::SPOG;
+  if (P) return IndexOrder::POSG;
+  if (O || R) return IndexOrder::OSPG;
+  return IndexOrder::SPOG;
+}
+
+std::string scanSql(unsigned m, IndexOrder order, bool count) {
+  std::string where;
+  auto add = [&](const char* c) {
+    where += where.empty() ? " WHERE " : " AND ";
+    where += c;
+  };
+  if (m & kS) add("s=?1");
+  if (m & kP) add("p=?2");
+  if (m & kO) add("o=?3");
+  if (m & kG) add("g=?4");
+  if (m & kNamed) add("g<>0");
+  if (m & kRange) add("o BETWEEN ?5 AND ?6");
+  std::string from = kFrom[static_cast<int>(order)];
+  // ORDER BY pins the primary key for SPOG scans; the indexed orders are pinned by INDEXED BY.
+  if (order == IndexOrder::SPOG) where += " ORDER BY s, p, o, g";
+  if (count) return "SELECT count(*) FROM (SELECT 1 FROM " + from + where + " LIMIT ?7)";
+  return "SELECT s, p, o, g FROM " + from + where;
+}
+
+void bindPattern(Stmt& st, const QuadPattern& q) {
+  if (q.s) st.bind(1, toSql(*q.s));
+  if (q.p) st.bind(2, toSql(*q.p));
+  if (q.o) st.bind(3, toSql(*q.o));
+  if (q.g) st.bind(4, toSql(*q.g));
+  if (q.objectRange && !q.o) {
+    st.bind(5, toSql(q.objectRange->first));
+    st.bind(6, toSql(q.objectRange->second));
+  }
+}
+
+}  // namespace
+
+std::string termKey(const TermView& t, IdTag tag) {
+  std::string k;
+  k.reserve(t.value.size() + t.datatype.size() + 2);
+  k += static_cast<char>('0' + static_cast<int>(tag));
+  k += t.value;
+  if (t.kind == TermKind::Literal) {
+    k += '\x01';
+    if (!t.lang.empty())
+      k += t.lang;
+    else if (tag == IdTag::TypedLiteral)
+      k += t.datatype;
+  }
+  return k;
+}
+
+std::int64_t termHash(std::string_view key) {
+  return static_cast<std::int64_t>(XXH3_64bits(key.data(), key.size()));
+}
+
+Connection::Connection(const std::string& path, const StoreOptions& options, bool writer)
+    : db(path, options.readOnly), writer_(writer) {
+  db.exec("PRAGMA cache_size=-" + std::to_string(options.cacheMiB * 1024));
+  if (writer) {
+    db.exec("PRAGMA journal_mode=WAL");
+    db.exec(options.synchronousFull ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+    db.exec("PRAGMA threads=2");  // lets CREATE INDEX sort on a second core
+    db.exec(kSchema);
+  } else {
+    db.exec("PRAGMA mmap_size=268435456");
+  }
+  sqlite3* h = db.get();
+  begin = Stmt(h, "BEGIN");
+  commit = Stmt(h, "COMMIT");
+  rollback = Stmt(h, "ROLLBACK");
+  touch = Stmt(h, "SELECT count(*) FROM meta");
+  termByHash = Stmt(h, "SELECT id, lex, dt, lang FROM terms WHERE hash=?1");
+  termById = Stmt(h, "SELECT lex, dt, lang FROM terms WHERE id=?1");
+  graphExists = Stmt(h, "SELECT 1 FROM graphs WHERE g=?1");
+  namedGraphs = Stmt(h, "SELECT g FROM graphs ORDER BY g");
+  if (writer) {
+    beginImmediate = Stmt(h, "BEGIN IMMEDIATE");
+    insertTerm = Stmt(h, "INSERT INTO terms(id, hash, lex, dt, lang) VALUES(?1, ?2, ?3, ?4, ?5)");
+    maxTermId = Stmt(h, "SELECT coalesce(max(id), 0) FROM terms");
+    insertGraph = Stmt(h, "INSERT OR IGNORE INTO graphs(g) VALUES(?1)");
+    deleteGraph = Stmt(h, "DELETE FROM graphs WHERE g=?1");
+    quadExists = Stmt(h, "SELECT 1 FROM quads WHERE s=?1 AND p=?2 AND o=?3 AND g=?4");
+    insertQuad = Stmt(h, "INSERT OR IGNORE INTO quads(s, p, o, g) VALUES(?1, ?2, ?3, ?4)");
+    deleteQuad = Stmt(h, "DELETE FROM quads WHERE s=?1 AND p=?2 AND o=?3 AND g=?4");
+  }
+}
+
+StatementSlot& Connection::scanStatement(unsigned mask, IndexOrder order, bool count) {
+  auto& slots = scans_[mask | (count ? 64u : 0u)];
+  for (auto& s : slots)
+    if (!s->busy) return *s;
+  slots.push_back(std::make_unique<StatementSlot>());
+  slots.back()->stmt = Stmt(db.get(), scanSql(mask, order, count));
+  return *slots.back();
+}
+
+const Term& Connection::decode(TermId id) {
+  if (auto it = decodeCache_.find(id); it != decodeCache_.end()) return it->second;
+  if (decodeCache_.size() > 500000) decodeCache_.clear();
+  Term t;
+  if (isInlineId(id)) {
+    t = inlineTerm(id);
+  } else {
+    termById.bind(1, toSql(id));
+    if (!termById.step()) {
+      termById.reset();
+      throw StorageError("unknown term id " + std::to_string(id));
+    }
+    t.value.assign(termById.text(0));
+    TermId dt = fromSql(termById.int64(1));
+    t.lang.assign(termById.text(2));
+    termById.reset();
+    switch (idTag(id)) {
+      case IdTag::Iri:
+        t.kind = TermKind::Iri;
+        break;
+      case IdTag::Blank:
+        t.kind = TermKind::Blank;
+        break;
+      case IdTag::StringLiteral:
+        t.kind = TermKind::Literal;
+        t.datatype = t.lang.empty() ? vocab::kXsdString : vocab::kRdfLangString;
+        break;
+      default:
+        t.kind = TermKind::Literal;
+        t.datatype = decode(dt).value;
+        break;
+    }
+  }
+  return decodeCache_.emplace(id, std::move(t)).first->second;
+}
+
+std::optional<TermId> Connection::lookup(const TermView& t) {
+  if (auto id = inlineId(t)) return id;
+  IdTag tag = dictionaryTag(t);
+  std::string key = termKey(t, tag);
+  if (auto it = lookupCache_.find(key); it != lookupCache_.end()) return it->second;
+  termByHash.bind(1, termHash(key));
+  std::optional<TermId> found;
+  while (termByHash.step()) {
+    TermId id = fromSql(termByHash.int64(0));
+    if (idTag(id) != tag || termByHash.text(1) != t.value) continue;
+    if (tag == IdTag::StringLiteral && termByHash.text(3) != t.lang) continue;
+    if (tag == IdTag::TypedLiteral) {
+      TermId dt = fromSql(termByHash.int64(2));
+      termByHash.reset();  // decode may use another statement; re-run the hash probe after
+      if (decode(dt).value != t.datatype) {
+        // Rare: a hash collision between literals of different datatypes; scan all matches.
+        termByHash.bind(1, termHash(key));
+        while (termByHash.step()) {
+          TermId id2 = fromSql(termByHash.int64(0));
+          if (idTag(id2) == tag && termByHash.text(1) == t.value &&
+              decode(fromSql(termByHash.int64(2))).value == t.datatype) {
+            found = id2;
+            break;
+          }
+        }
+        break;
+      }
+      found = id;
+      break;
+    }
+    found = id;
+    break;
+  }
+  termByHash.reset();
+  if (found) {
+    if (lookupCache_.size() > 100000) lookupCache_.clear();
+    lookupCache_.emplace(std::move(key), *found);
+  }
+  return found;
+}
+
+ConnectionPool::ConnectionPool(std::string path, StoreOptions options)
+    : path_(std::move(path)), options_(options) {
+  if (!options_.readOnly) {
+    writer_ = std::make_unique<Connection>(path_, options_, true);
+  } else if (!std::filesystem::exists(path_)) {
+    throw StorageError("cannot open " + path_ + " read-only: no such file");
+  }
+}
+
+Connection* ConnectionPool::acquireReader() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    if (!idle_.empty()) {
+      Connection* c = idle_.back();
+      idle_.pop_back();
+      return c;
+    }
+    if (static_cast<int>(all_.size()) < options_.maxReaders) {
+      all_.push_back(std::make_unique<Connection>(path_, options_, false));
+      return all_.back().get();
+    }
+    cv_.wait(lock);
+  }
+}
+
+void ConnectionPool::releaseReader(Connection* c) {
+  {
+    std::lock_guard lock(mutex_);
+    idle_.push_back(c);
+  }
+  cv_.notify_one();
+}
+
+Connection* ConnectionPool::acquireWriter() {
+  if (!writer_) throw StorageError("the store is open read-only");
+  std::unique_lock lock(mutex_);
+  writerCv_.wait(lock, [&] { return !writerBusy_; });
+  writerBusy_ = true;
+  return writer_.get();
+}
+
+void ConnectionPool::releaseWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    writerBusy_ = false;
+  }
+  writerCv_.notify_one();
+}
+
+}  // namespace detail
+
+using detail::Connection;
+
+IndexOrder chooseIndex(const QuadPattern& pattern) {
+  return detail::indexFor(detail::maskOf(pattern));
+}
+
+// ---------------------------------------------------------------- cursor
+
+QuadCursor::QuadCursor(QuadCursor&& o) noexcept : slot_(o.slot_), order_(o.order_), done_(o.done_) {
+  o.slot_ = nullptr;
+}
+
+QuadCursor& QuadCursor::operator=(QuadCursor&& o) noexcept {
+  if (this != &o) {
+    this->~QuadCursor();
+    slot_ = o.slot_;
+    order_ = o.order_;
+    done_ = o.done_;
+    o.slot_ = nullptr;
+  }
+  return *this;
+}
+
+QuadCursor::~QuadCursor() {
+  if (slot_) {
+    slot_->stmt.reset();
+    sqlite3_clear_bindings(slot_->stmt.get());
+    slot_->busy = false;
+    slot_ = nullptr;
+  }
+}
+
+bool QuadCursor::next(Quad& q) {
+  if (done_ || !slot_) return false;
+  if (!slot_->stmt.step()) {
+    done_ = true;
+    return false;
+  }
+  sqlite3_stmt* st = slot_->stmt.get();
+  q.s = fromSql(sqlite3_column_int64(st, 0));
+  q.p = fromSql(sqlite3_column_int64(st, 1));
+  q.o = fromSql(sqlite3_column_int64(st, 2));
+  q.g = fromSql(sqlite3_column_int64(st, 3));
+  return true;
+}
+
+// ---------------------------------------------------------------- snapshot
+
+std::optional<TermId> Snapshot::lookup(const TermView& t) const { return conn_->lookup(t); }
+
+Term Snapshot::decode(TermId id) const { return conn_->decode(id); }
+
+QuadCursor Snapshot::scan(const QuadPattern& pattern) const {
+  unsigned mask = detail::maskOf(pattern);
+  IndexOrder order = detail::indexFor(mask);
+  auto& slot = conn_->scanStatement(mask, order, false);
+  slot.busy = true;
+  detail::bindPattern(slot.stmt, pattern);
+  QuadCursor c;
+  c.slot_ = &slot;
+  c.order_ = order;
+  c.done_ = false;
+  return c;
+}
+
+std::uint64_t Snapshot::count(const QuadPattern& pattern, std::uint64_t cap) const {
+  unsigned mask = detail::maskOf(pattern);
+  auto& slot = conn_->scanStatement(mask, detail::indexFor(mask), true);
+  detail::bindPattern(slot.stmt, pattern);
+  slot.stmt.bind(
+      7, cap > static_cast<std::uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<std::int64_t>(cap));
+  std::uint64_t n = slot.stmt.step() ? static_cast<std::uint64_t>(slot.stmt.int64(0)) : 0;
+  slot.stmt.reset();
+  return n;
+}
+
+std::vector<TermId> Snapshot::namedGraphs() const {
+  std::vector<TermId> out;
+  while (conn_->namedGraphs.step()) out.push_back(fromSql(conn_->namedGraphs.int64(0)));
+  conn_->namedGraphs.reset();
+  return out;
+}
+
+bool Snapshot::graphExists(TermId g) const {
+  if (g == kDefaultGraph) return true;
+  conn_->graphExists.bind(1, toSql(g));
+  bool found = conn_->graphExists.step();
+  conn_->graphExists.reset();
+  return found;
+}
+
+StoreStats Snapshot::stats() const {
+  StoreStats s;
+  auto one = [&](const char* sql) {
+    detail::Stmt st(conn_->db.get(), sql);
+    return st.step() ? static_cast<std::uint64_t>(st.int64(0)) : 0;
+  };
+  s.quads = one("SELECT count(*) FROM quads");
+  s.terms = one("SELECT count(*) FROM terms");
+  s.namedGraphs = one("SELECT count(*) FROM graphs");
+  s.fileBytes = one("SELECT page_count * page_size FROM pragma_page_count(), pragma_page_size()");
+  detail::Stmt st(conn_->db.get(),
+                  "SELECT p, quads, subjects, objects FROM pstats ORDER BY quads DESC");
+  while (st.step())
+    s.predicates.push_back({fromSql(st.int64(0)), static_cast<std::uint64_t>(st.int64(1)),
+                            static_cast<std::uint64_t>(st.int64(2)),
+                            static_cast<std::uint64_t>(st.int64(3))});
+  return s;
+}
+
+// ---------------------------------------------------------------- transactions
+
+ReadTxn::ReadTxn(std::shared_ptr<detail::ConnectionPool> pool, Connection* c)
+    : Snapshot(c), pool_(std::move(pool)) {
+  try {
+    conn_->begin.run();
+    // A WAL read transaction starts at the first read: take the snapshot now.
+    conn_->touch.step();
+    conn_->touch.reset();
+  } catch (...) {
+    pool_->releaseReader(conn_);
+    throw;
+  }
+}
+
+ReadTxn::ReadTxn(ReadTxn&& o) noexcept : Snapshot(o.conn_), pool_(std::move(o.pool_)) {
+  o.conn_ = nullptr;
+}
+
+ReadTxn::~ReadTxn() {
+  if (!conn_) return;
+  try {
+    conn_->rollback.run();
+  } catch (...) {
+  }
+  pool_->releaseReader(conn_);
+}
+
+WriteTxn::WriteTxn(std::shared_ptr<detail::ConnectionPool> pool)
+    : Snapshot(nullptr), pool_(std::move(pool)) {
+  conn_ = pool_->acquireWriter();
+  try {
+    conn_->beginImmediate.run();
+    open_ = true;
+    conn_->maxTermId.step();
+    conn_->nextSeq = (conn_->maxTermId.int64(0) >> 3) + 1;
+    conn_->maxTermId.reset();
+  } catch (...) {
+    if (open_) conn_->rollback.run();
+    pool_->releaseWriter();
+    throw;
+  }
+}
+
+WriteTxn::WriteTxn(WriteTxn&& o) noexcept
+    : Snapshot(o.conn_), pool_(std::move(o.pool_)), open_(o.open_) {
+  o.conn_ = nullptr;
+  o.open_ = false;
+}
+
+WriteTxn::~WriteTxn() {
+  if (!conn_) return;
+  if (open_) {
+    try {
+      rollback();
+    } catch (...) {
+    }
+  }
+  pool_->releaseWriter();
+}
+
+TermId WriteTxn::intern(const TermView& t) {
+  if (auto id = conn_->lookup(t)) return *id;
+  IdTag tag = dictionaryTag(t);
+  TermId dt = 0;
+  if (tag == IdTag::TypedLiteral) dt = intern(TermView{TermKind::Iri, t.datatype, {}, {}});
+  TermId id = (static_cast<TermId>(conn_->nextSeq++) << 3) | static_cast<TermId>(tag);
+  std::string key = detail::termKey(t, tag);
+  auto& st = conn_->insertTerm;
+  st.bind(1, toSql(id));
+  st.bind(2, detail::termHash(key));
+  st.bind(3, t.value);
+  st.bind(4, toSql(dt));
+  st.bind(5, t.lang);
+  st.run();
+  return id;
+}
+
+bool WriteTxn::insert(const Quad& q) {
+  auto& st = conn_->insertQuad;
+  st.bind(1, toSql(q.s));
+  st.bind(2, toSql(q.p));
+  st.bind(3, toSql(q.o));
+  st.bind(4, toSql(q.g));
+  st.run();
+  if (sqlite3_changes(conn_->db.get()) == 0) return false;
+  if (q.g != kDefaultGraph) {
+    conn_->insertGraph.bind(1, toSql(q.g));
+    conn_->insertGraph.run();
+  }
+  return true;
+}
+
+bool WriteTxn::erase(const Quad& q) {
+  auto& st = conn_->deleteQuad;
+  st.bind(1, toSql(q.s));
+  st.bind(2, toSql(q.p));
+  st.bind(3, toSql(q.o));
+  st.bind(4, toSql(q.g));
+  st.run();
+  return sqlite3_changes(conn_->db.get()) > 0;
+}
+
+bool WriteTxn::createGraph(TermId g) {
+  if (g == kDefaultGraph) return false;
+  conn_->insertGraph.bind(1, toSql(g));
+  conn_->insertGraph.run();
+  return sqlite3_changes(conn_->db.get()) > 0;
+}
+
+std::uint64_t WriteTxn::clearGraph(TermId g, bool drop) {
+  detail::Stmt st(conn_->db.get(), "DELETE FROM quads WHERE g=?1");
+  st.bind(1, toSql(g));
+  st.run();
+  std::uint64_t removed = static_cast<std::uint64_t>(sqlite3_changes(conn_->db.get()));
+  if (drop && g != kDefaultGraph) {
+    conn_->deleteGraph.bind(1, toSql(g));
+    conn_->deleteGraph.run();
+  }
+  return removed;
+}
+
+void WriteTxn::analyze() {
+  sqlite3* h = conn_->db.get();
+  detail::Stmt(h, "DELETE FROM pstats").run();
+  detail::Stmt ins(h, "INSERT INTO pstats(p, quads, subjects, objects) VALUES(?1, ?2, ?3, ?4)");
+  struct Acc {
+    std::int64_t quads = 0, objects = 0, subjects = 0;
+  };
+  std::unordered_map<std::int64_t, Acc> acc;
+  {
+    detail::Stmt st(h, "SELECT p, o FROM quads INDEXED BY q_posg");
+    std::int64_t lastP = 0, lastO = 0;
+    bool first = true;
+    while (st.step()) {
+      std::int64_t p = st.int64(0), o = st.int64(1);
+      Acc& a = acc[p];
+      ++a.quads;
+      if (first || p != lastP || o != lastO) ++a.objects;
+      lastP = p, lastO = o, first = false;
+    }
+  }
+  {
+    detail::Stmt st(h, "SELECT s, p FROM quads ORDER BY s, p, o, g");
+    std::int64_t lastS = 0, lastP = 0;
+    bool first = true;
+    while (st.step()) {
+      std::int64_t sv = st.int64(0), p = st.int64(1);
+      if (first || sv != lastS || p != lastP) ++acc[p].subjects;
+      lastS = sv, lastP = p, first = false;
+    }
+  }
+  for (auto& [p, a] : acc) {
+    ins.bind(1, p);
+    ins.bind(2, a.quads);
+    ins.bind(3, a.subjects);
+    ins.bind(4, a.objects);
+    ins.run();
+  }
+}
+
+void WriteTxn::commit() {
+  if (!open_) throw StorageError("commit without an open write transaction");
+  conn_->commit.run();
+  open_ = false;
+}
+
+void WriteTxn::rollback() {
+  if (!open_) return;
+  open_ = false;
+  conn_->clearCaches();  // ids handed out in this transaction may be reused later
+  conn_->rollback.run();
+}
+
+// ---------------------------------------------------------------- store
+
+QuadStore::QuadStore(const std::string& path, StoreOptions options)
+    : pool_(std::make_shared<detail::ConnectionPool>(path, options)) {}
+
+QuadStore::~QuadStore() = default;
+
+ReadTxn QuadStore::read() const { return ReadTxn(pool_, pool_->acquireReader()); }
+
+WriteTxn QuadStore::write() { return WriteTxn(pool_); }
+
+const std::string& QuadStore::path() const { return pool_->path_; }
+
+}  // namespace rkg::storage

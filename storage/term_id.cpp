@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// Inline encodings of canonical integers, UTC dateTimes and booleans.
+#include "storage/term_id.h"
+
+#include <charconv>
+#include <cstdio>
+
+namespace rkg::storage {
+
+namespace {
+
+constexpr std::int64_t kMaxInline = (std::int64_t{1} << 59) - 1;
+
+TermId pack(std::int64_t payload, IdTag tag) {
+  return static_cast<TermId>(payload * 8) | static_cast<TermId>(tag);
+}
+std::int64_t unpack(TermId id) { return static_cast<std::int64_t>(id) >> 3; }
+
+bool digits(std::string_view s, size_t pos, size_t n, int& out) {
+  if (pos + n > s.size()) return false;
+  out = 0;
+  for (size_t i = pos; i < pos + n; ++i) {
+    if (s[i] < '0' || s[i] > '9') return false;
+    out = out * 10 + (s[i] - '0');
+  }
+  return true;
+}
+
+// Days from 1970-01-01 of a proleptic Gregorian date (H. Hinnant's algorithm).
+std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
+}
+
+void civilFromDays(std::int64_t z, int& y, unsigned& m, unsigned& d) {
+  z += 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const unsigned doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  d = doy - (153 * mp + 2) / 5 + 1;
+  m = mp < 10 ? mp + 3 : mp - 9;
+  y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2));
+}
+
+unsigned daysInMonth(int y, unsigned m) {
+  static const unsigned dm[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  return m == 2 && leap ? 29 : dm[m - 1];
+}
+
+std::optional<TermId> inlineInteger(std::string_view s) {
+  if (s.empty() || s.size() > 19) return std::nullopt;
+  size_t start = s[0] == '-' ? 1 : 0;
+  if (start == s.size()) return std::nullopt;
+  if (s[start] == '0' && (s.size() > start + 1 || start == 1)) return std::nullopt;  // 007, -0
+  std::int64_t v = 0;
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+  if (v > kMaxInline || v < -kMaxInline) return std::nullopt;
+  return pack(v, IdTag::Integer);
+}
+
+// Canonical-enough UTC dateTime: YYYY-MM-DDThh:mm:ss[.f{1,3}]Z, year 0001..9999.
+std::optional<TermId> inlineDateTime(std::string_view s) {
+  int y, mo, d, h, mi, se;
+  if (s.size() < 20 || !digits(s, 0, 4, y) || s[4] != '-' || !digits(s, 5, 2, mo) || s[7] != '-' ||
+      !digits(s, 8, 2, d) || s[10] != 'T' || !digits(s, 11, 2, h) || s[13] != ':' ||
+      !digits(s, 14, 2, mi) || s[16] != ':' || !digits(s, 17, 2, se))
+    return std::nullopt;
+  if (y < 1 || mo < 1 || mo > 12 || d < 1 || d > static_cast<int>(daysInMonth(y, mo)) || h > 23 ||
+      mi > 59 || se > 59)
+    return std::nullopt;
+  size_t pos = 19;
+  int fracDigits = 0, frac = 0;
+  if (s[pos] == '.') {
+    ++pos;
+    while (pos < s.size() && s[pos] >= '0' && s[pos] <= '9') {
+      if (++fracDigits > 3) return std::nullopt;
+      frac = frac * 10 + (s[pos] - '0');
+      ++pos;
+    }
+    if (fracDigits == 0) return std::nullopt;
+  }
+  if (pos + 1 != s.size() || s[pos] != 'Z') return std::nullopt;
+  for (int i = fracDigits; i < 3; ++i) frac *= 10;
+  std::int64_t ms = (daysFromCivil(y, mo, d) * 86400 + h * 3600 + mi * 60 + se) * 1000 + frac;
+  return pack(ms * 4 + fracDigits, IdTag::DateTime);
+}
+
+}  // namespace
+
+std::optional<TermId> inlineId(const TermView& t) {
+  if (t.kind != TermKind::Literal || !t.lang.empty()) return std::nullopt;
+  if (t.datatype == vocab::kXsdInteger) return inlineInteger(t.value);
+  if (t.datatype == vocab::kXsdDateTime) return inlineDateTime(t.value);
+  if (t.datatype == vocab::kXsdBoolean) {
+    if (t.value == "true") return pack(1, IdTag::Boolean);
+    if (t.value == "false") return pack(0, IdTag::Boolean);
+  }
+  return std::nullopt;
+}
+
+IdTag dictionaryTag(const TermView& t) {
+  switch (t.kind) {
+    case TermKind::Iri:
+      return IdTag::Iri;
+    case TermKind::Blank:
+      return IdTag::Blank;
+    case TermKind::Literal:
+      return !t.lang.empty() || t.datatype.empty() || t.datatype == vocab::kXsdString
+                 ? IdTag::StringLiteral
+                 : IdTag::TypedLiteral;
+  }
+  return IdTag::Iri;
+}
+
+std::int64_t inlineInteger(TermId id) { return unpack(id); }
+std::int64_t inlineDateTimeMillis(TermId id) { return unpack(id) >> 2; }
+
+Term inlineTerm(TermId id) {
+  switch (idTag(id)) {
+    case IdTag::Integer:
+      return Term::literal(std::to_string(unpack(id)), vocab::kXsdInteger);
+    case IdTag::Boolean:
+      return Term::literal(unpack(id) ? "true" : "false", vocab::kXsdBoolean);
+    case IdTag::DateTime: {
+      std::int64_t payload = unpack(id);
+      int fracDigits = static_cast<int>(payload & 3);
+      std::int64_t ms = payload >> 2;
+      std::int64_t secs = ms >= 0 ? ms / 1000 : (ms - 999) / 1000;
+      int frac = static_cast<int>(ms - secs * 1000);
+      std::int64_t days = secs >= 0 ? secs / 86400 : (secs - 86399) / 86400;
+      int sod = static_cast<int>(secs - days * 86400);
+      int y;
+      unsigned m, d;
+      civilFromDays(days, y, m, d);
+      char buf[40];
+      int n = std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02d:%02d:%02d", y, m, d, sod / 3600,
+                            (sod / 60) % 60, sod % 60);
+      std::string s(buf, static_cast<size_t>(n));
+      if (fracDigits > 0) {
+        char fb[8];
+        std::snprintf(fb, sizeof fb, "%03d", frac);
+        s += '.';
+        s.append(fb, static_cast<size_t>(fracDigits));
+      }
+      s += 'Z';
+      return Term::literal(s, vocab::kXsdDateTime);
+    }
+    default:
+      return Term{};
+  }
+}
+
+std::pair<TermId, TermId> integerIdRange(std::int64_t lo, std::int64_t hi) {
+  lo = std::max(lo, -kMaxInline);
+  hi = std::min(hi, kMaxInline);
+  return {pack(lo, IdTag::Integer), pack(hi, IdTag::Integer)};
+}
+
+std::pair<TermId, TermId> dateTimeIdRange(std::int64_t loMillis, std::int64_t hiMillis) {
+  return {pack(loMillis * 4, IdTag::DateTime), pack(hiMillis * 4 + 3, IdTag::DateTime)};
+}
+
+}  // namespace rkg::storage
