@@ -1627,8 +1627,9 @@ class Parser {
       p.noBlankNodes_ = noBlank;
       if (noVars) p.noVarWhere_ = where;
       if (noBlank) p.noBlankWhere_ = where;
-      // Blank node labels in data and templates are scoped to the operation.
-      p.labelScope_ = &p.templateLabels_;
+      // Blank node labels of INSERT DATA belong to their operation: another operation of
+      // the request must not reuse them. Template labels are per operation and solution.
+      p.labelScope_ = noVars ? &p.templateLabels_ : nullptr;
       p.currentBlock_ = -p.operationIndex_;
     }
     ~DataScope() {

@@ -4,7 +4,7 @@ add_library(rkg_sparql_test_manifest STATIC manifest.cpp)
 target_link_libraries(rkg_sparql_test_manifest PUBLIC rkg_storage)
 
 add_executable(rkg_sparql_conformance sparql_conformance.cpp)
-target_link_libraries(rkg_sparql_conformance PRIVATE rkg_sparql_test_manifest rkg_query_parse)
+target_link_libraries(rkg_sparql_conformance PRIVATE rkg_sparql_test_manifest rkg_query_algebra)
 
 if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
   add_test(NAME conformance.sparql11

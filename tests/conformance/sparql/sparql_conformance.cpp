@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "query/algebra/algebra.h"
 #include "query/parse/parser.h"
 #include "tests/conformance/sparql/manifest.h"
 
@@ -63,8 +64,37 @@ Outcome runSyntaxTest(const TestEntry& t, bool positive, bool updateType) {
 
 using Handler = std::function<Outcome(const TestEntry&)>;
 
-/// Test types the runner executes. Evaluation tests get their handlers here once the
-/// evaluation engine exists; everything else is skipped with the reason below.
+// Until the evaluation engine exists, an evaluation test is skipped, but its query or update
+// must still parse and translate to the algebra: a rejection there is a definite failure.
+Outcome parseEvaluationInput(const TestEntry& t) {
+  const std::string reason = "needs evaluation engine";
+  if (!t.action || !t.graph) return {Status::Skip, reason};
+  std::optional<rkg::storage::Term> input = t.graph->object(*t.action, std::string(kQt) + "query");
+  bool update = false;
+  if (!input) {
+    input = t.graph->object(*t.action, std::string(kUt) + "request");
+    update = input.has_value();
+  }
+  if (!input || !input->isIri()) return {Status::Skip, reason};
+  fs::path file = urlToPath(input->value);
+  rkg::query::parse::Options options;
+  options.baseIri = input->value;
+  try {
+    std::string text = readFile(file);
+    if (update) {
+      rkg::query::algebra::translate(rkg::query::parse::parseUpdate(text, options));
+    } else {
+      rkg::query::algebra::translate(rkg::query::parse::parseQuery(text, options));
+    }
+  } catch (const std::exception& e) {
+    return {Status::Fail, "the test's " + std::string(update ? "update" : "query") +
+                              " does not parse: " + e.what()};
+  }
+  return {Status::Skip, reason + " (input parses)"};
+}
+
+/// Test types the runner executes. Evaluation tests get real handlers here once the
+/// evaluation engine exists; meanwhile their inputs are parsed; everything else is skipped.
 std::map<std::string, Handler> handlers() {
   std::map<std::string, Handler> h;
   auto syntax = [&](std::string_view local, bool positive, bool update) {
@@ -78,6 +108,9 @@ std::map<std::string, Handler> handlers() {
   syntax("NegativeUpdateSyntaxTest11", false, true);
   syntax("PositiveSyntaxTest", true, false);
   syntax("NegativeSyntaxTest", false, false);
+  for (std::string_view local :
+       {"QueryEvaluationTest", "UpdateEvaluationTest", "CSVResultFormatTest"})
+    h[std::string(kMf) + std::string(local)] = parseEvaluationInput;
   return h;
 }
 
