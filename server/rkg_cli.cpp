@@ -48,9 +48,10 @@ Writes the store (or one graph: an IRI, or `default`) to standard output or FILE
 Default format: nq (nt/ttl write triples only and are meant for one graph).
 )";
 
-constexpr const char* kStatsUsage = R"(usage: rkg stats --db PATH
+constexpr const char* kStatsUsage = R"(usage: rkg stats --db PATH [--check]
 
 Prints quads, terms, named graphs, file size and the largest predicates.
+  --check   also run SQLite's integrity check; exit status 1 unless it says ok
 )";
 
 struct Args {
@@ -223,6 +224,11 @@ int cmdStats(const Args& a) {
                 static_cast<unsigned long long>(p.subjects),
                 static_cast<unsigned long long>(p.objects));
   }
+  if (a.opts.count("check")) {
+    std::string result = txn.integrityCheck();
+    std::printf("\nintegrity     %s\n", result.c_str());
+    return result == "ok" ? 0 : 1;
+  }
   return 0;
 }
 
@@ -237,7 +243,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "load") return cmdLoad(parseArgs(argc, argv, 2, {"quiet"}));
     if (cmd == "dump") return cmdDump(parseArgs(argc, argv, 2, {}));
-    if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {}));
+    if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {"check"}));
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "storage/quad_store.h"
 
@@ -26,12 +27,6 @@ Serves an rkg store over HTTP.
   --read-only   open the store read-only
 Routes: GET /health, GET /stats.
 )";
-
-httplib::Server* gServer = nullptr;
-
-void onSignal(int) {
-  if (gServer) gServer->stop();
-}
 
 }  // namespace
 
@@ -67,9 +62,15 @@ int main(int argc, char** argv) {
   try {
     if (auto dir = std::filesystem::path(db).parent_path(); !dir.empty() && !so.readOnly)
       std::filesystem::create_directories(dir);
+    // SIGTERM/SIGINT are taken by a thread with sigwait: a signal handler may not stop the
+    // server safely. Blocked before any thread starts so that every thread inherits the mask.
+    sigset_t stopSignals;
+    sigemptyset(&stopSignals);
+    sigaddset(&stopSignals, SIGTERM);
+    sigaddset(&stopSignals, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
     QuadStore store(db, so);
     httplib::Server server;
-    gServer = &server;
     server.set_socket_options([](socket_t sock) {
       int one = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
@@ -99,14 +100,22 @@ int main(int argc, char** argv) {
                           .dump(),
                       "application/json");
     });
-    std::signal(SIGTERM, onSignal);
-    std::signal(SIGINT, onSignal);
     if (!server.bind_to_port(bind, port)) {
       std::fprintf(stderr, "rkgd: cannot listen on %s:%d\n", bind.c_str(), port);
       return 1;
     }
     std::fprintf(stderr, "rkgd: serving %s on http://%s:%d\n", db.c_str(), bind.c_str(), port);
+    std::thread stopper([&] {
+      int sig = 0;
+      sigwait(&stopSignals, &sig);
+      std::fprintf(stderr, "rkgd: signal %d, stopping\n", sig);
+      server.stop();
+    });
     server.listen_after_bind();
+    if (stopper.joinable()) {
+      pthread_kill(stopper.native_handle(), SIGTERM);  // if listen ended for another reason
+      stopper.join();
+    }
     std::fprintf(stderr, "rkgd: stopped\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rkgd: %s\n", e.what());

@@ -386,6 +386,16 @@ StoreStats Snapshot::stats() const {
   return s;
 }
 
+std::string Snapshot::integrityCheck() const {
+  detail::Stmt st(conn_->db.get(), "PRAGMA integrity_check");
+  std::string out;
+  while (st.step()) {
+    if (!out.empty()) out += '\n';
+    out += st.text(0);
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------- transactions
 
 ReadTxn::ReadTxn(std::shared_ptr<detail::ConnectionPool> pool, Connection* c)

@@ -100,6 +100,8 @@ class Snapshot {
   std::vector<TermId> namedGraphs() const;
   bool graphExists(TermId g) const;
   StoreStats stats() const;
+  /// SQLite's PRAGMA integrity_check: "ok", or the problems found.
+  std::string integrityCheck() const;
 
  protected:
   explicit Snapshot(detail::Connection* c) : conn_(c) {}

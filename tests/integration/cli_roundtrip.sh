@@ -1,0 +1,40 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# rkg load -> rkg dump gives back the same dataset in every output syntax; a bad file loads
+# nothing and names its line and column.
+set -euo pipefail
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+python3 "$RKG_BENCH_DIR/gen_history.py" --tasks 30 --out "$work/data" --no-nt >/dev/null
+export LC_ALL=C
+sort -u "$work/data/history.nq" > "$work/want.nq"
+
+"$RKG" load --quiet --db "$work/a.db" "$work/data/history.nq"
+"$RKG" dump --db "$work/a.db" | sort > "$work/got.nq"
+cmp "$work/want.nq" "$work/got.nq"
+echo "nq round trip ok ($(wc -l < "$work/want.nq") quads)"
+
+# TriG out, TriG in, N-Quads out: still the same dataset.
+"$RKG" dump --db "$work/a.db" --format trig --out "$work/all.trig"
+"$RKG" load --quiet --db "$work/b.db" "$work/all.trig"
+"$RKG" dump --db "$work/b.db" | sort > "$work/got2.nq"
+cmp "$work/want.nq" "$work/got2.nq"
+echo "trig round trip ok"
+
+# One graph as Turtle, loaded back into that graph.
+g="http://example.org/kgr#graph_task_00007"
+"$RKG" dump --db "$work/a.db" --graph "$g" --format ttl --out "$work/g.ttl"
+"$RKG" load --quiet --db "$work/c.db" --graph "$g" "$work/g.ttl"
+grep -F "<$g> ." "$work/want.nq" > "$work/want-g.nq"
+"$RKG" dump --db "$work/c.db" | sort > "$work/got-g.nq"
+cmp "$work/want-g.nq" "$work/got-g.nq"
+echo "turtle graph round trip ok ($(wc -l < "$work/want-g.nq") quads)"
+
+# A syntax error: exit 1, file:line:column, and nothing of that file in the store.
+{ head -n 500 "$work/data/history.nq"; echo '<http://s> <http://p> "unterminated .'; } > "$work/bad.nq"
+if "$RKG" load --quiet --db "$work/d.db" "$work/bad.nq" 2> "$work/err"; then
+  echo "bad file loaded" >&2; exit 1
+fi
+grep -q "bad.nq:501:" "$work/err" || { cat "$work/err" >&2; exit 1; }
+"$RKG" stats --db "$work/d.db" | grep -q "^quads  *0$"
+echo "bad file rejected: $(cat "$work/err")"
