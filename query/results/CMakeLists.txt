@@ -6,7 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(rkg_query_results
   format.cpp
-  escape.cpp
+  detail/escape.cpp
   table.cpp
   writer.cpp
   reader.cpp

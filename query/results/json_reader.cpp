@@ -2,8 +2,8 @@
 // Reading SPARQL 1.1 Query Results JSON.
 #include <nlohmann/json.hpp>
 
+#include "query/results/detail/reader_util.h"
 #include "query/results/reader.h"
-#include "query/results/reader_util.h"
 
 namespace rkg::query::results {
 

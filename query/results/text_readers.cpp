@@ -2,9 +2,9 @@
 // Reading SPARQL 1.1 CSV and TSV results.
 #include <cctype>
 
-#include "query/results/escape.h"
+#include "query/results/detail/escape.h"
+#include "query/results/detail/reader_util.h"
 #include "query/results/reader.h"
-#include "query/results/reader_util.h"
 
 namespace rkg::query::results {
 

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "query/results/escape.h"
+#include "query/results/detail/escape.h"
 
 namespace rkg::query::results {
 

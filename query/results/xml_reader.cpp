@@ -5,8 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "query/results/detail/reader_util.h"
 #include "query/results/reader.h"
-#include "query/results/reader_util.h"
 
 namespace rkg::query::results {
 

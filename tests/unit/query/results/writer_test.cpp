@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "alloc_counter.h"
-#include "query/results/escape.h"
+#include "query/results/detail/escape.h"
 #include "query/results/writer.h"
 
 namespace rkg::query::results {

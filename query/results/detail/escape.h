@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Escaping for the results formats (shared by the writers; public for tests).
+// Escaping for the results formats (internal to the writers; the tests include it too).
 #pragma once
 
 #include <string>

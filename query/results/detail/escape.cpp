@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Escaping for JSON, XML, CSV and TSV output.
-#include "query/results/escape.h"
+#include "query/results/detail/escape.h"
 
 #include <array>
 #include <cstdint>
