@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +36,8 @@ constexpr const char* kLoadUsage = R"(usage: rkg load --db PATH [--graph IRI] [-
 
 Loads each FILE (N-Triples .nt, N-Quads .nq, Turtle .ttl, TriG .trig; `-` reads standard
 input) in its own transaction: a file with a syntax error loads nothing and stops the command.
+A store that does not exist yet is built under PATH.loading and renamed to PATH when every
+file has loaded, so a failed or killed load leaves no store at PATH.
   --db PATH      the store (created if missing)
   --graph IRI    put every statement into this named graph
   --format F     nt, nq, ttl or trig (default: from each file's extension)
@@ -109,7 +113,16 @@ int cmdLoad(const Args& a) {
     lo.graph = it->second == "default" ? Term::iri("") : Term::iri(it->second);
   if (auto it = a.opts.find("base"); it != a.opts.end()) lo.baseIri = it->second;
   bool quiet = a.opts.count("quiet") > 0;
-  QuadStore store(db);
+  // A store that does not exist yet is built under a temporary name without a journal and
+  // renamed into place when complete: faster, and a crash leaves no half-built store.
+  const bool fresh = !std::filesystem::exists(db);
+  const std::string target = fresh ? db + ".loading" : db;
+  if (fresh)
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::filesystem::remove(target + suffix);
+  StoreOptions so;
+  so.unjournaled = fresh;
+  auto store = std::make_unique<QuadStore>(target, so);
   auto t0 = std::chrono::steady_clock::now();
   auto secondsSince = [](auto t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -124,18 +137,24 @@ int cmdLoad(const Args& a) {
         std::fprintf(stderr, "\r%s: %llu statements, %.0f/s   ", file.c_str(),
                      static_cast<unsigned long long>(n), n / std::max(s, 1e-9));
       };
-    WriteTxn txn = store.write();
-    BulkLoader loader(txn);
+    LoadResult r;
     try {
+      WriteTxn txn = store->write();
+      BulkLoader loader(txn);
       loader.load(file, lo);
+      r = loader.finish();
+      txn.commit();
     } catch (const SyntaxError& e) {
       if (!quiet) std::fputs("\n", stderr);
-      std::fprintf(stderr, "rkg load: %s:%u:%u: %s (nothing of this file was loaded)\n",
-                   file.c_str(), e.line, e.column, e.what());
+      std::fprintf(stderr, "rkg load: %s:%u:%u: %s (%s)\n", file.c_str(), e.line, e.column,
+                   e.what(), fresh ? "no store was created" : "nothing of this file was loaded");
+      if (fresh) {
+        store.reset();
+        for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+          std::filesystem::remove(target + suffix);
+      }
       return 1;
     }
-    LoadResult r = loader.finish();
-    txn.commit();
     totalStatements += r.statements;
     totalAdded += r.added;
     if (!quiet) {
@@ -144,6 +163,11 @@ int cmdLoad(const Args& a) {
                    file.c_str(), static_cast<unsigned long long>(r.statements),
                    static_cast<unsigned long long>(r.added), s, r.statements / std::max(s, 1e-9));
     }
+  }
+  if (fresh) {
+    store->makeDurable();
+    store.reset();
+    std::filesystem::rename(target, db);
   }
   double s = secondsSince(t0);
   std::fprintf(stderr,

@@ -6,11 +6,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
 #include <random>
 #include <string_view>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -26,6 +31,7 @@ struct StringHash {
 };
 
 constexpr size_t kFlushQuads = size_t{4} << 20;
+constexpr size_t kChunkQuads = size_t{1} << 16;
 
 std::string uniqueBlankPrefix() {
   std::random_device rd;
@@ -74,18 +80,39 @@ struct BulkLoader::Impl {
     return id;
   }
 
+  /// A term first seen in this load of an empty store, inserted by the database thread.
+  struct NewTerm {
+    TermId id, dt;
+    std::int64_t hash;
+    std::string lex, lang;
+  };
+  struct Chunk {
+    std::vector<NewTerm> terms;
+    std::vector<Quad> quads;
+    std::vector<TermId> graphs;
+  };
+  Chunk pending;  // filled by the parsing thread in the pipelined path
+
   TermId fresh(const TermView& t, IdTag tag, const std::string& k) {
     TermId dt = 0;
     if (tag == IdTag::TypedLiteral) dt = encode(TermView{TermKind::Iri, t.datatype, {}, {}});
     TermId id = (static_cast<TermId>(conn->nextSeq++) << 3) | static_cast<TermId>(tag);
-    auto& st = conn->insertTerm;
-    st.bind(1, toSql(id));
-    st.bind(2, detail::termHash(k));
-    st.bind(3, t.value);
-    st.bind(4, toSql(dt));
-    st.bind(5, t.lang);
-    st.run();
+    pending.terms.push_back(
+        {id, dt, detail::termHash(k), std::string(t.value), std::string(t.lang)});
     return id;
+  }
+
+  void insertTerms(std::vector<NewTerm>& terms) {
+    auto& st = conn->insertTerm;
+    for (const NewTerm& t : terms) {
+      st.bind(1, toSql(t.id));
+      st.bind(2, t.hash);
+      st.bind(3, t.lex);
+      st.bind(4, toSql(t.dt));
+      st.bind(5, t.lang);
+      st.run();
+    }
+    terms.clear();
   }
 
   // Secondary indexes of an empty store are dropped for the load and rebuilt at the end:
@@ -119,17 +146,15 @@ struct BulkLoader::Impl {
     indexesDropped = false;
   }
 
-  void flush() {
-    if (quads.empty()) return;
-    dropIndexesIfEmpty();
-    std::sort(quads.begin(), quads.end(), [](const Quad& a, const Quad& b) {
+  void insertQuads(std::vector<Quad>& batch) {
+    std::sort(batch.begin(), batch.end(), [](const Quad& a, const Quad& b) {
       return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
     });
     auto& st = conn->insertQuad;
     sqlite3_stmt* h = st.get();
     sqlite3* db = conn->db.get();
     const Quad* prev = nullptr;
-    for (const Quad& q : quads) {
+    for (const Quad& q : batch) {
       if (prev && *prev == q) continue;
       prev = &q;
       sqlite3_bind_int64(h, 1, toSql(q.s));
@@ -141,19 +166,84 @@ struct BulkLoader::Impl {
       if (rc != SQLITE_DONE) detail::check(db, rc, "bulk insert");
       result.added += static_cast<std::uint64_t>(sqlite3_changes(db));
     }
-    quads.clear();
-    std::sort(graphs.begin(), graphs.end());
-    graphs.erase(std::unique(graphs.begin(), graphs.end()), graphs.end());
-    for (TermId g : graphs) txn.createGraph(g);
-    graphs.clear();
+    batch.clear();
+  }
+
+  void insertGraphs(std::vector<TermId>& gs) {
+    std::sort(gs.begin(), gs.end());
+    gs.erase(std::unique(gs.begin(), gs.end()), gs.end());
+    for (TermId g : gs) txn.createGraph(g);
+    gs.clear();
+  }
+
+  /// Writes one chunk of the pipelined path (database thread).
+  void consume(Chunk& c) {
+    dropIndexesIfEmpty();
+    insertTerms(c.terms);
+    insertQuads(c.quads);
+    insertGraphs(c.graphs);
+  }
+
+  /// Writes what the single-threaded path buffered.
+  void flush() {
+    if (quads.empty() && graphs.empty()) return;
+    insertQuads(quads);
+    insertGraphs(graphs);
   }
 
   template <typename ParseFn>
   void run(const LoadOptions& options, ParseFn&& parse) {
+    const bool pipelined = !storeHadTerms;
+    std::vector<Quad>& out = pipelined ? pending.quads : quads;
+    std::vector<TermId>& outGraphs = pipelined ? pending.graphs : graphs;
     std::optional<TermId> forced;
     if (options.graph)
       forced = options.graph->value.empty() ? kDefaultGraph : encode(options.graph->view());
-    if (forced && *forced != kDefaultGraph) graphs.push_back(*forced);
+    if (forced && *forced != kDefaultGraph) outGraphs.push_back(*forced);
+
+    // Pipelined path (empty store): this thread parses and encodes without touching SQLite,
+    // the database thread inserts chunk by chunk. Otherwise encoding needs dictionary
+    // look-ups on the writer connection, so everything runs here.
+    std::mutex m;
+    std::condition_variable cv;
+    std::deque<Chunk> queue;
+    bool parsingDone = false, dbFailed = false;
+    std::exception_ptr dbError;
+    std::thread dbThread;
+    if (pipelined) {
+      dbThread = std::thread([&] {
+        for (;;) {
+          Chunk c;
+          {
+            std::unique_lock lock(m);
+            cv.wait(lock, [&] { return !queue.empty() || parsingDone; });
+            if (queue.empty()) return;
+            c = std::move(queue.front());
+            queue.pop_front();
+          }
+          cv.notify_all();
+          try {
+            consume(c);
+          } catch (...) {
+            std::lock_guard lock(m);
+            dbError = std::current_exception();
+            dbFailed = true;
+            queue.clear();
+            return;
+          }
+        }
+      });
+    }
+    auto handOver = [&] {
+      std::unique_lock lock(m);
+      cv.wait(lock, [&] { return queue.size() < 4 || dbFailed; });
+      if (dbFailed) throw StorageError("the database thread failed");
+      queue.push_back(std::move(pending));
+      pending = Chunk{};
+      lock.unlock();
+      cv.notify_all();
+    };
+
     TermId lastGraph = kDefaultGraph;
     std::uint64_t n = 0;
     auto sink = [&](const TermView& s, const TermView& p, const TermView& o, const TermView& g) {
@@ -162,13 +252,34 @@ struct BulkLoader::Impl {
         q.g = *forced;
       } else if (!g.value.empty()) {
         q.g = encode(g);
-        if (q.g != lastGraph) graphs.push_back(q.g), lastGraph = q.g;
+        if (q.g != lastGraph) outGraphs.push_back(q.g), lastGraph = q.g;
       }
-      quads.push_back(q);
-      if (quads.size() >= kFlushQuads) flush();
+      out.push_back(q);
+      if (pipelined ? out.size() >= kChunkQuads : out.size() >= kFlushQuads) {
+        if (pipelined)
+          handOver();
+        else
+          flush();
+      }
       if (++n % 100000 == 0 && options.progress) options.progress(result.statements + n);
     };
-    parse(sink);
+    std::exception_ptr parseError;
+    try {
+      parse(sink);
+      if (pipelined) handOver();
+    } catch (...) {
+      parseError = std::current_exception();
+    }
+    if (pipelined) {
+      {
+        std::lock_guard lock(m);
+        parsingDone = true;
+      }
+      cv.notify_all();
+      dbThread.join();
+      if (dbError) std::rethrow_exception(dbError);
+    }
+    if (parseError) std::rethrow_exception(parseError);
     result.statements += n;
   }
 };

@@ -110,9 +110,14 @@ std::int64_t termHash(std::string_view key) {
 Connection::Connection(const std::string& path, const StoreOptions& options, bool writer)
     : db(path, options.readOnly), writer_(writer) {
   db.exec("PRAGMA cache_size=-" + std::to_string(options.cacheMiB * 1024));
-  if (writer) {
+  if (writer && options.unjournaled) {
+    db.exec("PRAGMA journal_mode=OFF");
+    db.exec("PRAGMA synchronous=OFF");
+  } else if (writer) {
     db.exec("PRAGMA journal_mode=WAL");
     db.exec(options.synchronousFull ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+  }
+  if (writer) {
     db.exec("PRAGMA threads=2");  // lets CREATE INDEX sort on a second core
     db.exec(kSchema);
   } else {
@@ -582,5 +587,19 @@ ReadTxn QuadStore::read() const { return ReadTxn(pool_, pool_->acquireReader());
 WriteTxn QuadStore::write() { return WriteTxn(pool_); }
 
 const std::string& QuadStore::path() const { return pool_->path_; }
+
+void QuadStore::makeDurable() {
+  Connection* c = pool_->acquireWriter();
+  struct Release {
+    detail::ConnectionPool* p;
+    ~Release() { p->releaseWriter(); }
+  } release{pool_.get()};
+  // FULL for the switch itself, so the file is on disk before anyone renames it into place.
+  c->db.exec("PRAGMA synchronous=FULL");
+  c->db.exec("PRAGMA journal_mode=WAL");
+  c->db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  c->db.exec(pool_->options_.synchronousFull ? "PRAGMA synchronous=FULL"
+                                             : "PRAGMA synchronous=NORMAL");
+}
 
 }  // namespace rkg::storage

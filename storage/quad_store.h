@@ -45,6 +45,9 @@ struct StoreOptions {
   int maxReaders = 16;
   /// Page cache per connection, MiB.
   int cacheMiB = 32;
+  /// For building a brand-new file only: no journal and no fsync until `makeDurable()`.
+  /// A crash meanwhile can corrupt the file, so callers build under a temporary name.
+  bool unjournaled = false;
 };
 
 /// Counts for `rkg stats` and the optimizer.
@@ -164,6 +167,9 @@ class QuadStore {
   ReadTxn read() const;
   /// Blocks until no other write transaction is open.
   WriteTxn write();
+  /// Ends `unjournaled` mode: switches to WAL with the configured synchronous level and
+  /// syncs the file to disk.
+  void makeDurable();
   const std::string& path() const;
 
  private:
