@@ -7,3 +7,8 @@ foreach(t cli_roundtrip cli_crash rkgd_smoke)
   add_test(NAME integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(integration.${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 600)
 endforeach()
+
+# HTTP protocol tests against a started rkgd.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/http/CMakeLists.txt)
+  add_subdirectory(http)
+endif()

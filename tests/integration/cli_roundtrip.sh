@@ -30,11 +30,19 @@ grep -F "<$g> ." "$work/want.nq" > "$work/want-g.nq"
 cmp "$work/want-g.nq" "$work/got-g.nq"
 echo "turtle graph round trip ok ($(wc -l < "$work/want-g.nq") quads)"
 
-# A syntax error: exit 1, file:line:column, and nothing of that file in the store.
+# A syntax error: exit 1, file:line:column, and nothing of that file in the store. Into a new
+# store: no store at all; into an existing one: the store as it was.
 { head -n 500 "$work/data/history.nq"; echo '<http://s> <http://p> "unterminated .'; } > "$work/bad.nq"
 if "$RKG" load --quiet --db "$work/d.db" "$work/bad.nq" 2> "$work/err"; then
   echo "bad file loaded" >&2; exit 1
 fi
 grep -q "bad.nq:501:" "$work/err" || { cat "$work/err" >&2; exit 1; }
-"$RKG" stats --db "$work/d.db" | grep -q "^quads  *0$"
-echo "bad file rejected: $(cat "$work/err")"
+[ ! -e "$work/d.db" ] && [ ! -e "$work/d.db.loading" ]
+echo "bad file into a new store rejected: $(cat "$work/err")"
+before=$("$RKG" stats --db "$work/c.db" | awk '$1=="quads"{print $2}')
+if "$RKG" load --quiet --db "$work/c.db" "$work/bad.nq" 2> "$work/err"; then
+  echo "bad file loaded" >&2; exit 1
+fi
+after=$("$RKG" stats --db "$work/c.db" --check | awk '$1=="quads"{print $2}')
+[ "$before" = "$after" ]
+echo "bad file into an existing store rejected, store unchanged ($after quads)"
