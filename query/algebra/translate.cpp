@@ -113,6 +113,13 @@ void collect(const Op& op, OrderedVars& out) {
       op.v);
 }
 
+// prefix + number, built by appending (GCC 12 warns falsely on operator+ here at -O3).
+std::string internalName(std::string_view prefix, unsigned n) {
+  std::string s(prefix);
+  s += std::to_string(n);
+  return s;
+}
+
 bool isInternal(std::string_view var) { return !var.empty() && (var[0] == '?' || var[0] == '.'); }
 
 // ---------------------------------------------------------------- translation
@@ -249,8 +256,7 @@ class Translator {
       case Path::Kind::Sequence: {
         Node cur = s;
         for (std::size_t i = 0; i < p.children.size(); ++i) {
-          Node nextNode =
-              i + 1 < p.children.size() ? Node::var(".P" + std::to_string(pathVar_++)) : o;
+          Node nextNode = i + 1 < p.children.size() ? Node::var(internalName(".P", pathVar_++)) : o;
           path(cur, p.children[i], nextNode, pending, result, flush);
           cur = std::move(nextNode);
         }
@@ -264,7 +270,11 @@ class Translator {
   }
 
   static Node patternNode(const Node& n) {
-    if (n.isBlank()) return Node::var("?" + n.value);
+    if (n.isBlank()) {
+      std::string name(1, '?');
+      name += n.value;
+      return Node::var(std::move(name));
+    }
     return n;
   }
 
@@ -285,7 +295,7 @@ class Translator {
       std::string key = toSse(r);
       for (const auto& a : *aggs)
         if (toSse(a.aggregate) == key) return Expr::variable(a.var);
-      std::string var = "." + std::to_string(aggVar_++);
+      std::string var = internalName(".", aggVar_++);
       aggs->push_back(AggregateBinding{var, std::move(r)});
       return Expr::variable(std::move(var));
     }

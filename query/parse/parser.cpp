@@ -194,6 +194,11 @@ class Parser {
     ~DepthGuard() { --p.depth_; }
   };
 
+  struct Pos {
+    unsigned line, column;
+  };
+  Pos pos(const Token& t) const { return {t.line, columnOf(lex_.source(), t.lineStart, t.offset)}; }
+
   // ---------------------------------------------------------------- tokens
 
   void next() { lex_.next(tok_); }
@@ -314,7 +319,11 @@ class Parser {
     return v;
   }
 
-  Node freshBlank() { return Node::blank("." + std::to_string(anonCounter_++)); }
+  Node freshBlank() {
+    std::string label(1, '.');
+    label += std::to_string(anonCounter_++);
+    return Node::blank(std::move(label));
+  }
 
   Node blankLabel() {
     // [138] BlankNode ::= BLANK_NODE_LABEL | ANON
@@ -433,40 +442,46 @@ class Parser {
   // [7] SelectQuery ::= SelectClause DatasetClause* WhereClause SolutionModifier
   void selectQuery(Query& q) {
     q.form = QueryForm::Select;
-    selectClause(q);
+    std::vector<Pos> positions;
+    selectClause(q, positions);
     while (isKw("FROM")) datasetClause(q);
     whereClause(q);
     solutionModifier(q);
-    checkSelect(q);
+    checkSelect(q, positions);
   }
 
   // [8] SubSelect ::= SelectClause WhereClause SolutionModifier ValuesClause
   Query subSelect() {
     Query q;
     q.form = QueryForm::Select;
-    selectClause(q);
+    std::vector<Pos> positions;
+    selectClause(q, positions);
     whereClause(q);
     solutionModifier(q);
     valuesClause(q);
-    checkSelect(q);
+    checkSelect(q, positions);
     return q;
   }
 
   // [9] SelectClause ::= 'SELECT' ( 'DISTINCT' | 'REDUCED' )? ( ( Var | ( '(' Expression 'AS'
   //     Var ')' ) )+ | '*' )
-  void selectClause(Query& q) {
+  // `positions` receives where each projected variable (or the '*') was written.
+  void selectClause(Query& q, std::vector<Pos>& positions) {
     expectKw("SELECT");
     if (acceptKw("DISTINCT")) {
       q.distinct = true;
     } else if (acceptKw("REDUCED")) {
       q.reduced = true;
     }
-    if (accept(TokenKind::Star)) {
+    if (is(TokenKind::Star)) {
+      positions.push_back(pos(tok_));
+      next();
       q.selectStar = true;
       return;
     }
     for (;;) {
       if (is(TokenKind::Var)) {
+        positions.push_back(pos(tok_));
         q.select.push_back(SelectItem{var(), std::nullopt});
       } else if (is(TokenKind::LParen)) {
         next();
@@ -474,6 +489,7 @@ class Parser {
         if (!isKw("AS")) expected("AS in a SELECT expression");
         next();
         const Token at = tok_;
+        positions.push_back(pos(tok_));
         std::string v = var();
         for (const auto& s : q.select)
           if (s.var == v) errorAt(at, "variable ?" + v + " is already used in the SELECT clause");
@@ -750,7 +766,12 @@ class Parser {
   // ---------------------------------------------------------------- static checks
 
   // §18.2.4.1 and §18.2.1: the scoping rules of SELECT.
-  void checkSelect(const Query& q) {
+  void checkSelect(const Query& q, const std::vector<Pos>& positions) {
+    auto fail = [&](std::size_t item, const std::string& msg) {
+      if (item < positions.size())
+        throw ParseError(msg, positions[item].line, positions[item].column);
+      throwStatic(msg);
+    };
     VarSet whereVars;
     bool needWhere = false;
     for (const auto& s : q.select) needWhere = needWhere || s.expr.has_value();
@@ -760,10 +781,10 @@ class Parser {
       const auto& s = q.select[i];
       if (!s.expr) continue;
       if (whereVars.count(s.var))
-        throwStatic("variable ?" + s.var + " is assigned in SELECT but already bound in WHERE");
+        fail(i, "variable ?" + s.var + " is assigned in SELECT but already bound in WHERE");
       for (std::size_t j = 0; j < i; ++j)
         if (q.select[j].var == s.var)
-          throwStatic("variable ?" + s.var + " is already used in the SELECT clause");
+          fail(i, "variable ?" + s.var + " is already used in the SELECT clause");
     }
     bool grouped = !q.groupBy.empty();
     for (const auto& s : q.select)
@@ -773,7 +794,7 @@ class Parser {
     for (const auto& o : q.orderBy)
       if (containsAggregate(o.expr)) grouped = true;
     if (!grouped) return;
-    if (q.selectStar) throwStatic("SELECT * is not allowed with GROUP BY or aggregates");
+    if (q.selectStar) fail(0, "SELECT * is not allowed with GROUP BY or aggregates");
     VarSet keys;
     for (const auto& g : q.groupBy) {
       if (!g.var.empty()) {
@@ -783,18 +804,19 @@ class Parser {
       }
     }
     std::vector<const std::string*> used;
-    for (const auto& s : q.select) {
+    for (std::size_t i = 0; i < q.select.size(); ++i) {
+      const auto& s = q.select[i];
       if (!s.expr) {
         if (!keys.count(s.var))
-          throwStatic("variable ?" + s.var + " is projected but neither grouped nor aggregated");
+          fail(i, "variable ?" + s.var + " is projected but neither grouped nor aggregated");
         continue;
       }
       used.clear();
       varsOutsideAggregates(*s.expr, used);
       for (const std::string* v : used)
         if (!keys.count(*v))
-          throwStatic("variable ?" + *v +
-                      " is used in a SELECT expression but neither grouped nor aggregated");
+          fail(i, "variable ?" + *v + " is used in the SELECT expression for ?" + s.var +
+                      " but is neither grouped nor aggregated");
       keys.insert(s.var);
     }
   }
@@ -1713,6 +1735,7 @@ class Parser {
   void quads(std::vector<QuadPattern>& out) {
     std::vector<TriplePattern> triples;
     auto flush = [&](const std::optional<Node>& g) {
+      out.reserve(out.size() + triples.size());
       for (auto& t : triples)
         out.push_back(QuadPattern{std::move(t.s), std::move(t.p), std::move(t.o), g});
       triples.clear();

@@ -280,6 +280,16 @@ TEST(Parser, StaticRulesOfSelect) {
   EXPECT_NO_THROW(parseQuery("SELECT (COUNT(?s) AS ?c) { ?s ?p ?o }"));
 }
 
+TEST(Parser, StaticErrorsPointAtTheVariable) {
+  ParseError e = errorOf("SELECT ?s\n  ?o { ?s ?p ?o } GROUP BY ?s");
+  EXPECT_EQ(e.line, 2u);
+  EXPECT_EQ(e.column, 3u);
+  EXPECT_NE(e.detail.find("?o"), std::string::npos);
+  ParseError f = errorOf("SELECT (1 AS ?o) { ?s ?p ?o }");
+  EXPECT_EQ(f.line, 1u);
+  EXPECT_EQ(f.column, 14u);
+}
+
 TEST(Parser, BindScope) {
   EXPECT_THROW(parseQuery("SELECT * { ?s ?p ?o BIND(1 AS ?o) }"), ParseError);
   EXPECT_THROW(parseQuery("SELECT * { { ?s ?p ?o } BIND(1 AS ?o) }"), ParseError);
