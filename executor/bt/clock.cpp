@@ -1,0 +1,12 @@
+// SPDX-License-Identifier: MIT
+// The process-wide steady clock.
+#include "executor/bt/clock.h"
+
+namespace rkg::bt {
+
+const SteadyClock& SteadyClock::instance() {
+  static const SteadyClock clock;
+  return clock;
+}
+
+}  // namespace rkg::bt

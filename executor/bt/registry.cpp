@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: MIT
+// The node registry: built-in types, validation of descriptions, and tree construction.
+#include "executor/bt/registry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "executor/bt/detail/control.h"
+#include "executor/bt/detail/decorators.h"
+#include "executor/bt/errors.h"
+
+namespace rkg::bt {
+namespace {
+
+std::string describeNode(const NodeSpec& spec, const std::string& path) {
+  if (!spec.name.empty()) return "node '" + spec.name + "' (" + spec.type + ")";
+  return "node " + (spec.type.empty() ? std::string("<no type>") : spec.type) + " at " + path;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string out;
+  for (const std::string& n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+void checkArity(const NodeType& type, const NodeSpec& spec, const std::string& where) {
+  const std::size_t n = spec.children.size();
+  switch (type.kind) {
+    case NodeKind::Action:
+    case NodeKind::Condition:
+      if (n != 0) {
+        throw BuildError(where + ": " + std::string(toString(type.kind)) +
+                         " nodes take no children, got " + std::to_string(n));
+      }
+      break;
+    case NodeKind::Decorator:
+      if (n != 1) {
+        throw BuildError(where + ": a decorator takes exactly one child, got " + std::to_string(n));
+      }
+      break;
+    case NodeKind::Control:
+      if (n == 0) throw BuildError(where + ": a control node needs at least one child");
+      break;
+  }
+}
+
+std::size_t resolveThreshold(const NodeSpec& spec, std::string_view param, std::int64_t fallback) {
+  const auto n = static_cast<std::int64_t>(spec.children.size());
+  const std::int64_t raw = spec.params.getInt(param, fallback);
+  const std::int64_t t = raw < 0 ? n + 1 + raw : raw;
+  if (t < 1 || t > n) {
+    throw BuildError("parameter '" + std::string(param) + "' is " + std::to_string(raw) +
+                     ", which is outside 1.." + std::to_string(n) + " for " + std::to_string(n) +
+                     " children");
+  }
+  return static_cast<std::size_t>(t);
+}
+
+std::int64_t requireCount(const NodeSpec& spec, std::string_view param) {
+  const std::optional<std::int64_t> v = spec.params.getInt(param);
+  if (!v) throw BuildError("parameter '" + std::string(param) + "' is required");
+  if (*v == 0 || *v < -1) {
+    throw BuildError("parameter '" + std::string(param) + "' must be positive or -1, got " +
+                     std::to_string(*v));
+  }
+  return *v;
+}
+
+NodeType control(std::string name, std::string summary, NodeBuilder build,
+                 std::vector<std::string> params = {}) {
+  return {std::move(name), NodeKind::Control, std::move(params), std::move(build),
+          std::move(summary)};
+}
+
+NodeType decorator(std::string name, std::string summary, NodeBuilder build,
+                   std::vector<std::string> params = {}) {
+  return {std::move(name), NodeKind::Decorator, std::move(params), std::move(build),
+          std::move(summary)};
+}
+
+}  // namespace
+
+NodeRegistry NodeRegistry::withBuiltins() {
+  using detail::ChainNode;
+  NodeRegistry r;
+  r.add(
+      control("Sequence", "ticks children in order while they succeed; resumes a running child",
+              [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Success, false); }));
+  r.add(
+      control("ReactiveSequence",
+              "ticks children in order while they succeed, from the first one every tick",
+              [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Success, true); }));
+  r.add(
+      control("Fallback", "ticks children in order until one succeeds; resumes a running child",
+              [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Failure, false); }));
+  r.add(
+      control("ReactiveFallback",
+              "ticks children in order until one succeeds, from the first one every tick",
+              [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Failure, true); }));
+  r.add(control("Parallel", "ticks all children; success and failure thresholds",
+                [](const NodeSpec& spec) {
+                  return std::make_unique<detail::ParallelNode>(
+                      resolveThreshold(spec, "successThreshold", -1),
+                      resolveThreshold(spec, "failureThreshold", 1));
+                },
+                {"successThreshold", "failureThreshold"}));
+
+  r.add(decorator("Inverter", "turns Success into Failure and back",
+                  [](const NodeSpec&) { return std::make_unique<detail::InverterNode>(); }));
+  r.add(decorator("ForceSuccess", "Success whenever the child completes", [](const NodeSpec&) {
+    return std::make_unique<detail::ForceStatusNode>(Status::Success);
+  }));
+  r.add(decorator("ForceFailure", "Failure whenever the child completes", [](const NodeSpec&) {
+    return std::make_unique<detail::ForceStatusNode>(Status::Failure);
+  }));
+  r.add(decorator("Retry", "reruns a failed child, up to numAttempts runs (-1: unlimited)",
+                  [](const NodeSpec& spec) {
+                    return std::make_unique<detail::RetryNode>(requireCount(spec, "numAttempts"));
+                  },
+                  {"numAttempts"}));
+  r.add(decorator("Repeat", "reruns a successful child, numCycles runs in all (-1: forever)",
+                  [](const NodeSpec& spec) {
+                    return std::make_unique<detail::RepeatNode>(requireCount(spec, "numCycles"));
+                  },
+                  {"numCycles"}));
+  r.add(decorator("Timeout", "fails and halts the child when it runs longer than timeoutMs",
+                  [](const NodeSpec& spec) {
+                    const std::optional<double> ms = spec.params.getDouble("timeoutMs");
+                    if (!ms) throw BuildError("parameter 'timeoutMs' is required");
+                    // The upper bound keeps the limit representable in nanoseconds (about 290
+                    // years).
+                    if (!(*ms > 0) || !(*ms < 9e12)) {
+                      throw BuildError(
+                          "parameter 'timeoutMs' must be a positive number of milliseconds");
+                    }
+                    const auto limit = std::chrono::duration_cast<Clock::Duration>(
+                        std::chrono::duration<double, std::milli>(*ms));
+                    return std::make_unique<detail::TimeoutNode>(limit);
+                  },
+                  {"timeoutMs"}));
+
+  r.addAction(
+      "AlwaysSuccess", [](TickContext&, const NodeParams&) { return Status::Success; }, {},
+      std::vector<std::string>{});
+  r.addAction(
+      "AlwaysFailure", [](TickContext&, const NodeParams&) { return Status::Failure; }, {},
+      std::vector<std::string>{});
+  return r;
+}
+
+void NodeRegistry::add(NodeType type) {
+  if (type.name.empty()) throw BtError("a node type needs a name");
+  if (!type.build) throw BtError("node type '" + type.name + "' has no builder");
+  if (types_.find(type.name) != types_.end()) {
+    throw BtError("node type '" + type.name + "' is already registered");
+  }
+  std::string name = type.name;
+  types_.emplace(std::move(name), std::move(type));
+}
+
+void NodeRegistry::addCondition(std::string name, ConditionNode::Predicate predicate,
+                                std::optional<std::vector<std::string>> parameters) {
+  add({std::move(name), NodeKind::Condition, std::move(parameters),
+       [predicate = std::move(predicate)](const NodeSpec&) {
+         return std::make_unique<ConditionNode>(predicate);
+       },
+       "condition"});
+}
+
+void NodeRegistry::addAction(std::string name, ActionNode::TickFn tick, ActionNode::HaltFn halt,
+                             std::optional<std::vector<std::string>> parameters) {
+  add({std::move(name), NodeKind::Action, std::move(parameters),
+       [tick = std::move(tick), halt = std::move(halt)](const NodeSpec&) {
+         return std::make_unique<ActionNode>(tick, halt);
+       },
+       "action"});
+}
+
+void NodeRegistry::addStatefulAction(
+    std::string name, std::function<std::unique_ptr<StatefulAction>(const NodeSpec&)> make,
+    std::optional<std::vector<std::string>> parameters) {
+  add({std::move(name), NodeKind::Action, std::move(parameters),
+       [make = std::move(make)](const NodeSpec& spec) -> std::unique_ptr<Node> {
+         std::unique_ptr<StatefulAction> action = make(spec);
+         if (!action) throw BuildError("the factory made no action");
+         return std::make_unique<StatefulActionNode>(std::move(action));
+       },
+       "stateful action"});
+}
+
+const NodeType* NodeRegistry::find(std::string_view name) const {
+  auto it = types_.find(name);
+  return it == types_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> NodeRegistry::typeNames() const {
+  std::vector<std::string> out;
+  out.reserve(types_.size());
+  for (const auto& [name, type] : types_) out.push_back(name);
+  return out;
+}
+
+Tree NodeRegistry::build(const NodeSpec& root, TreeOptions options) const {
+  std::vector<const Node*> nodes;
+  std::unique_ptr<Node> top = buildNode(root, "/", nullptr, 0, nodes);
+  std::set<std::string_view> names;
+  for (const Node* n : nodes) {
+    if (!names.insert(n->name()).second) {
+      throw BuildError("node name '" + n->name() + "' is used twice");
+    }
+  }
+  return Tree(std::move(top), std::move(nodes), options);
+}
+
+std::unique_ptr<Node> NodeRegistry::buildNode(const NodeSpec& spec, const std::string& path,
+                                              Node* parent, std::uint32_t childIndex,
+                                              std::vector<const Node*>& nodes) const {
+  const std::string where = describeNode(spec, path);
+  const NodeType* type = find(spec.type);
+  if (type == nullptr) throw BuildError(where + ": unknown node type '" + spec.type + "'");
+  checkArity(*type, spec, where);
+  if (type->parameters) {
+    const std::vector<std::string>& allowed = *type->parameters;
+    for (const auto& [key, value] : spec.params.entries()) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        throw BuildError(where + ": unknown parameter '" + key + "' (" + spec.type +
+                         " accepts: " + joined(allowed) + ")");
+      }
+    }
+  }
+  std::unique_ptr<Node> node;
+  try {
+    node = type->build(spec);
+  } catch (const BuildError& e) {
+    throw BuildError(where + ": " + e.what());
+  }
+  if (!node) throw BuildError(where + ": the builder of '" + spec.type + "' made no node");
+  if (node->kind() != type->kind) {
+    throw BtError("node type '" + spec.type + "' is registered as " +
+                  std::string(toString(type->kind)) + " but builds a " +
+                  std::string(toString(node->kind())));
+  }
+  node->id_ = static_cast<NodeId>(nodes.size());
+  node->parent_ = parent;
+  node->childIndex_ = childIndex;
+  node->type_ = spec.type;
+  node->name_ = spec.name.empty() ? spec.type + "_" + std::to_string(node->id_) : spec.name;
+  node->params_ = spec.params;
+  nodes.push_back(node.get());
+  node->children_.reserve(spec.children.size());
+  for (std::size_t i = 0; i < spec.children.size(); ++i) {
+    const std::string childPath = (path == "/" ? "/" : path + "/") + std::to_string(i);
+    node->children_.push_back(
+        buildNode(spec.children[i], childPath, node.get(), static_cast<std::uint32_t>(i), nodes));
+  }
+  return node;
+}
+
+}  // namespace rkg::bt
