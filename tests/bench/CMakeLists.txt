@@ -1,7 +1,5 @@
 # SPDX-License-Identifier: MIT
 # Benchmarks (never timed assertions). Shell benchmarks run with `bash tests/bench/run.sh`.
-foreach(dir bt)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bt/CMakeLists.txt AND TARGET rkg_bt)
+  add_subdirectory(bt)
+endif()
