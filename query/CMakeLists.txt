@@ -5,3 +5,9 @@ foreach(stage parse algebra expr results opt eval update)
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+# rkg_query: the engine (parse -> algebra -> optimize -> plan -> evaluate -> results sink).
+if(TARGET rkg_query_eval AND TARGET rkg_query_results)
+  add_library(rkg_query engine.cpp)
+  target_link_libraries(rkg_query PUBLIC rkg_query_eval rkg_query_results rkg_query_parse)
+endif()

@@ -1,0 +1,297 @@
+// SPDX-License-Identifier: MIT
+// The query pipeline in one place: parse -> algebra -> optimize -> plan -> evaluate -> sink.
+#include "query/engine.h"
+
+#include <algorithm>
+#include <set>
+#include <unordered_set>
+
+#include "query/algebra/algebra.h"
+#include "query/eval/eval.h"
+#include "query/parse/parser.h"
+
+namespace rkg::query {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using storage::Term;
+using storage::TermId;
+
+double microsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+// The RDF dataset of a query from the protocol's graph lists, else from FROM / FROM NAMED.
+eval::Dataset makeDataset(const storage::Snapshot& snap, const algebra::Query& q,
+                          const QueryOptions& options) {
+  eval::Dataset ds;
+  ds.unionDefault = options.unionDefaultGraph;
+  const bool protocol = !options.defaultGraphUris.empty() || !options.namedGraphUris.empty();
+  const auto& from = protocol ? options.defaultGraphUris : q.from;
+  const auto& named = protocol ? options.namedGraphUris : q.fromNamed;
+  auto ids = [&](const std::vector<std::string>& iris) {
+    std::vector<TermId> out;
+    for (const auto& iri : iris)
+      if (auto id = snap.lookup(Term::iri(iri))) out.push_back(*id);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  };
+  if (!from.empty() || (!named.empty() && !protocol)) ds.defaultGraphs = ids(from);
+  if (!named.empty() || (!from.empty() && !protocol)) ds.namedGraphs = ids(named);
+  if (protocol && from.empty() && !named.empty()) ds.defaultGraphs = std::vector<TermId>{};
+  if (protocol && named.empty() && !from.empty()) ds.namedGraphs = std::vector<TermId>{};
+  return ds;
+}
+
+// The variables a SELECT returns: those of the outermost projection.
+std::vector<std::string> projection(const algebra::Op& op) {
+  const algebra::Op* o = &op;
+  for (;;) {
+    if (o->is<algebra::Slice>())
+      o = o->as<algebra::Slice>().input.get();
+    else if (o->is<algebra::Distinct>())
+      o = o->as<algebra::Distinct>().input.get();
+    else if (o->is<algebra::Reduced>())
+      o = o->as<algebra::Reduced>().input.get();
+    else
+      break;
+  }
+  if (o->is<algebra::Project>()) return o->as<algebra::Project>().vars;
+  std::vector<std::string> out;
+  for (auto& v : algebra::inScopeVariables(op))
+    if (!v.empty() && v[0] != '?' && v[0] != '.') out.push_back(v);
+  return out;
+}
+
+std::vector<std::string> templateVariables(const algebra::Query& q) {
+  std::vector<std::string> out;
+  for (const auto& t : q.constructTemplate)
+    for (const Node* n : {&t.s, &t.p, &t.o})
+      if (n->isVar()) out.push_back(n->value);
+  for (const auto& n : q.describe)
+    if (n.isVar()) out.push_back(n.value);
+  return out;
+}
+
+// Streams the concise bounded description of `resource` (its triples in the default graph,
+// recursively through blank-node objects).
+void describeResource(eval::ExecContext& ctx, TermId resource, std::unordered_set<TermId>& done,
+                      std::set<std::array<TermId, 3>>& sent, ResultSink& sink,
+                      std::uint64_t& rows) {
+  if (!done.insert(resource).second || eval::isLocalId(resource)) return;
+  const eval::Dataset& ds = ctx.dataset();
+  std::vector<TermId> graphs;
+  bool any = false;
+  if (ds.defaultGraphs)
+    graphs = *ds.defaultGraphs;
+  else if (ds.unionDefault)
+    any = true;
+  else
+    graphs = {storage::kDefaultGraph};
+  std::vector<TermId> blanks;
+  auto emit = [&](const storage::Quad& q) {
+    if (!sent.insert({q.s, q.p, q.o}).second) return;
+    sink.triple(ctx.term(q.s).view(), ctx.term(q.p).view(), ctx.term(q.o).view());
+    ++rows;
+    if (storage::idTag(q.o) == storage::IdTag::Blank) blanks.push_back(q.o);
+  };
+  storage::Quad q;
+  if (any) {
+    storage::QuadPattern p;
+    p.s = resource;
+    for (auto c = ctx.snapshot().scan(p); c.next(q);) emit(q);
+  }
+  for (TermId g : graphs) {
+    storage::QuadPattern p;
+    p.s = resource;
+    p.g = g;
+    for (auto c = ctx.snapshot().scan(p); c.next(q);) emit(q);
+  }
+  for (TermId b : blanks) describeResource(ctx, b, done, sent, sink, rows);
+}
+
+struct Prepared {
+  algebra::Query query;
+  eval::Dataset dataset;
+};
+
+}  // namespace
+
+struct QueryEngine::Impl {
+  std::mutex mutex;
+  std::shared_ptr<const storage::StoreStats> stats;
+  Clock::time_point statsTime;
+
+  std::shared_ptr<const storage::StoreStats> statistics(const storage::Snapshot& snap) {
+    std::lock_guard lock(mutex);
+    if (!stats || Clock::now() - statsTime > std::chrono::seconds(10)) {
+      stats = std::make_shared<storage::StoreStats>(snap.stats());
+      statsTime = Clock::now();
+    }
+    return stats;
+  }
+};
+
+QueryEngine::QueryEngine() : impl_(std::make_unique<Impl>()) {}
+QueryEngine::~QueryEngine() = default;
+
+void QueryEngine::invalidateStatistics() const {
+  std::lock_guard lock(impl_->mutex);
+  impl_->stats.reset();
+}
+
+QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_view sparql,
+                                const QueryOptions& options, ResultSink& sink) const {
+  QueryStats st;
+  // 1. Parse and translate to the algebra of §18.
+  auto t0 = Clock::now();
+  parse::Options po;
+  po.baseIri = options.baseIri;
+  algebra::Query q = algebra::translate(parse::parseQuery(sparql, po));
+  st.parseMicros = microsSince(t0);
+
+  // 2. The dataset and the per-query context (deadline, cancellation, term cache).
+  eval::ExecContext ctx(snapshot, makeDataset(snapshot, q, options), q.baseIri, options.deadline,
+                        options.cancel);
+  std::shared_ptr<const storage::StoreStats> cached;
+  const storage::StoreStats* stats = options.statistics;
+  if (!stats) stats = (cached = impl_->statistics(snapshot)).get();
+
+  // 3. Optimize with estimates from the store.
+  t0 = Clock::now();
+  eval::StoreEstimator estimator(ctx, stats);
+  algebra::Op op = opt::optimize(std::move(q.op), options.optimizer, &estimator, &st.passes);
+  st.optimizeMicros = microsSince(t0);
+
+  // 4. Physical plan.
+  t0 = Clock::now();
+  std::vector<std::string> resultVars;
+  if (q.form == ast::QueryForm::Select) resultVars = projection(op);
+  eval::PhysicalPlan plan = eval::buildPlan(std::move(op), ctx, stats, templateVariables(q));
+  st.planMicros = microsSince(t0);
+
+  // 5. Evaluate into the sink.
+  t0 = Clock::now();
+  const std::uint64_t limit = options.rowLimit ? options.rowLimit : UINT64_MAX;
+  switch (q.form) {
+    case ast::QueryForm::Select: {
+      st.form = QueryForm::Select;
+      std::vector<int> slots;
+      for (const auto& v : resultVars) slots.push_back(plan.vars.find(v));
+      std::vector<std::optional<storage::TermView>> values(slots.size());
+      sink.begin(resultVars);
+      eval::forEachSolution(plan, ctx, [&](const TermId* row) {
+        if (st.rows >= limit) {
+          st.truncated = true;
+          return false;
+        }
+        for (std::size_t i = 0; i < slots.size(); ++i) {
+          TermId id = slots[i] >= 0 ? row[slots[i]] : 0;
+          values[i] = id ? std::optional(ctx.term(id).view()) : std::nullopt;
+        }
+        sink.row(values);
+        ++st.rows;
+        return true;
+      });
+      sink.end();
+      break;
+    }
+    case ast::QueryForm::Ask: {
+      st.form = QueryForm::Ask;
+      bool found = false;
+      eval::forEachSolution(plan, ctx, [&](const TermId*) {
+        found = true;
+        return false;
+      });
+      sink.boolean(found);
+      break;
+    }
+    case ast::QueryForm::Construct: {
+      st.form = QueryForm::Construct;
+      sink.beginGraph();
+      std::set<std::array<TermId, 3>> sent;
+      std::uint64_t solution = 0;
+      eval::forEachSolution(plan, ctx, [&](const TermId* row) {
+        ++solution;
+        for (const auto& t : q.constructTemplate) {
+          std::array<TermId, 3> ids{};
+          bool ok = true;
+          const Node* nodes[3] = {&t.s, &t.p, &t.o};
+          for (int i = 0; i < 3 && ok; ++i) {
+            const Node& n = *nodes[i];
+            if (n.isVar()) {
+              ids[i] = row[plan.vars.find(n.value)];
+            } else if (n.isBlank()) {
+              ids[i] = ctx.intern(Term::blank("c" + std::to_string(solution) + "_" + n.value));
+            } else {
+              ids[i] = ctx.intern(n.term());
+            }
+            ok = ids[i] != 0;
+          }
+          if (!ok) continue;
+          const Term& s = ctx.term(ids[0]);
+          const Term& p = ctx.term(ids[1]);
+          if (s.isLiteral() || !p.isIri()) continue;
+          if (!sent.insert(ids).second) continue;
+          if (st.rows >= limit) {
+            st.truncated = true;
+            return false;
+          }
+          sink.triple(s.view(), p.view(), ctx.term(ids[2]).view());
+          ++st.rows;
+        }
+        return true;
+      });
+      sink.endGraph();
+      break;
+    }
+    case ast::QueryForm::Describe: {
+      st.form = QueryForm::Describe;
+      sink.beginGraph();
+      std::vector<TermId> resources;
+      std::vector<int> varSlots;
+      for (const auto& n : q.describe) {
+        if (n.isVar())
+          varSlots.push_back(plan.vars.find(n.value));
+        else if (auto id = ctx.find(n.term()))
+          resources.push_back(*id);
+      }
+      if (!varSlots.empty())
+        eval::forEachSolution(plan, ctx, [&](const TermId* row) {
+          for (int s : varSlots)
+            if (s >= 0 && row[s]) resources.push_back(row[s]);
+          return true;
+        });
+      std::unordered_set<TermId> done;
+      std::set<std::array<TermId, 3>> sent;
+      for (TermId r : resources) describeResource(ctx, r, done, sent, sink, st.rows);
+      sink.endGraph();
+      break;
+    }
+  }
+  st.evalMicros = microsSince(t0);
+  return st;
+}
+
+std::string QueryEngine::explain(const storage::Snapshot& snapshot, std::string_view sparql,
+                                 const QueryOptions& options) const {
+  parse::Options po;
+  po.baseIri = options.baseIri;
+  algebra::Query q = algebra::translate(parse::parseQuery(sparql, po));
+  eval::ExecContext ctx(snapshot, makeDataset(snapshot, q, options), q.baseIri, options.deadline,
+                        options.cancel);
+  std::shared_ptr<const storage::StoreStats> cached;
+  const storage::StoreStats* stats = options.statistics;
+  if (!stats) stats = (cached = impl_->statistics(snapshot)).get();
+  std::string out = "algebra:\n" + algebra::toSse(q.op) + "\n";
+  eval::StoreEstimator estimator(ctx, stats);
+  std::vector<opt::PassTiming> passes;
+  algebra::Op op = opt::optimize(std::move(q.op), options.optimizer, &estimator, &passes);
+  out += "optimized:\n" + algebra::toSse(op) + "\n";
+  eval::PhysicalPlan plan = eval::buildPlan(std::move(op), ctx, stats, templateVariables(q));
+  out += "plan:\n" + plan.explain();
+  return out;
+}
+
+}  // namespace rkg::query

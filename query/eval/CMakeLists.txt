@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: MIT
+# rkg_query_eval: physical operators over term ids, the planner, and expression evaluation.
+add_library(rkg_query_eval
+  context.cpp
+  expression.cpp
+  scan.cpp
+  join.cpp
+  modifiers.cpp
+  path.cpp
+  planner.cpp
+)
+target_link_libraries(rkg_query_eval PUBLIC rkg_query_opt rkg_query_expr rkg_query_algebra rkg_storage)

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// The execution context of one query: snapshot, dataset, deadline, cancellation, term cache.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "query/expr/functions.h"
+#include "storage/quad_store.h"
+
+namespace rkg::query::eval {
+
+using storage::Term;
+using storage::TermId;
+
+/// A failure while evaluating a query (not an expression error, which is a value).
+class EvaluationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+/// The query ran past its deadline.
+class DeadlineExceeded : public EvaluationError {
+ public:
+  DeadlineExceeded() : EvaluationError("query deadline exceeded") {}
+};
+/// The query was cancelled by its caller.
+class QueryCancelled : public EvaluationError {
+ public:
+  QueryCancelled() : EvaluationError("query cancelled") {}
+};
+
+/// The RDF dataset a query runs against, as term ids of the store.
+struct Dataset {
+  /// Without FROM: the default graph is the union of all graphs instead of the store's own.
+  bool unionDefault = false;
+  /// FROM: the default graph is the merge of these graphs.
+  std::optional<std::vector<TermId>> defaultGraphs;
+  /// FROM NAMED: only these named graphs are visible to GRAPH.
+  std::optional<std::vector<TermId>> namedGraphs;
+};
+
+/// Ids with this tag are terms computed by the query and absent from the store.
+inline constexpr unsigned kLocalTag = 7;
+inline bool isLocalId(TermId id) { return (id & 7u) == kLocalTag; }
+
+/// Per-query state shared by all operators. Not thread-safe: one query, one thread.
+class ExecContext {
+ public:
+  using Clock = std::chrono::steady_clock;
+  ExecContext(const storage::Snapshot& snapshot, Dataset dataset, std::string baseIri = {},
+              std::optional<Clock::time_point> deadline = {},
+              const std::atomic<bool>* cancel = nullptr);
+
+  const storage::Snapshot& snapshot() const { return snap_; }
+  const Dataset& dataset() const { return dataset_; }
+  expr::FunctionContext& functions() { return functions_; }
+
+  /// The term of an id (store, inline or query-local), decoded once per query.
+  const Term& term(TermId id);
+  /// The id of a term: inline, the store's, or a fresh query-local one. Equal terms always get
+  /// the same id, so joins and DISTINCT stay comparisons of ids.
+  TermId intern(const Term& t);
+  /// The id of a term known to the store or to this query, without creating one.
+  std::optional<TermId> find(const Term& t);
+
+  /// Throws DeadlineExceeded / QueryCancelled; cheap enough to call per row.
+  void check() {
+    if (++ticks_ % 256 == 0) checkNow();
+  }
+  void checkNow();
+
+ private:
+  static std::string key(const Term& t);
+  const storage::Snapshot& snap_;
+  Dataset dataset_;
+  expr::FunctionContext functions_;
+  std::optional<Clock::time_point> deadline_;
+  const std::atomic<bool>* cancel_;
+  std::uint64_t ticks_ = 0;
+  std::unordered_map<TermId, Term> decoded_;
+  std::deque<Term> locals_;
+  std::unordered_map<std::string, TermId> ids_;
+};
+
+/// ORDER BY comparison of two ids (0 = unbound) in SPARQL's term order; inline numbers and
+/// dateTimes compare without decoding.
+int compareIds(ExecContext& ctx, TermId a, TermId b);
+
+}  // namespace rkg::query::eval

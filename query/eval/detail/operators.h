@@ -1,0 +1,426 @@
+// SPDX-License-Identifier: MIT
+// The physical operators of rkg_query_eval (internal: the planner builds them).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "query/algebra/algebra.h"
+#include "query/eval/expression.h"
+#include "query/eval/operator.h"
+
+namespace rkg::query::eval::detail {
+
+/// Which graph(s) a pattern is matched against.
+struct GraphSpec {
+  enum class Kind {
+    Store,    ///< the store's default graph (g = 0)
+    Union,    ///< all graphs merged (duplicates across graphs removed)
+    Set,      ///< the merge of `set` (FROM)
+    Fixed,    ///< one graph, `id`
+    Var,      ///< GRAPH ?g: named graphs (those in `set` when given), bound to `slot`
+    Nothing,  ///< no graph at all
+  };
+  Kind kind = Kind::Store;
+  TermId id = 0;
+  int slot = -1;
+  std::shared_ptr<const std::vector<TermId>> set;  // sorted
+  bool inSet(TermId g) const;
+  std::string describe() const;
+};
+
+/// One position of a triple pattern: a constant id or a variable slot.
+struct ScanTerm {
+  bool isVar = false;
+  int slot = -1;
+  TermId id = 0;  // constant; 0 when the term is in neither store nor query
+};
+
+/// An inclusive object id range; `nonInlineOnly` keeps only dictionary terms (the
+/// non-canonical literals a range filter must still see).
+struct IdRange {
+  TermId lo, hi;
+  bool nonInlineOnly = false;
+};
+
+struct TriplePlan {
+  ScanTerm s, p, o;
+  std::vector<IdRange> ranges;  // object ranges from pushed-down filters (any match)
+  std::string text;             // SSE of the pattern
+};
+
+/// Emits the seed once (the empty BGP).
+class SingletonOp final : public Operator {
+ public:
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  std::vector<TermId> row_;
+  bool done_ = true;
+};
+
+/// Emits nothing.
+class EmptyOp final : public Operator {
+ public:
+  explicit EmptyOp(std::string why) : why_(std::move(why)) { seedSafe = true; }
+  void open(ExecContext&, const TermId*) override {}
+  bool next(Batch&) override { return false; }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  std::string why_;
+};
+
+/// A BGP as nested index-loop scans (depth first, streaming), in the planned order.
+class BgpScanOp final : public Operator {
+ public:
+  BgpScanOp(std::vector<TriplePlan> triples, GraphSpec graph);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  struct Level {
+    std::vector<TermId> row;  // bindings before this level's triple
+    storage::QuadCursor cursor;
+    std::size_t range = 0;
+    bool open = false;
+    storage::Quad prev;
+    bool hasPrev = false;
+  };
+  bool openLevel(std::size_t i);
+  bool advance(std::size_t i, TermId* outRow);
+  std::vector<TriplePlan> triples_;
+  GraphSpec graph_;
+  ExecContext* ctx_ = nullptr;
+  std::vector<Level> levels_;
+  std::vector<TermId> result_;
+  std::size_t depth_ = 0;
+  bool done_ = true;
+};
+
+/// VALUES: rows compatible with the seed, merged with it.
+class ValuesOp final : public Operator {
+ public:
+  explicit ValuesOp(std::vector<std::vector<TermId>> rows) : rows_(std::move(rows)) {
+    seedSafe = true;
+  }
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  std::vector<std::vector<TermId>> rows_;
+  std::vector<TermId> seed_;
+  std::size_t pos_ = 0;
+};
+
+/// For each left row, the right side opened with that row as seed (index nested loop join).
+class BindJoinOp final : public Operator {
+ public:
+  BindJoinOp(OperatorPtr left, OperatorPtr right);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr left_, right_;
+  ExecContext* ctx_ = nullptr;
+  Batch leftRows_, rightRows_;
+  std::size_t leftPos_ = 0;
+  bool rightOpen_ = false, leftDone_ = false;
+};
+
+/// Hash table over materialized rows keyed on the given slots.
+class RowTable {
+ public:
+  void build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys);
+  /// Calls f(rowPtr) for each stored row that may be compatible with `row`.
+  template <class F>
+  void probe(const TermId* row, F&& f) const {
+    if (keys_.empty()) {
+      for (std::size_t i = 0; i < rows_.rows(); ++i) f(rows_.row(i));
+      return;
+    }
+    bool allBound = true;
+    for (int k : keys_) allBound &= row[k] != 0;
+    if (!allBound) {
+      for (std::size_t i = 0; i < rows_.rows(); ++i) f(rows_.row(i));
+      return;
+    }
+    auto it = index_.find(hash(row));
+    if (it == index_.end()) return;
+    for (auto i : it->second) f(rows_.row(i));
+  }
+  std::size_t size() const { return rows_.rows(); }
+
+ private:
+  std::uint64_t hash(const TermId* row) const;
+  std::vector<int> keys_;
+  Batch rows_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;
+};
+
+/// Join by hashing the right side (for right sides that cannot be probed by binding).
+class HashJoinOp final : public Operator {
+ public:
+  HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr left_, right_;
+  std::vector<int> keys_;
+  RowTable table_;
+  ExecContext* ctx_ = nullptr;
+  bool built_ = false;
+  Batch in_;
+};
+
+/// OPTIONAL: LeftJoin(left, right, filter). With `bindRight` the right side is probed per
+/// left row with it as seed, otherwise it is hashed once.
+class LeftJoinOp final : public Operator {
+ public:
+  LeftJoinOp(OperatorPtr left, OperatorPtr right, std::vector<CompiledExpr> filter,
+             std::vector<int> keys, bool bindRight, std::string filterText);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  bool pass(const TermId* merged);
+  OperatorPtr left_, right_;
+  std::vector<CompiledExpr> filter_;
+  std::vector<int> keys_;
+  bool bindRight_;
+  std::string filterText_;
+  RowTable table_;
+  ExecContext* ctx_ = nullptr;
+  Batch in_, rb_;
+  std::vector<TermId> merged_;
+};
+
+/// MINUS: left rows with no compatible right row sharing a variable.
+class MinusOp final : public Operator {
+ public:
+  MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr left_, right_;
+  std::vector<int> keys_;
+  RowTable table_;
+  ExecContext* ctx_ = nullptr;
+  Batch in_;
+};
+
+class UnionOp final : public Operator {
+ public:
+  UnionOp(OperatorPtr left, OperatorPtr right);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr left_, right_;
+  ExecContext* ctx_ = nullptr;
+  std::vector<TermId> seed_;
+  int side_ = 0;
+};
+
+class FilterOp final : public Operator {
+ public:
+  FilterOp(OperatorPtr input, std::vector<CompiledExpr> exprs, std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  std::vector<CompiledExpr> exprs_;
+  std::string text_;
+  ExecContext* ctx_ = nullptr;
+  Batch in_;
+};
+
+class ExtendOp final : public Operator {
+ public:
+  ExtendOp(OperatorPtr input, int slot, CompiledExpr e, std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  int slot_;
+  CompiledExpr expr_;
+  std::string text_;
+  ExecContext* ctx_ = nullptr;
+};
+
+/// Keeps the projected slots, clears the others (sub-select scoping).
+class ProjectOp final : public Operator {
+ public:
+  ProjectOp(OperatorPtr input, std::vector<int> slots, std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  std::vector<int> slots_;
+  std::vector<bool> keep_;
+  std::string text_;
+};
+
+class DistinctOp final : public Operator {
+ public:
+  DistinctOp(OperatorPtr input, bool reduced);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  struct Hash {
+    std::size_t operator()(const std::vector<TermId>& v) const;
+  };
+  OperatorPtr input_;
+  bool reduced_;
+  std::unordered_map<std::vector<TermId>, char, Hash> seen_;
+  Batch in_;
+};
+
+class SliceOp final : public Operator {
+ public:
+  SliceOp(OperatorPtr input, std::uint64_t offset, std::optional<std::uint64_t> limit);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  std::uint64_t offset_;
+  std::optional<std::uint64_t> limit_;
+  std::uint64_t skipped_ = 0, emitted_ = 0;
+  Batch in_;
+};
+
+struct SortKey {
+  CompiledExpr expr;
+  bool descending = false;
+};
+
+/// ORDER BY; with `topK` only the first topK rows are kept (a LIMIT pushed into the sort).
+class OrderByOp final : public Operator {
+ public:
+  OrderByOp(OperatorPtr input, std::vector<SortKey> keys, std::optional<std::uint64_t> topK,
+            std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  std::vector<SortKey> keys_;
+  std::optional<std::uint64_t> topK_;
+  std::string text_;
+  Batch rows_;
+  std::vector<std::uint32_t> order_;
+  std::size_t pos_ = 0;
+};
+
+struct AggregatePlan {
+  std::string name;  // COUNT SUM MIN MAX AVG SAMPLE GROUP_CONCAT
+  bool distinct = false, star = false;
+  std::string separator = " ";
+  std::optional<CompiledExpr> arg;
+  int slot = -1;
+};
+
+struct GroupKeyPlan {
+  CompiledExpr expr;
+  int slot = -1;  // where the key value goes (-1: nowhere)
+};
+
+/// GROUP BY with aggregates (Group + Aggregation + AggregateJoin).
+class GroupOp final : public Operator {
+ public:
+  GroupOp(OperatorPtr input, std::vector<GroupKeyPlan> keys, std::vector<AggregatePlan> aggs,
+          std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override { input_->close(); }
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  OperatorPtr input_;
+  std::vector<GroupKeyPlan> keys_;
+  std::vector<AggregatePlan> aggs_;
+  std::string text_;
+  Batch results_;
+  std::size_t pos_ = 0;
+};
+
+/// A property path between two ends (constants or variables).
+class PathOp final : public Operator {
+ public:
+  PathOp(ScanTerm s, query::Path path, ScanTerm o, GraphSpec graph, std::string text);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  ScanTerm s_, o_;
+  query::Path path_;
+  GraphSpec graph_;
+  std::string text_;
+  Batch results_;
+  std::size_t pos_ = 0;
+};
+
+/// GRAPH ?g over a pattern that is not a BGP: the pattern evaluated in each named graph.
+/// `inner` is built per graph by `make` (its patterns then match that graph).
+class GraphIterOp final : public Operator {
+ public:
+  using Factory = std::function<OperatorPtr(const GraphSpec&)>;
+  GraphIterOp(int slot, std::shared_ptr<const std::vector<TermId>> allowed, Factory make,
+              OperatorPtr sample);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  int slot_;
+  std::shared_ptr<const std::vector<TermId>> allowed_;
+  Factory make_;
+  OperatorPtr sample_;
+  Batch results_;
+  std::size_t pos_ = 0;
+};
+
+/// Indentation helper for explain().
+void indent(std::string& out, int depth);
+
+}  // namespace rkg::query::eval::detail

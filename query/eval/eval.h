@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+// Physical planning and evaluation of optimized algebra over term ids (rkg_query_eval).
+#pragma once
+
+#include <memory>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "query/algebra/algebra.h"
+#include "query/eval/context.h"
+#include "query/eval/operator.h"
+#include "query/opt/optimizer.h"
+#include "storage/quad_store.h"
+
+namespace rkg::query::eval {
+
+/// The slot of each variable in a plan's rows.
+class VariableTable {
+ public:
+  /// The slot of `name`, created on first use.
+  int slot(const std::string& name);
+  /// The slot of `name`, or -1.
+  int find(const std::string& name) const;
+  const std::vector<std::string>& names() const { return names_; }
+  std::size_t size() const { return names_.size(); }
+
+ private:
+  std::unordered_map<std::string, int> slots_;
+  std::vector<std::string> names_;
+};
+
+/// Cardinality estimates from the store: exact counts up to a cap for patterns with
+/// constant subjects or objects, per-predicate statistics otherwise, memoized per query.
+class StoreEstimator final : public opt::Estimator {
+ public:
+  StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats);
+  double triple(const algebra::Triple& t, const std::set<std::string>& bound) const override;
+
+ private:
+  const storage::StoreStats::Predicate* predicate(storage::TermId p) const;
+  ExecContext& ctx_;
+  const storage::StoreStats* stats_;
+  std::unordered_map<storage::TermId, const storage::StoreStats::Predicate*> byPredicate_;
+  mutable std::unordered_map<std::string, double> memo_;
+};
+
+/// An executable plan: the operator tree, its variable layout, and the algebra it came from.
+struct PhysicalPlan {
+  std::shared_ptr<const algebra::Op> algebra;
+  VariableTable vars;
+  OperatorPtr root;
+  std::shared_ptr<void> keepAlive;  // planner state shared by operators built lazily
+  /// The operator tree, one operator per line.
+  std::string explain() const;
+};
+
+/// Builds the physical plan of `op` (already optimized) for the dataset of `ctx`.
+/// `extraVars` get slots even if `op` never binds them (e.g. DESCRIBE and CONSTRUCT names).
+PhysicalPlan buildPlan(algebra::Op op, ExecContext& ctx, const storage::StoreStats* stats,
+                       const std::vector<std::string>& extraVars = {});
+
+/// Runs a plan from the root with no bindings, calling `f(row)` for every solution.
+template <class F>
+void forEachSolution(PhysicalPlan& plan, ExecContext& ctx, F&& f) {
+  std::vector<storage::TermId> seed(plan.vars.size(), 0);
+  Batch b(plan.vars.size());
+  plan.root->open(ctx, seed.data());
+  while (plan.root->next(b)) {
+    ctx.checkNow();
+    for (std::size_t i = 0; i < b.rows(); ++i)
+      if (!f(b.row(i))) {
+        plan.root->close();
+        return;
+      }
+  }
+  plan.root->close();
+}
+
+}  // namespace rkg::query::eval

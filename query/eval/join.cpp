@@ -1,0 +1,310 @@
+// SPDX-License-Identifier: MIT
+// Binary operators: bind (index nested-loop) join, hash join, left join, minus, union.
+#include "query/eval/detail/operators.h"
+
+namespace rkg::query::eval::detail {
+namespace {
+
+void line(std::string& out, int depth, const std::string& text, double estimate) {
+  indent(out, depth);
+  out += text;
+  out += "  [est ";
+  out += std::to_string(static_cast<long long>(estimate));
+  out += "]\n";
+}
+
+std::string slots(const std::vector<int>& keys) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < keys.size(); ++i) s += (i ? " #" : "#") + std::to_string(keys[i]);
+  return s + ")";
+}
+
+// Merges `b` into `a` (width ids); false when they disagree on a bound variable.
+bool compatibleMerge(const TermId* a, const TermId* b, TermId* out, std::size_t width) {
+  for (std::size_t i = 0; i < width; ++i) {
+    if (a[i] && b[i] && a[i] != b[i]) return false;
+    out[i] = a[i] ? a[i] : b[i];
+  }
+  return true;
+}
+
+}  // namespace
+
+// ---- RowTable ----
+
+std::uint64_t RowTable::hash(const TermId* row) const {
+  std::uint64_t h = 1469598103934665603ull;
+  for (int k : keys_) {
+    h ^= row[k] + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  }
+  return h;
+}
+
+void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys) {
+  keys_ = std::move(keys);
+  rows_ = Batch(op.width);
+  index_.clear();
+  Batch b(op.width);
+  op.open(ctx, seed);
+  while (op.next(b)) {
+    for (std::size_t i = 0; i < b.rows(); ++i) rows_.push(b.row(i));
+    ctx.check();
+  }
+  op.close();
+  if (keys_.empty()) return;
+  // Rows missing a key go in every bucket's scan: keep keys only when always bound.
+  for (std::size_t i = 0; i < rows_.rows(); ++i) {
+    for (int k : keys_)
+      if (rows_.row(i)[k] == 0) {
+        keys_.clear();
+        index_.clear();
+        return;
+      }
+    index_[hash(rows_.row(i))].push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+// ---- BindJoin ----
+
+BindJoinOp::BindJoinOp(OperatorPtr left, OperatorPtr right)
+    : left_(std::move(left)), right_(std::move(right)) {
+  seedSafe = left_->seedSafe && right_->seedSafe;
+}
+
+void BindJoinOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  leftRows_ = Batch(width);
+  rightRows_ = Batch(width);
+  left_->open(ctx, seed);
+  leftPos_ = 0;
+  rightOpen_ = false;
+  leftDone_ = false;
+}
+
+bool BindJoinOp::next(Batch& out) {
+  out.clear();
+  while (!out.full()) {
+    if (rightOpen_) {
+      if (right_->next(rightRows_)) {
+        for (std::size_t i = 0; i < rightRows_.rows(); ++i) out.push(rightRows_.row(i));
+        continue;
+      }
+      right_->close();
+      rightOpen_ = false;
+    }
+    if (leftPos_ >= leftRows_.rows()) {
+      if (leftDone_ || !left_->next(leftRows_)) {
+        leftDone_ = true;
+        break;
+      }
+      leftPos_ = 0;
+    }
+    right_->open(*ctx_, leftRows_.row(leftPos_++));
+    rightOpen_ = true;
+  }
+  return !out.empty();
+}
+
+void BindJoinOp::close() {
+  if (rightOpen_) right_->close();
+  rightOpen_ = false;
+  left_->close();
+}
+
+void BindJoinOp::explain(std::string& out, int depth) const {
+  line(out, depth, "BindJoin", estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
+// ---- HashJoin ----
+
+HashJoinOp::HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys)
+    : left_(std::move(left)), right_(std::move(right)), keys_(std::move(keys)) {}
+
+void HashJoinOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  table_.build(*right_, ctx, seed, keys_);
+  left_->open(ctx, seed);
+  in_ = Batch(width);
+}
+
+bool HashJoinOp::next(Batch& out) {
+  out.clear();
+  std::vector<TermId> merged(width);
+  while (out.empty()) {
+    if (table_.size() == 0 || !left_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      const TermId* l = in_.row(i);
+      table_.probe(l, [&](const TermId* r) {
+        if (compatibleMerge(l, r, merged.data(), width)) out.push(merged.data());
+      });
+    }
+  }
+  return true;
+}
+
+void HashJoinOp::close() { left_->close(); }
+
+void HashJoinOp::explain(std::string& out, int depth) const {
+  line(out, depth, "HashJoin keys=" + slots(keys_), estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
+// ---- LeftJoin ----
+
+LeftJoinOp::LeftJoinOp(OperatorPtr left, OperatorPtr right, std::vector<CompiledExpr> filter,
+                       std::vector<int> keys, bool bindRight, std::string filterText)
+    : left_(std::move(left)),
+      right_(std::move(right)),
+      filter_(std::move(filter)),
+      keys_(std::move(keys)),
+      bindRight_(bindRight),
+      filterText_(std::move(filterText)) {}
+
+void LeftJoinOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  if (!bindRight_) table_.build(*right_, ctx, seed, keys_);
+  left_->open(ctx, seed);
+  in_ = Batch(width);
+  rb_ = Batch(width);
+  merged_.assign(width, 0);
+}
+
+bool LeftJoinOp::pass(const TermId* merged) {
+  for (const auto& f : filter_)
+    if (evalBool(f, merged, *ctx_) != expr::Tri::True) return false;
+  return true;
+}
+
+bool LeftJoinOp::next(Batch& out) {
+  out.clear();
+  while (out.empty()) {
+    if (!left_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      const TermId* l = in_.row(i);
+      bool matched = false;
+      if (bindRight_) {
+        right_->open(*ctx_, l);
+        while (right_->next(rb_)) {
+          for (std::size_t j = 0; j < rb_.rows(); ++j) {
+            if (!compatibleMerge(l, rb_.row(j), merged_.data(), width)) continue;
+            if (!pass(merged_.data())) continue;
+            out.push(merged_.data());
+            matched = true;
+          }
+        }
+        right_->close();
+      } else {
+        table_.probe(l, [&](const TermId* r) {
+          if (!compatibleMerge(l, r, merged_.data(), width)) return;
+          if (!pass(merged_.data())) return;
+          out.push(merged_.data());
+          matched = true;
+        });
+      }
+      if (!matched) out.push(l);
+    }
+  }
+  return true;
+}
+
+void LeftJoinOp::close() { left_->close(); }
+
+void LeftJoinOp::explain(std::string& out, int depth) const {
+  std::string t = bindRight_ ? "IndexLeftJoin" : "HashLeftJoin keys=" + slots(keys_);
+  if (!filterText_.empty()) t += " filter " + filterText_;
+  line(out, depth, t, estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
+// ---- Minus ----
+
+MinusOp::MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys)
+    : left_(std::move(left)), right_(std::move(right)), keys_(std::move(keys)) {}
+
+void MinusOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  std::vector<TermId> none(width, 0);
+  table_.build(*right_, ctx, none.data(), keys_);
+  left_->open(ctx, seed);
+  in_ = Batch(width);
+}
+
+bool MinusOp::next(Batch& out) {
+  out.clear();
+  while (out.empty()) {
+    if (!left_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      const TermId* l = in_.row(i);
+      bool removed = false;
+      table_.probe(l, [&](const TermId* r) {
+        if (removed) return;
+        bool shared = false, compatible = true;
+        for (std::size_t k = 0; k < width; ++k) {
+          if (l[k] && r[k]) {
+            shared = true;
+            if (l[k] != r[k]) compatible = false;
+          }
+        }
+        if (shared && compatible) removed = true;
+      });
+      if (!removed) out.push(l);
+    }
+  }
+  return true;
+}
+
+void MinusOp::close() { left_->close(); }
+
+void MinusOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Minus keys=" + slots(keys_), estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
+// ---- Union ----
+
+UnionOp::UnionOp(OperatorPtr left, OperatorPtr right)
+    : left_(std::move(left)), right_(std::move(right)) {
+  seedSafe = left_->seedSafe && right_->seedSafe;
+}
+
+void UnionOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  seed_.assign(seed, seed + width);
+  side_ = 0;
+  left_->open(ctx, seed);
+}
+
+bool UnionOp::next(Batch& out) {
+  if (side_ == 0) {
+    if (left_->next(out)) return true;
+    left_->close();
+    side_ = 1;
+    right_->open(*ctx_, seed_.data());
+  }
+  if (side_ == 1) {
+    if (right_->next(out)) return true;
+    right_->close();
+    side_ = 2;
+  }
+  out.clear();
+  return false;
+}
+
+void UnionOp::close() {
+  if (side_ == 0) left_->close();
+  if (side_ == 1) right_->close();
+  side_ = 2;
+}
+
+void UnionOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Union", estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
+}  // namespace rkg::query::eval::detail

@@ -1,0 +1,395 @@
+// SPDX-License-Identifier: MIT
+// Unary operators: filter, extend, project, distinct/reduced, slice, order by, group by.
+#include <algorithm>
+#include <set>
+#include <unordered_set>
+
+#include "query/eval/detail/operators.h"
+#include "query/expr/aggregate.h"
+
+namespace rkg::query::eval::detail {
+namespace {
+
+void line(std::string& out, int depth, const std::string& text, double estimate) {
+  indent(out, depth);
+  out += text;
+  out += "  [est ";
+  out += std::to_string(static_cast<long long>(estimate));
+  out += "]\n";
+}
+
+}  // namespace
+
+// ---- Filter ----
+
+FilterOp::FilterOp(OperatorPtr input, std::vector<CompiledExpr> exprs, std::string text)
+    : input_(std::move(input)), exprs_(std::move(exprs)), text_(std::move(text)) {}
+
+void FilterOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  in_ = Batch(width);
+  input_->open(ctx, seed);
+}
+
+bool FilterOp::next(Batch& out) {
+  out.clear();
+  while (out.empty()) {
+    if (!input_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      const TermId* r = in_.row(i);
+      bool ok = true;
+      for (const auto& e : exprs_)
+        if (evalBool(e, r, *ctx_) != expr::Tri::True) {
+          ok = false;
+          break;
+        }
+      if (ok) out.push(r);
+    }
+  }
+  return true;
+}
+
+void FilterOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Filter " + text_, estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- Extend ----
+
+ExtendOp::ExtendOp(OperatorPtr input, int slot, CompiledExpr e, std::string text)
+    : input_(std::move(input)), slot_(slot), expr_(std::move(e)), text_(std::move(text)) {}
+
+void ExtendOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  input_->open(ctx, seed);
+}
+
+bool ExtendOp::next(Batch& out) {
+  if (!input_->next(out)) return false;
+  for (std::size_t i = 0; i < out.rows(); ++i) {
+    TermId* r = out.row(i);
+    ctx_->functions().beginSolution();
+    auto v = evalId(expr_, r, *ctx_);
+    if (r[slot_] == 0) r[slot_] = v ? *v : 0;
+  }
+  return true;
+}
+
+void ExtendOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Extend #" + std::to_string(slot_) + " := " + text_, estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- Project ----
+
+ProjectOp::ProjectOp(OperatorPtr input, std::vector<int> slots, std::string text)
+    : input_(std::move(input)), slots_(std::move(slots)), text_(std::move(text)) {}
+
+void ProjectOp::open(ExecContext& ctx, const TermId* seed) {
+  keep_.assign(width, false);
+  for (int s : slots_) keep_[static_cast<std::size_t>(s)] = true;
+  std::vector<TermId> inner(width, 0);
+  for (int s : slots_) inner[static_cast<std::size_t>(s)] = seed[s];
+  input_->open(ctx, inner.data());
+}
+
+bool ProjectOp::next(Batch& out) {
+  if (!input_->next(out)) return false;
+  for (std::size_t i = 0; i < out.rows(); ++i) {
+    TermId* r = out.row(i);
+    for (std::size_t k = 0; k < width; ++k)
+      if (!keep_[k]) r[k] = 0;
+  }
+  return true;
+}
+
+void ProjectOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Project " + text_, estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- Distinct ----
+
+std::size_t DistinctOp::Hash::operator()(const std::vector<TermId>& v) const {
+  std::uint64_t h = 1469598103934665603ull;
+  for (TermId x : v) h = (h ^ x) * 1099511628211ull;
+  return static_cast<std::size_t>(h);
+}
+
+DistinctOp::DistinctOp(OperatorPtr input, bool reduced)
+    : input_(std::move(input)), reduced_(reduced) {}
+
+void DistinctOp::open(ExecContext& ctx, const TermId* seed) {
+  seen_.clear();
+  in_ = Batch(width);
+  input_->open(ctx, seed);
+}
+
+bool DistinctOp::next(Batch& out) {
+  out.clear();
+  std::vector<TermId> key(width);
+  while (out.empty()) {
+    if (!input_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      key.assign(in_.row(i), in_.row(i) + width);
+      if (seen_.emplace(key, 0).second) out.push(in_.row(i));
+    }
+  }
+  return true;
+}
+
+void DistinctOp::close() {
+  input_->close();
+  seen_.clear();
+}
+
+void DistinctOp::explain(std::string& out, int depth) const {
+  line(out, depth, reduced_ ? "Reduced" : "Distinct", estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- Slice ----
+
+SliceOp::SliceOp(OperatorPtr input, std::uint64_t offset, std::optional<std::uint64_t> limit)
+    : input_(std::move(input)), offset_(offset), limit_(limit) {}
+
+void SliceOp::open(ExecContext& ctx, const TermId* seed) {
+  skipped_ = emitted_ = 0;
+  in_ = Batch(width);
+  if (limit_ && *limit_ == 0) return;
+  input_->open(ctx, seed);
+}
+
+bool SliceOp::next(Batch& out) {
+  out.clear();
+  while (out.empty()) {
+    if (limit_ && emitted_ >= *limit_) return false;
+    if (!input_->next(in_)) return false;
+    for (std::size_t i = 0; i < in_.rows(); ++i) {
+      if (skipped_ < offset_) {
+        ++skipped_;
+        continue;
+      }
+      if (limit_ && emitted_ >= *limit_) break;
+      out.push(in_.row(i));
+      ++emitted_;
+    }
+  }
+  return true;
+}
+
+void SliceOp::explain(std::string& out, int depth) const {
+  line(out, depth,
+       "Slice offset=" + std::to_string(offset_) +
+           (limit_ ? " limit=" + std::to_string(*limit_) : std::string()),
+       estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- OrderBy ----
+
+OrderByOp::OrderByOp(OperatorPtr input, std::vector<SortKey> keys,
+                     std::optional<std::uint64_t> topK, std::string text)
+    : input_(std::move(input)), keys_(std::move(keys)), topK_(topK), text_(std::move(text)) {}
+
+void OrderByOp::open(ExecContext& ctx, const TermId* seed) {
+  rows_ = Batch(width);
+  Batch b(width);
+  input_->open(ctx, seed);
+  while (input_->next(b)) {
+    for (std::size_t i = 0; i < b.rows(); ++i) rows_.push(b.row(i));
+    ctx.check();
+  }
+  input_->close();
+  const std::size_t n = rows_.rows(), nk = keys_.size();
+  // Sort keys evaluated once per row (variables are read in place).
+  std::vector<TermId> keyIds(n * nk);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < nk; ++k) {
+      auto v = evalId(keys_[k].expr, rows_.row(i), ctx);
+      keyIds[i * nk + k] = v ? *v : 0;
+    }
+  order_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) order_[i] = static_cast<std::uint32_t>(i);
+  auto less = [&](std::uint32_t a, std::uint32_t b) {
+    for (std::size_t k = 0; k < nk; ++k) {
+      int c = compareIds(ctx, keyIds[a * nk + k], keyIds[b * nk + k]);
+      if (c != 0) return keys_[k].descending ? c > 0 : c < 0;
+    }
+    return a < b;
+  };
+  if (topK_ && *topK_ < n) {
+    std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(*topK_),
+                      order_.end(), less);
+    order_.resize(*topK_);
+  } else {
+    std::sort(order_.begin(), order_.end(), less);
+  }
+  pos_ = 0;
+}
+
+bool OrderByOp::next(Batch& out) {
+  out.clear();
+  while (pos_ < order_.size() && !out.full()) out.push(rows_.row(order_[pos_++]));
+  return !out.empty();
+}
+
+void OrderByOp::explain(std::string& out, int depth) const {
+  line(out, depth, "OrderBy " + text_ + (topK_ ? " top=" + std::to_string(*topK_) : std::string()),
+       estimate);
+  input_->explain(out, depth + 1);
+}
+
+// ---- Group ----
+
+namespace {
+
+struct VecHash {
+  std::size_t operator()(const std::vector<TermId>& v) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (TermId x : v) h = (h ^ x) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
+
+/// The running state of one aggregate in one group.
+struct AggState {
+  std::int64_t count = 0;
+  bool error = false;
+  TermId best = 0;  // MIN / MAX / SAMPLE
+  std::optional<expr::SumAccumulator> sum;
+  std::optional<expr::AvgAccumulator> avg;
+  std::optional<expr::GroupConcatAccumulator> concat;
+  std::unordered_set<TermId> seen;                            // DISTINCT
+  std::unordered_set<std::vector<TermId>, VecHash> seenRows;  // COUNT(DISTINCT *)
+};
+
+}  // namespace
+
+GroupOp::GroupOp(OperatorPtr input, std::vector<GroupKeyPlan> keys, std::vector<AggregatePlan> aggs,
+                 std::string text)
+    : input_(std::move(input)),
+      keys_(std::move(keys)),
+      aggs_(std::move(aggs)),
+      text_(std::move(text)) {}
+
+void GroupOp::open(ExecContext& ctx, const TermId* seed) {
+  results_ = Batch(width);
+  pos_ = 0;
+  std::unordered_map<std::vector<TermId>, std::size_t, VecHash> index;
+  std::vector<std::vector<TermId>> groupKeys;
+  std::vector<std::vector<AggState>> states;
+  auto newState = [&] {
+    std::vector<AggState> s(aggs_.size());
+    for (std::size_t a = 0; a < aggs_.size(); ++a) {
+      const auto& ag = aggs_[a];
+      if (ag.name == "SUM") s[a].sum.emplace();
+      if (ag.name == "AVG") s[a].avg.emplace();
+      if (ag.name == "GROUP_CONCAT") s[a].concat.emplace(ag.separator);
+    }
+    return s;
+  };
+  if (keys_.empty()) {
+    index.emplace(std::vector<TermId>{}, 0);
+    groupKeys.emplace_back();
+    states.push_back(newState());
+  }
+  Batch b(width);
+  std::vector<TermId> key(keys_.size());
+  input_->open(ctx, seed);
+  while (input_->next(b)) {
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      const TermId* r = b.row(i);
+      ctx.check();
+      for (std::size_t k = 0; k < keys_.size(); ++k) {
+        auto v = evalId(keys_[k].expr, r, ctx);
+        key[k] = v ? *v : 0;
+      }
+      auto [it, fresh] = index.emplace(key, groupKeys.size());
+      if (fresh) {
+        groupKeys.push_back(key);
+        states.push_back(newState());
+      }
+      auto& st = states[it->second];
+      for (std::size_t a = 0; a < aggs_.size(); ++a) {
+        const auto& ag = aggs_[a];
+        AggState& s = st[a];
+        if (ag.star) {
+          if (ag.distinct) {
+            s.seenRows.emplace(r, r + width);
+            s.count = static_cast<std::int64_t>(s.seenRows.size());
+          } else {
+            ++s.count;
+          }
+          continue;
+        }
+        auto v = evalId(*ag.arg, r, ctx);
+        if (!v) {
+          if (ag.name != "COUNT" && ag.name != "SAMPLE") s.error = true;
+          continue;
+        }
+        if (ag.distinct && !s.seen.insert(*v).second) continue;
+        if (ag.name == "COUNT") {
+          ++s.count;
+        } else if (ag.name == "SAMPLE") {
+          if (!s.best) s.best = *v;
+        } else if (ag.name == "MIN" || ag.name == "MAX") {
+          if (!s.best) {
+            s.best = *v;
+          } else {
+            int c = compareIds(ctx, *v, s.best);
+            if (ag.name == "MIN" ? c < 0 : c > 0) s.best = *v;
+          }
+        } else if (ag.name == "SUM") {
+          s.sum->add(ctx.term(*v).view());
+        } else if (ag.name == "AVG") {
+          s.avg->add(ctx.term(*v).view());
+        } else if (ag.name == "GROUP_CONCAT") {
+          s.concat->add(ctx.term(*v).view());
+        }
+      }
+    }
+  }
+  input_->close();
+  std::vector<TermId> out(width, 0);
+  for (std::size_t g = 0; g < groupKeys.size(); ++g) {
+    std::fill(out.begin(), out.end(), 0);
+    for (std::size_t k = 0; k < keys_.size(); ++k)
+      if (keys_[k].slot >= 0) out[static_cast<std::size_t>(keys_[k].slot)] = groupKeys[g][k];
+    for (std::size_t a = 0; a < aggs_.size(); ++a) {
+      const auto& ag = aggs_[a];
+      AggState& s = states[g][a];
+      std::optional<Term> t;
+      TermId id = 0;
+      if (ag.name == "COUNT") {
+        id = *storage::inlineId(expr::integerTerm(s.count).view());
+      } else if (s.error) {
+        id = 0;
+      } else if (ag.name == "SAMPLE" || ag.name == "MIN" || ag.name == "MAX") {
+        id = s.best;
+      } else if (ag.name == "SUM") {
+        t = s.sum->result();
+      } else if (ag.name == "AVG") {
+        t = s.avg->result();
+      } else if (ag.name == "GROUP_CONCAT") {
+        t = s.concat->result();
+      }
+      if (t) id = ctx.intern(*t);
+      out[static_cast<std::size_t>(ag.slot)] = id;
+    }
+    results_.push(out.data());
+  }
+}
+
+bool GroupOp::next(Batch& out) {
+  out.clear();
+  while (pos_ < results_.rows() && !out.full()) out.push(results_.row(pos_++));
+  return !out.empty();
+}
+
+void GroupOp::explain(std::string& out, int depth) const {
+  line(out, depth, "Group " + text_, estimate);
+  input_->explain(out, depth + 1);
+}
+
+}  // namespace rkg::query::eval::detail

@@ -1,0 +1,714 @@
+// SPDX-License-Identifier: MIT
+// The physical planner: algebra -> operators. Chooses bind joins where the right side can be
+// probed with bound ids, hash joins otherwise, pushes range filters into scans, orders BGPs
+// by the bindings that flow in, and turns ORDER BY + LIMIT into a top-k sort.
+#include <algorithm>
+#include <cmath>
+
+#include "query/eval/detail/operators.h"
+#include "query/eval/eval.h"
+#include "query/expr/value.h"
+
+namespace rkg::query::eval {
+
+using namespace algebra;
+using detail::GraphSpec;
+using detail::ScanTerm;
+using detail::TriplePlan;
+
+// ---------------------------------------------------------------- VariableTable
+
+int VariableTable::slot(const std::string& name) {
+  auto it = slots_.find(name);
+  if (it != slots_.end()) return it->second;
+  int s = static_cast<int>(names_.size());
+  slots_.emplace(name, s);
+  names_.push_back(name);
+  return s;
+}
+
+int VariableTable::find(const std::string& name) const {
+  auto it = slots_.find(name);
+  return it == slots_.end() ? -1 : it->second;
+}
+
+// ---------------------------------------------------------------- estimator
+
+StoreEstimator::StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats)
+    : ctx_(ctx), stats_(stats) {
+  if (stats_)
+    for (const auto& p : stats_->predicates) byPredicate_[p.p] = &p;
+}
+
+const storage::StoreStats::Predicate* StoreEstimator::predicate(storage::TermId p) const {
+  auto it = byPredicate_.find(p);
+  return it == byPredicate_.end() ? nullptr : it->second;
+}
+
+double StoreEstimator::triple(const Triple& t, const std::set<std::string>& bound) const {
+  storage::QuadPattern pat;
+  std::string key;
+  for (const Node* n : {&t.s, &t.p, &t.o}) {
+    if (n->isVar()) {
+      key += bound.count(n->value) ? "B|" : "V|";
+      continue;
+    }
+    auto id = ctx_.find(n->term());
+    if (!id) return 0;
+    key += std::to_string(*id) + "|";
+  }
+  if (!t.s.isVar()) pat.s = *ctx_.find(t.s.term());
+  if (!t.p.isVar()) pat.p = *ctx_.find(t.p.term());
+  if (!t.o.isVar()) pat.o = *ctx_.find(t.o.term());
+  auto it = memo_.find(key);
+  if (it != memo_.end()) return it->second;
+  const double total = stats_ && stats_->quads ? static_cast<double>(stats_->quads) : 1e6;
+  const storage::StoreStats::Predicate* ps = pat.p ? predicate(*pat.p) : nullptr;
+  double c;
+  constexpr std::uint64_t kCap = 2000;
+  if (pat.s || pat.o) {
+    std::uint64_t n = ctx_.snapshot().count(pat, kCap);
+    if (n < kCap) {
+      c = static_cast<double>(n);
+    } else if (ps) {
+      c = static_cast<double>(ps->quads) /
+          static_cast<double>(std::max<std::uint64_t>(1, pat.s ? ps->subjects : ps->objects));
+      c = std::max(c, static_cast<double>(kCap));
+    } else {
+      c = std::max(total / 100, static_cast<double>(kCap));
+    }
+  } else if (pat.p) {
+    c = ps ? static_cast<double>(ps->quads)
+           : static_cast<double>(ctx_.snapshot().count(pat, 100000));
+  } else {
+    c = total;
+  }
+  auto boundVar = [&](const Node& n) { return n.isVar() && bound.count(n.value); };
+  if (boundVar(t.s))
+    c /= ps ? static_cast<double>(std::max<std::uint64_t>(1, ps->subjects))
+            : std::max(1.0, total / 10);
+  if (boundVar(t.o))
+    c /= ps ? static_cast<double>(std::max<std::uint64_t>(1, ps->objects))
+            : std::max(1.0, total / 10);
+  if (boundVar(t.p))
+    c /= stats_ ? std::max<double>(1, static_cast<double>(stats_->predicates.size())) : 10;
+  // A scan costs at least one probe; ties go to the more bound pattern.
+  int free = 0;
+  for (const Node* n : {&t.s, &t.p, &t.o}) free += n->isVar() && !bound.count(n->value);
+  c = std::max(c, 0.0) + 0.01 * free;
+  memo_.emplace(std::move(key), c);
+  return c;
+}
+
+// ---------------------------------------------------------------- planner
+
+namespace {
+
+void varsOfExpr(const Expr& e, VariableTable& vars);
+
+void varsOf(const Op& op, VariableTable& vars) {
+  auto node = [&](const Node& n) {
+    if (n.isVar()) vars.slot(n.value);
+  };
+  std::visit(
+      [&](const auto& n) {
+        using T = std::decay_t<decltype(n)>;
+        if constexpr (std::is_same_v<T, Bgp>) {
+          for (const auto& t : n.triples) {
+            node(t.s);
+            node(t.p);
+            node(t.o);
+          }
+        } else if constexpr (std::is_same_v<T, PathPattern>) {
+          node(n.s);
+          node(n.o);
+        } else if constexpr (std::is_same_v<T, Graph>) {
+          node(n.name);
+        } else if constexpr (std::is_same_v<T, Service>) {
+          node(n.endpoint);
+        } else if constexpr (std::is_same_v<T, Values>) {
+          for (const auto& v : n.vars) vars.slot(v);
+        } else if constexpr (std::is_same_v<T, Extend>) {
+          vars.slot(n.var);
+          varsOfExpr(n.expr, vars);
+        } else if constexpr (std::is_same_v<T, Filter>) {
+          for (const auto& e : n.exprs) varsOfExpr(e, vars);
+        } else if constexpr (std::is_same_v<T, LeftJoin>) {
+          for (const auto& e : n.filter) varsOfExpr(e, vars);
+        } else if constexpr (std::is_same_v<T, Group>) {
+          for (const auto& k : n.keys) {
+            varsOfExpr(k.expr, vars);
+            if (!k.var.empty()) vars.slot(k.var);
+          }
+          for (const auto& a : n.aggregates) {
+            vars.slot(a.var);
+            varsOfExpr(a.aggregate, vars);
+          }
+        } else if constexpr (std::is_same_v<T, OrderBy>) {
+          for (const auto& k : n.keys) varsOfExpr(k.expr, vars);
+        } else if constexpr (std::is_same_v<T, Project>) {
+          for (const auto& v : n.vars) vars.slot(v);
+        }
+        if constexpr (requires { n.left; }) {
+          varsOf(*n.left, vars);
+          varsOf(*n.right, vars);
+        } else if constexpr (requires { n.input; }) {
+          varsOf(*n.input, vars);
+        }
+      },
+      op.v);
+}
+
+void varsOfExpr(const Expr& e, VariableTable& vars) {
+  if (e.kind == ExprKind::Variable) vars.slot(e.node.value);
+  for (const auto& a : e.args) varsOfExpr(a, vars);
+  if (e.pattern) varsOf(*e.pattern, vars);
+}
+
+std::string sseList(const std::vector<Expr>& es) {
+  std::string s;
+  for (const auto& e : es) s += (s.empty() ? "" : " ") + toSse(e);
+  return s;
+}
+
+// A FILTER conjunct `?v op constant` (or reversed) with an inline-able numeric/dateTime
+// constant: the id range of the inline values it admits.
+struct RangeBound {
+  std::string var;
+  std::optional<std::pair<storage::TermId, storage::TermId>> range;
+};
+
+std::optional<RangeBound> rangeOf(const Expr& e) {
+  if (e.args.size() != 2) return std::nullopt;
+  ExprKind k = e.kind;
+  const Expr* v = &e.args[0];
+  const Expr* c = &e.args[1];
+  if (v->kind != ExprKind::Variable) {
+    std::swap(v, c);
+    switch (k) {
+      case ExprKind::Less:
+        k = ExprKind::Greater;
+        break;
+      case ExprKind::Greater:
+        k = ExprKind::Less;
+        break;
+      case ExprKind::LessEqual:
+        k = ExprKind::GreaterEqual;
+        break;
+      case ExprKind::GreaterEqual:
+        k = ExprKind::LessEqual;
+        break;
+      default:
+        break;
+    }
+  }
+  if (v->kind != ExprKind::Variable || c->kind != ExprKind::Constant || !c->node.isLiteral())
+    return std::nullopt;
+  if (k != ExprKind::Less && k != ExprKind::Greater && k != ExprKind::LessEqual &&
+      k != ExprKind::GreaterEqual && k != ExprKind::Equal)
+    return std::nullopt;
+  expr::Value val = expr::readValue(c->node.termView());
+  const std::int64_t kMin = std::numeric_limits<std::int64_t>::min() / 64;
+  const std::int64_t kMax = std::numeric_limits<std::int64_t>::max() / 64;
+  if (val.kind == expr::ValueKind::Numeric && val.num == expr::NumType::Integer &&
+      c->node.datatype == storage::vocab::kXsdInteger) {
+    auto id = storage::inlineId(c->node.termView());
+    if (!id) return std::nullopt;
+    std::int64_t x = storage::inlineInteger(*id);
+    std::int64_t lo = kMin, hi = kMax;
+    if (k == ExprKind::Less) hi = x - 1;
+    if (k == ExprKind::LessEqual) hi = x;
+    if (k == ExprKind::Greater) lo = x + 1;
+    if (k == ExprKind::GreaterEqual) lo = x;
+    if (k == ExprKind::Equal) lo = hi = x;
+    return RangeBound{v->node.value, storage::integerIdRange(lo, hi)};
+  }
+  if (val.kind == expr::ValueKind::Temporal && val.type == expr::XsdType::DateTime) {
+    auto id = storage::inlineId(c->node.termView());
+    if (!id) return std::nullopt;  // a constant with a time zone offset: no pushdown
+    std::int64_t x = storage::inlineDateTimeMillis(*id);
+    std::int64_t lo = kMin / 4, hi = kMax / 4;
+    if (k == ExprKind::Less) hi = x - 1;
+    if (k == ExprKind::LessEqual) hi = x;
+    if (k == ExprKind::Greater) lo = x + 1;
+    if (k == ExprKind::GreaterEqual) lo = x;
+    if (k == ExprKind::Equal) lo = hi = x;
+    return RangeBound{v->node.value, storage::dateTimeIdRange(lo, hi)};
+  }
+  return std::nullopt;
+}
+
+// Dictionary ids (sequence << 3 | tag) lie in (0, 2^44); inline values there are skipped.
+constexpr storage::TermId kDictionaryIdLimit = storage::TermId{1} << 44;
+
+class Planner : public std::enable_shared_from_this<Planner> {
+ public:
+  Planner(ExecContext& ctx, VariableTable& vars, const storage::StoreStats* stats)
+      : ctx_(ctx), vars_(vars), est_(ctx, stats) {}
+
+  GraphSpec defaultGraph() const {
+    const Dataset& ds = ctx_.dataset();
+    GraphSpec g;
+    if (ds.defaultGraphs) {
+      g.kind = GraphSpec::Kind::Set;
+      g.set = std::make_shared<std::vector<storage::TermId>>(*ds.defaultGraphs);
+    } else {
+      g.kind = ds.unionDefault ? GraphSpec::Kind::Union : GraphSpec::Kind::Store;
+    }
+    return g;
+  }
+
+  std::shared_ptr<const std::vector<storage::TermId>> namedSet() const {
+    if (!ctx_.dataset().namedGraphs) return nullptr;
+    return std::make_shared<std::vector<storage::TermId>>(*ctx_.dataset().namedGraphs);
+  }
+
+  OperatorPtr plan(const Op& op, const GraphSpec& g, const std::set<std::string>& bound) {
+    OperatorPtr out = std::visit([&](const auto& n) { return planNode(n, op, g, bound); }, op.v);
+    out->width = vars_.size();
+    return out;
+  }
+
+ private:
+  std::vector<int> slotsOf(const std::set<std::string>& names) {
+    std::vector<int> s;
+    for (const auto& n : names)
+      if (int k = vars_.find(n); k >= 0) s.push_back(k);
+    return s;
+  }
+
+  void annotate(Operator& o, const Op& op, double estimate) {
+    o.estimate = estimate;
+    o.certain = slotsOf(opt::certainVariables(op));
+    o.width = vars_.size();
+  }
+
+  ScanTerm scanTerm(const Node& n, bool internMissing = false) {
+    ScanTerm t;
+    if (n.isVar()) {
+      t.isVar = true;
+      t.slot = vars_.slot(n.value);
+      return t;
+    }
+    if (internMissing) {
+      t.id = ctx_.intern(n.term());
+    } else {
+      auto id = ctx_.find(n.term());
+      t.id = id ? *id : 0;
+    }
+    return t;
+  }
+
+  CompiledExpr compile(const Expr& e, const GraphSpec& g) {
+    CompiledExpr c;
+    c.kind = e.kind;
+    c.name = e.name;
+    if (e.kind == ExprKind::Variable) c.slot = vars_.slot(e.node.value);
+    if (e.kind == ExprKind::Constant) {
+      c.constTerm = e.node.term();
+      auto id = ctx_.find(c.constTerm);
+      c.constId = id ? *id : 0;
+    }
+    if (e.kind == ExprKind::Builtin) c.builtin = expr::lookupBuiltin(e.name);
+    if (e.kind == ExprKind::Function) c.cast = expr::lookupCast(e.name);
+    for (const auto& a : e.args) c.args.push_back(compile(a, g));
+    if ((e.kind == ExprKind::Exists || e.kind == ExprKind::NotExists) && e.pattern)
+      c.exists = std::shared_ptr<Operator>(plan(*e.pattern, g, {}).release());
+    return c;
+  }
+
+  // ---- node planners ----
+
+  OperatorPtr planNode(const Bgp& b, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    return planBgp(b, op, g, bound, {});
+  }
+
+  OperatorPtr planBgp(const Bgp& b, const Op& op, const GraphSpec& g,
+                      const std::set<std::string>& bound, const std::vector<RangeBound>& ranges) {
+    if (b.triples.empty()) {
+      if (g.kind == GraphSpec::Kind::Nothing) return std::make_unique<detail::EmptyOp>("no graph");
+      auto s = std::make_unique<detail::SingletonOp>();
+      s->seedSafe = true;
+      annotate(*s, op, 1);
+      return s;
+    }
+    std::vector<Triple> ordered = opt::orderTriples(b.triples, bound, est_);
+    std::vector<TriplePlan> plans;
+    std::set<std::string> seen = bound;
+    double estimate = 1;
+    for (const auto& t : ordered) {
+      estimate *= std::max(est_.triple(t, seen), 0.001);
+      TriplePlan tp;
+      tp.s = scanTerm(t.s);
+      tp.p = scanTerm(t.p);
+      tp.o = scanTerm(t.o);
+      if ((!tp.s.isVar && !tp.s.id) || (!tp.p.isVar && !tp.p.id) || (!tp.o.isVar && !tp.o.id))
+        return std::make_unique<detail::EmptyOp>("unknown term in " + toSse(t.s) + " " +
+                                                 toSse(t.p) + " " + toSse(t.o));
+      tp.text = toSse(t.s) + " " + toSse(t.p) + " " + toSse(t.o);
+      if (t.o.isVar() && !seen.count(t.o.value)) {
+        // Intersect the ranges on this variable; add the dictionary range for the
+        // non-canonical literals that the inline range cannot see.
+        std::optional<std::pair<storage::TermId, storage::TermId>> r;
+        for (const auto& rb : ranges) {
+          if (rb.var != t.o.value || !rb.range) continue;
+          if (!r) {
+            r = rb.range;
+          } else if (storage::idTag(r->first) == storage::idTag(rb.range->first)) {
+            r->first = std::max<std::int64_t>(static_cast<std::int64_t>(r->first),
+                                              static_cast<std::int64_t>(rb.range->first));
+            r->second = std::min<std::int64_t>(static_cast<std::int64_t>(r->second),
+                                               static_cast<std::int64_t>(rb.range->second));
+          }
+        }
+        if (r) {
+          if (static_cast<std::int64_t>(r->first) <= static_cast<std::int64_t>(r->second))
+            tp.ranges.push_back({r->first, r->second, false});
+          tp.ranges.push_back({1, kDictionaryIdLimit, true});
+        }
+      }
+      for (const Node* n : {&t.s, &t.p, &t.o})
+        if (n->isVar()) seen.insert(n->value);
+      plans.push_back(std::move(tp));
+    }
+    auto o = std::make_unique<detail::BgpScanOp>(std::move(plans), g);
+    annotate(*o, op, estimate);
+    return o;
+  }
+
+  OperatorPtr planNode(const PathPattern& p, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>&) {
+    if (g.kind == GraphSpec::Kind::Var) return graphIter(op, g);
+    auto o = std::make_unique<detail::PathOp>(scanTerm(p.s, true), p.path, scanTerm(p.o, true), g,
+                                              toSse(op));
+    annotate(*o, op, 100);
+    return o;
+  }
+
+  OperatorPtr planNode(const Join& j, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr l0 = plan(*j.left, g, bound);
+    OperatorPtr r0 = plan(*j.right, g, bound);
+    const double el = l0->estimate, er = r0->estimate;
+    bool leftFirst = true;
+    if (r0->seedSafe && l0->seedSafe)
+      leftFirst = el <= er;
+    else if (!r0->seedSafe && l0->seedSafe)
+      leftFirst = false;
+    const Op& first = leftFirst ? *j.left : *j.right;
+    const Op& second = leftFirst ? *j.right : *j.left;
+    OperatorPtr a = leftFirst ? std::move(l0) : std::move(r0);
+    std::set<std::string> more = bound;
+    for (auto& v : opt::certainVariables(first)) more.insert(v);
+    OperatorPtr b = plan(second, g, more);
+    double est = a->estimate * std::max(1.0, b->estimate);
+    if (b->seedSafe) {
+      auto o = std::make_unique<detail::BindJoinOp>(std::move(a), std::move(b));
+      annotate(*o, op, est);
+      return o;
+    }
+    auto lv = opt::certainVariables(first), rv = opt::certainVariables(second);
+    std::set<std::string> keys;
+    for (auto& v : lv)
+      if (rv.count(v)) keys.insert(v);
+    b = plan(second, g, bound);
+    auto o = std::make_unique<detail::HashJoinOp>(std::move(a), std::move(b), slotsOf(keys));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const LeftJoin& j, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr l = plan(*j.left, g, bound);
+    std::set<std::string> more = bound;
+    for (auto& v : opt::certainVariables(*j.left)) more.insert(v);
+    OperatorPtr rBound = plan(*j.right, g, more);
+    OperatorPtr rFree = plan(*j.right, g, bound);
+    std::vector<CompiledExpr> filter;
+    for (const auto& e : j.filter) filter.push_back(compile(e, g));
+    auto lv = opt::certainVariables(*j.left), rv = opt::certainVariables(*j.right);
+    std::set<std::string> keys;
+    for (auto& v : lv)
+      if (rv.count(v)) keys.insert(v);
+    // Probe per left row when that is cheaper than reading the right side once.
+    const double probeCost = l->estimate * (1.0 + rBound->estimate);
+    const double hashCost = 20.0 + rFree->estimate + l->estimate * 0.05;
+    bool bind = rBound->seedSafe && (probeCost <= hashCost || keys.empty());
+    double est = l->estimate * std::max(1.0, rBound->estimate);
+    auto o = std::make_unique<detail::LeftJoinOp>(
+        std::move(l), bind ? std::move(rBound) : std::move(rFree), std::move(filter), slotsOf(keys),
+        bind, sseList(j.filter));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Filter& f, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in;
+    if (f.input->is<Bgp>()) {
+      std::vector<RangeBound> ranges;
+      for (const auto& e : f.exprs) {
+        if (e.kind == ExprKind::And) {
+          for (const auto& a : e.args)
+            if (auto r = rangeOf(a)) ranges.push_back(*r);
+        } else if (auto r = rangeOf(e)) {
+          ranges.push_back(*r);
+        }
+      }
+      in = planBgp(f.input->as<Bgp>(), *f.input, g, bound, ranges);
+    } else {
+      in = plan(*f.input, g, bound);
+    }
+    std::vector<CompiledExpr> exprs;
+    for (const auto& e : f.exprs) exprs.push_back(compile(e, g));
+    double est = in->estimate * 0.3;
+    auto o = std::make_unique<detail::FilterOp>(std::move(in), std::move(exprs), sseList(f.exprs));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Union& u, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr l = plan(*u.left, g, bound), r = plan(*u.right, g, bound);
+    double est = l->estimate + r->estimate;
+    auto o = std::make_unique<detail::UnionOp>(std::move(l), std::move(r));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Minus& m, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr l = plan(*m.left, g, bound), r = plan(*m.right, g, {});
+    auto lv = opt::certainVariables(*m.left), rv = opt::certainVariables(*m.right);
+    std::set<std::string> keys;
+    for (auto& v : lv)
+      if (rv.count(v)) keys.insert(v);
+    double est = l->estimate;
+    auto o = std::make_unique<detail::MinusOp>(std::move(l), std::move(r), slotsOf(keys));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr graphIter(const Op& inner, const GraphSpec& g) {
+    auto self = shared_from_this();
+    const Op* innerOp = &inner;
+    auto make = [self, innerOp](const GraphSpec& fixed) { return self->plan(*innerOp, fixed, {}); };
+    GraphSpec sampleSpec;
+    sampleSpec.kind = GraphSpec::Kind::Fixed;
+    auto o =
+        std::make_unique<detail::GraphIterOp>(g.slot, g.set, make, plan(inner, sampleSpec, {}));
+    o->estimate = 100;
+    o->width = vars_.size();
+    return o;
+  }
+
+  OperatorPtr planNode(const Graph& gr, const Op& op, const GraphSpec&,
+                       const std::set<std::string>& bound) {
+    GraphSpec inner;
+    if (!gr.name.isVar()) {
+      auto id = ctx_.find(gr.name.term());
+      auto named = namedSet();
+      if (!id || *id == storage::kDefaultGraph || isLocalId(*id) ||
+          (named ? !std::binary_search(named->begin(), named->end(), *id)
+                 : !ctx_.snapshot().graphExists(*id))) {
+        inner.kind = GraphSpec::Kind::Nothing;
+      } else {
+        inner.kind = GraphSpec::Kind::Fixed;
+        inner.id = *id;
+      }
+      return plan(*gr.input, inner, bound);
+    }
+    inner.kind = GraphSpec::Kind::Var;
+    inner.slot = vars_.slot(gr.name.value);
+    inner.set = namedSet();
+    if (gr.input->is<Bgp>() && !gr.input->as<Bgp>().triples.empty()) {
+      auto o = plan(*gr.input, inner, bound);
+      o->certain.push_back(inner.slot);
+      return o;
+    }
+    auto o = graphIter(*gr.input, inner);
+    annotate(*o, op, 100);
+    return o;
+  }
+
+  OperatorPtr planNode(const Service& s, const Op& op, const GraphSpec&,
+                       const std::set<std::string>&) {
+    if (!s.silent)
+      throw EvaluationError("SERVICE is not supported (federated queries are disabled)");
+    auto o = std::make_unique<detail::SingletonOp>();
+    annotate(*o, op, 1);
+    return o;
+  }
+
+  OperatorPtr planNode(const Extend& x, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in = plan(*x.input, g, bound);
+    double est = in->estimate;
+    auto o = std::make_unique<detail::ExtendOp>(std::move(in), vars_.slot(x.var),
+                                                compile(x.expr, g), toSse(x.expr));
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Group& gr, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in = plan(*gr.input, g, bound);
+    std::vector<detail::GroupKeyPlan> keys;
+    std::string text = "(";
+    for (const auto& k : gr.keys) {
+      detail::GroupKeyPlan kp{compile(k.expr, g), -1};
+      if (!k.var.empty())
+        kp.slot = vars_.slot(k.var);
+      else if (k.expr.kind == ExprKind::Variable)
+        kp.slot = vars_.slot(k.expr.node.value);
+      text += (text.size() > 1 ? " " : "") + toSse(k.expr);
+      keys.push_back(std::move(kp));
+    }
+    text += ")";
+    std::vector<detail::AggregatePlan> aggs;
+    for (const auto& a : gr.aggregates) {
+      detail::AggregatePlan ap;
+      ap.name = a.aggregate.name;
+      for (auto& ch : ap.name) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      ap.distinct = a.aggregate.distinct;
+      ap.star = a.aggregate.star;
+      if (a.aggregate.hasSeparator) ap.separator = a.aggregate.separator;
+      if (!a.aggregate.args.empty()) ap.arg = compile(a.aggregate.args[0], g);
+      if (!ap.star && !ap.arg) ap.star = true;
+      ap.slot = vars_.slot(a.var);
+      text += " " + a.var + "=" + toSse(a.aggregate);
+      aggs.push_back(std::move(ap));
+    }
+    double est = gr.keys.empty() ? 1 : std::max(1.0, in->estimate / 10);
+    auto o =
+        std::make_unique<detail::GroupOp>(std::move(in), std::move(keys), std::move(aggs), text);
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Values& v, const Op& op, const GraphSpec&,
+                       const std::set<std::string>&) {
+    std::vector<std::vector<storage::TermId>> rows;
+    for (const auto& r : v.rows) {
+      std::vector<storage::TermId> ids(vars_.size(), 0);
+      for (std::size_t i = 0; i < v.vars.size(); ++i)
+        if (r[i]) ids[static_cast<std::size_t>(vars_.slot(v.vars[i]))] = ctx_.intern(*r[i]);
+      rows.push_back(std::move(ids));
+    }
+    auto o = std::make_unique<detail::ValuesOp>(std::move(rows));
+    annotate(*o, op, static_cast<double>(v.rows.size()));
+    return o;
+  }
+
+  OperatorPtr orderBy(const OrderBy& ob, const Op& op, const GraphSpec& g,
+                      const std::set<std::string>& bound, std::optional<std::uint64_t> topK) {
+    OperatorPtr in = plan(*ob.input, g, bound);
+    std::vector<detail::SortKey> keys;
+    std::string text;
+    for (const auto& k : ob.keys) {
+      keys.push_back({compile(k.expr, g), k.descending});
+      text += (text.empty() ? "" : " ") + std::string(k.descending ? "desc " : "") + toSse(k.expr);
+    }
+    double est = in->estimate;
+    auto o = std::make_unique<detail::OrderByOp>(std::move(in), std::move(keys), topK, text);
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const OrderBy& ob, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    return orderBy(ob, op, g, bound, std::nullopt);
+  }
+
+  OperatorPtr project(const Project& p, const Op& op, const GraphSpec& g,
+                      const std::set<std::string>& bound, OperatorPtr in) {
+    std::set<std::string> innerBound;
+    for (const auto& v : p.vars)
+      if (bound.count(v)) innerBound.insert(v);
+    if (!in) in = plan(*p.input, g, innerBound);
+    std::vector<int> slots;
+    std::string text = "(";
+    for (const auto& v : p.vars) {
+      slots.push_back(vars_.slot(v));
+      text += (text.size() > 1 ? " ?" : "?") + v;
+    }
+    double est = in->estimate;
+    auto o = std::make_unique<detail::ProjectOp>(std::move(in), std::move(slots), text + ")");
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Project& p, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    return project(p, op, g, bound, nullptr);
+  }
+
+  OperatorPtr planNode(const Distinct& d, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in = plan(*d.input, g, bound);
+    double est = in->estimate;
+    auto o = std::make_unique<detail::DistinctOp>(std::move(in), false);
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Reduced& d, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in = plan(*d.input, g, bound);
+    double est = in->estimate;
+    auto o = std::make_unique<detail::DistinctOp>(std::move(in), true);
+    annotate(*o, op, est);
+    return o;
+  }
+
+  OperatorPtr planNode(const Slice& s, const Op& op, const GraphSpec& g,
+                       const std::set<std::string>& bound) {
+    OperatorPtr in;
+    // ORDER BY + LIMIT (possibly under a projection): keep only the first offset+limit rows.
+    if (s.limit) {
+      std::uint64_t k = s.offset.value_or(0) + *s.limit;
+      const Op* inner = s.input.get();
+      if (inner->is<OrderBy>()) {
+        in = orderBy(inner->as<OrderBy>(), *inner, g, bound, k);
+      } else if (inner->is<Project>() && inner->as<Project>().input->is<OrderBy>()) {
+        const Project& p = inner->as<Project>();
+        OperatorPtr sorted = orderBy(p.input->as<OrderBy>(), *p.input, g, {}, k);
+        in = project(p, *inner, g, bound, std::move(sorted));
+      }
+    }
+    if (!in) in = plan(*s.input, g, bound);
+    double est = in->estimate;
+    if (s.limit) est = std::min(est, static_cast<double>(*s.limit));
+    auto o = std::make_unique<detail::SliceOp>(std::move(in), s.offset.value_or(0), s.limit);
+    annotate(*o, op, est);
+    return o;
+  }
+
+  ExecContext& ctx_;
+  VariableTable& vars_;
+  StoreEstimator est_;
+};
+
+}  // namespace
+
+std::string PhysicalPlan::explain() const {
+  std::string out;
+  if (root) root->explain(out, 0);
+  return out;
+}
+
+PhysicalPlan buildPlan(algebra::Op op, ExecContext& ctx, const storage::StoreStats* stats,
+                       const std::vector<std::string>& extraVars) {
+  PhysicalPlan p;
+  p.vars.slot(" ");  // slot 0 is never bound: rows are never empty
+  varsOf(op, p.vars);
+  for (const auto& v : extraVars) p.vars.slot(v);
+  p.algebra = std::make_shared<const algebra::Op>(std::move(op));
+  auto planner = std::make_shared<Planner>(ctx, p.vars, stats);
+  p.root = planner->plan(*p.algebra, planner->defaultGraph(), {});
+  p.keepAlive = planner;
+  return p;
+}
+
+}  // namespace rkg::query::eval
