@@ -1,10 +1,27 @@
 # SPDX-License-Identifier: MIT
 # The rkgd server and the rkg command-line tool.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(nlohmann_json REQUIRED)
+
+# rkg_server: protocol parsing, configuration, the writer queue and the routes, without main()
+# so that unit tests link it.
+add_library(rkg_server
+  config.cpp
+  log.cpp
+  metrics.cpp
+  protocol.cpp
+  writer_queue.cpp
+  endpoint.cpp
+  parse_only_query_service.cpp
+  http_server.cpp
+)
+target_link_libraries(rkg_server
+  PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results
+  PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 add_executable(rkg rkg_cli.cpp)
 target_link_libraries(rkg PRIVATE rkg_storage)
 
 add_executable(rkgd rkgd_main.cpp)
-target_link_libraries(rkgd PRIVATE rkg_storage PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_link_libraries(rkgd PRIVATE rkg_server PkgConfig::SYSTEMD)

@@ -1,66 +1,86 @@
 // SPDX-License-Identifier: MIT
-// `rkgd`: the rkg server process. So far it opens the store and serves health and stats;
-// the SPARQL Protocol, Graph Store Protocol and task routes are tracked in issues 4 and 5.
-#include <httplib.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
+// `rkgd`: reads the configuration, opens the store, starts the writer queue and the HTTP
+// server, tells systemd it is ready, and on SIGTERM finishes the writes in flight and stops.
+#include <pthread.h>
+#include <systemd/sd-daemon.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "server/config.h"
+#include "server/endpoint.h"
+#include "server/http_server.h"
+#include "server/log.h"
+#include "server/query_service.h"
+#include "server/writer_queue.h"
 #include "storage/quad_store.h"
 
-using namespace rkg::storage;
+using namespace rkg::server;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: rkgd [--db PATH] [--bind ADDR] [--port N] [--read-only]
+/// Pings the systemd watchdog while the store answers reads, if the unit asks for it.
+class Watchdog {
+ public:
+  explicit Watchdog(rkg::storage::QuadStore& store) {
+    std::uint64_t usec = 0;
+    if (sd_watchdog_enabled(0, &usec) <= 0 || usec == 0) return;
+    thread_ = std::thread([this, &store, period = std::chrono::microseconds(usec / 2)] {
+      std::unique_lock lock(mu_);
+      while (!cv_.wait_for(lock, period, [this] { return stop_; })) {
+        try {
+          (void)store.read().count(rkg::storage::QuadPattern{}, 1);
+          sd_notify(0, "WATCHDOG=1");
+        } catch (const std::exception& e) {
+          log(LogLevel::Error, std::string("watchdog: store does not answer: ") + e.what());
+        }
+      }
+    });
+  }
+  ~Watchdog() {
+    {
+      std::lock_guard lock(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
 
-Serves an rkg store over HTTP.
-  --db PATH     SQLite store file (default: ./data/rkg.db; created if missing)
-  --bind ADDR   address to listen on (default: 127.0.0.1)
-  --port N      TCP port (default: 7878)
-  --read-only   open the store read-only
-Routes: GET /health, GET /stats.
-)";
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string db = "data/rkg.db", bind = "127.0.0.1";
-  int port = 7878;
-  StoreOptions so;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "rkgd: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--db") {
-      db = value();
-    } else if (a == "--bind") {
-      bind = value();
-    } else if (a == "--port") {
-      port = std::stoi(value());
-    } else if (a == "--read-only") {
-      so.readOnly = true;
-    } else {
-      std::fprintf(stderr, "rkgd: unknown option %s\n%s", a.c_str(), kUsage);
-      return 2;
-    }
-  }
+  CommandLine cl;
   try {
-    if (auto dir = std::filesystem::path(db).parent_path(); !dir.empty() && !so.readOnly)
+    cl = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "rkgd: %s\n%s", e.what(), usage().c_str());
+    return 2;
+  }
+  if (cl.help) {
+    std::fputs(usage().c_str(), stdout);
+    return 0;
+  }
+  const ServerConfig& config = cl.config;
+  setLogLevel(logLevelFromName(config.logLevel));
+  try {
+    std::vector<std::string> tokens;
+    if (!config.tokenFile.empty()) tokens = readTokenFile(config.tokenFile);
+    if (auto dir = std::filesystem::path(config.db).parent_path(); !dir.empty() && !config.readOnly)
       std::filesystem::create_directories(dir);
     // SIGTERM/SIGINT are taken by a thread with sigwait: a signal handler may not stop the
     // server safely. Blocked before any thread starts so that every thread inherits the mask.
@@ -69,56 +89,46 @@ int main(int argc, char** argv) {
     sigaddset(&stopSignals, SIGTERM);
     sigaddset(&stopSignals, SIGINT);
     pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
-    QuadStore store(db, so);
-    httplib::Server server;
-    server.set_socket_options([](socket_t sock) {
-      int one = 1;
-      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-      setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    });
-    server.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-          std::string msg = "internal error";
-          try {
-            std::rethrow_exception(ep);
-          } catch (const std::exception& e) {
-            msg = e.what();
-          } catch (...) {
-          }
-          res.status = 500;
-          res.set_content(nlohmann::json{{"error", msg}}.dump(), "application/json");
-        });
-    server.Get("/health", [](const httplib::Request&, httplib::Response& res) {
-      res.set_content(R"({"status":"ok"})", "application/json");
-    });
-    server.Get("/stats", [&](const httplib::Request&, httplib::Response& res) {
-      StoreStats s = store.read().stats();
-      res.set_content(nlohmann::json{{"quads", s.quads},
-                                     {"terms", s.terms},
-                                     {"namedGraphs", s.namedGraphs},
-                                     {"fileBytes", s.fileBytes}}
-                          .dump(),
-                      "application/json");
-    });
-    if (!server.bind_to_port(bind, port)) {
-      std::fprintf(stderr, "rkgd: cannot listen on %s:%d\n", bind.c_str(), port);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    rkg::storage::StoreOptions so;
+    so.readOnly = config.readOnly;
+    so.synchronousFull = config.synchronousFull;
+    so.maxReaders = std::max(4, config.maxConcurrentQueries + 4);
+    rkg::storage::QuadStore store(config.db, so);
+    WriterQueue writer(store, config.groupCommitMaxBatch);
+    Metrics metrics;
+    auto queries = makeParseOnlyQueryService();
+    Endpoint endpoint(config, store, writer, *queries, nullptr, tokens, metrics);
+    HttpServer server(config, endpoint);
+    if (!server.bind()) {
+      log(LogLevel::Error, "cannot listen on " + config.bind + ":" + std::to_string(config.port));
       return 1;
     }
-    std::fprintf(stderr, "rkgd: serving %s on http://%s:%d\n", db.c_str(), bind.c_str(), port);
+    log(LogLevel::Info, "serving " + config.db + " on http://" + config.bind + ":" +
+                            std::to_string(server.port()) +
+                            (tokens.empty() ? "" : " (writes need a token)") +
+                            (config.readOnly ? " (read-only)" : ""));
     std::thread stopper([&] {
       int sig = 0;
       sigwait(&stopSignals, &sig);
-      std::fprintf(stderr, "rkgd: signal %d, stopping\n", sig);
+      log(LogLevel::Info, "signal " + std::to_string(sig) + ", stopping");
+      sd_notify(0, "STOPPING=1");
       server.stop();
     });
-    server.listen_after_bind();
+    {
+      Watchdog watchdog(store);
+      sd_notify(0, "READY=1");
+      server.listen();
+    }
     if (stopper.joinable()) {
       pthread_kill(stopper.native_handle(), SIGTERM);  // if listen ended for another reason
       stopper.join();
     }
-    std::fprintf(stderr, "rkgd: stopped\n");
+    writer.stop();  // commits the writes in flight before the store closes
+    log(LogLevel::Info, "stopped");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "rkgd: %s\n", e.what());
+    log(LogLevel::Error, e.what());
     return 1;
   }
   return 0;

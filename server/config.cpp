@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+// Parsing rkgd's config file and command line into a ServerConfig.
+#include "server/config.h"
+
+#include <charconv>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace rkg::server {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+bool parseBool(std::string_view key, std::string_view v) {
+  if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
+  if (v == "false" || v == "no" || v == "off" || v == "0") return false;
+  throw ConfigError(std::string(key) + ": expected true or false, got '" + std::string(v) + "'");
+}
+
+template <class T>
+T parseNumber(std::string_view key, std::string_view v, T min, T max) {
+  T n{};
+  auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+  if (ec != std::errc() || end != v.data() + v.size() || n < min || n > max)
+    throw ConfigError(std::string(key) + ": expected a number from " + std::to_string(min) +
+                      " to " + std::to_string(max) + ", got '" + std::string(v) + "'");
+  return n;
+}
+
+bool isBoolKey(std::string_view key) {
+  return key == "read-only" || key == "union-default-graph" || key == "synchronous-full";
+}
+
+}  // namespace
+
+void applyOption(std::string_view key, std::string_view value, ServerConfig& c) {
+  const std::string v(value);
+  if (key == "db") {
+    c.db = v;
+  } else if (key == "bind") {
+    c.bind = v;
+  } else if (key == "port") {
+    c.port = parseNumber<int>(key, v, 0, 65535);
+  } else if (key == "token-file") {
+    c.tokenFile = v;
+  } else if (key == "read-only") {
+    c.readOnly = parseBool(key, v);
+  } else if (key == "union-default-graph") {
+    c.unionDefaultGraph = parseBool(key, v);
+  } else if (key == "max-body-bytes") {
+    c.maxBodyBytes = parseNumber<std::size_t>(key, v, 1, std::numeric_limits<std::size_t>::max());
+  } else if (key == "query-timeout-ms") {
+    c.queryTimeoutMs = parseNumber<std::uint32_t>(key, v, 0, 86400000);
+  } else if (key == "max-result-rows") {
+    c.maxResultRows = parseNumber<std::uint64_t>(key, v, 0, UINT64_MAX);
+  } else if (key == "max-concurrent-queries") {
+    c.maxConcurrentQueries = parseNumber<int>(key, v, 1, 4096);
+  } else if (key == "retry-after") {
+    c.retryAfterSeconds = parseNumber<int>(key, v, 0, 3600);
+  } else if (key == "threads") {
+    c.threads = parseNumber<int>(key, v, 2, 1024);
+  } else if (key == "cors-origin") {
+    c.corsOrigin = v;
+  } else if (key == "load-dir") {
+    c.loadDir = v;
+  } else if (key == "group-commit-batch") {
+    c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
+  } else if (key == "synchronous-full") {
+    c.synchronousFull = parseBool(key, v);
+  } else if (key == "log-level") {
+    if (v != "error" && v != "warn" && v != "info" && v != "debug")
+      throw ConfigError("log-level: expected error, warn, info or debug, got '" + v + "'");
+    c.logLevel = v;
+  } else {
+    throw ConfigError("unknown option '" + std::string(key) + "'");
+  }
+}
+
+void applyConfigText(std::string_view text, ServerConfig& config, std::string_view origin) {
+  unsigned lineNo = 0;
+  while (!text.empty()) {
+    auto nl = text.find('\n');
+    std::string_view line = trim(text.substr(0, nl));
+    text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
+    ++lineNo;
+    if (line.empty() || line.front() == '#') continue;
+    auto eq = line.find('=');
+    std::string where = std::string(origin) + ":" + std::to_string(lineNo) + ": ";
+    if (eq == std::string_view::npos) throw ConfigError(where + "expected 'key = value'");
+    std::string_view key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+      value = value.substr(1, value.size() - 2);
+    if (key == "config") throw ConfigError(where + "a config file cannot include another");
+    try {
+      applyOption(key, value, config);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + e.what());
+    }
+  }
+}
+
+void applyConfigFile(const std::string& path, ServerConfig& config) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("cannot read config file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  applyConfigText(text.str(), config, path);
+}
+
+CommandLine parseCommandLine(const std::vector<std::string>& args) {
+  CommandLine cl;
+  for (std::size_t i = 0; i < args.size(); ++i)
+    if (args[i] == "--config") {
+      if (i + 1 >= args.size()) throw ConfigError("--config needs a value");
+      applyConfigFile(args[i + 1], cl.config);
+    }
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      cl.help = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) throw ConfigError("unexpected argument '" + a + "'");
+    std::string key = a.substr(2), value;
+    if (auto eq = key.find('='); eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key.resize(eq);
+    } else if (isBoolKey(key)) {
+      value = "true";
+    } else {
+      if (i + 1 >= args.size()) throw ConfigError(a + " needs a value");
+      value = args[++i];
+    }
+    if (key == "config") continue;
+    applyOption(key, value, cl.config);
+  }
+  return cl;
+}
+
+std::string usage() {
+  return R"(usage: rkgd [--config FILE] [options]
+
+Serves an rkg store over HTTP: SPARQL 1.1 Protocol on /sparql, Graph Store Protocol on /data,
+GET /health, GET /metrics, GET /stats. Every option is also a config-file key (key = value).
+  --config FILE              read options from FILE first (flags override it)
+  --db PATH                  SQLite store file (default data/rkg.db; created if missing)
+  --bind ADDR                listen address (default 127.0.0.1)
+  --port N                   TCP port (default 7878)
+  --token-file FILE          bearer tokens (one a line) required on every write route
+  --read-only                open the store read-only; writes get 403
+  --union-default-graph      the default graph of queries is the union of all graphs
+  --max-body-bytes N         larger request bodies get 413 (default 67108864)
+  --query-timeout-ms N       query deadline, then 504 (default 30000; 0: none)
+  --max-result-rows N        rows per answer, then the answer is cut (default 0: no limit)
+  --max-concurrent-queries N beyond this many running queries, 503 + Retry-After (default 16)
+  --retry-after S            the Retry-After of a 503 (default 1)
+  --threads N                HTTP worker threads (default 32)
+  --cors-origin ORIGIN       send Access-Control-Allow-Origin: ORIGIN (default: no CORS)
+  --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
+  --group-commit-batch N     writes that may share one commit (default 64)
+  --synchronous-full         fsync every commit (survives power loss; slower)
+  --log-level LEVEL          error, warn, info or debug (default info)
+)";
+}
+
+std::vector<std::string> readTokenFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read token file " + path);
+  std::vector<std::string> tokens;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::string_view t = trim(line);
+    if (t.empty() || t.front() == '#') continue;
+    tokens.emplace_back(t);
+  }
+  if (tokens.empty()) throw ConfigError("token file " + path + " holds no token");
+  return tokens;
+}
+
+}  // namespace rkg::server

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// rkgd's configuration: defaults, the config file format and the command-line flags.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rkg::server {
+
+/// A bad option value, an unknown option or an unreadable config file.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Everything rkgd can be told. Each field has a config-file key and a flag of the same name
+/// (`key = value` in the file, `--key value` on the command line; booleans take
+/// true/false/yes/no/on/off/1/0 in the file and are bare flags on the command line).
+struct ServerConfig {
+  std::string db = "data/rkg.db";        ///< db: the SQLite store file
+  std::string bind = "127.0.0.1";        ///< bind: listen address
+  int port = 7878;                       ///< port: TCP port (0: any free port)
+  std::string tokenFile;                 ///< token-file: bearer tokens, one a line
+  bool readOnly = false;                 ///< read-only: refuse every write
+  bool unionDefaultGraph = false;        ///< union-default-graph: default graph = all graphs
+  std::size_t maxBodyBytes = 64u << 20;  ///< max-body-bytes: larger requests get 413
+  std::uint32_t queryTimeoutMs = 30000;  ///< query-timeout-ms: deadline, then 504 (0: none)
+  std::uint64_t maxResultRows = 0;       ///< max-result-rows: rows per answer (0: no limit)
+  int maxConcurrentQueries = 16;         ///< max-concurrent-queries: beyond, 503
+  int retryAfterSeconds = 1;             ///< retry-after: Retry-After of a 503
+  int threads = 32;                      ///< threads: HTTP worker threads
+  std::string corsOrigin;                ///< cors-origin: Access-Control-Allow-Origin (off)
+  std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
+  int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
+  bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
+  std::string logLevel = "info";         ///< log-level: error, warn, info, debug
+};
+
+/// Applies `key = value` lines to `config`. Blank lines and lines starting with '#' are
+/// ignored; values may be double-quoted. Throws ConfigError naming the line.
+void applyConfigText(std::string_view text, ServerConfig& config, std::string_view origin);
+
+/// Reads a config file into `config`; throws ConfigError when it cannot be read.
+void applyConfigFile(const std::string& path, ServerConfig& config);
+
+/// Sets one option by its key (as in the file and the flag without "--").
+void applyOption(std::string_view key, std::string_view value, ServerConfig& config);
+
+/// What the command line asked for.
+struct CommandLine {
+  ServerConfig config;
+  bool help = false;
+};
+
+/// Parses argv: `--config FILE` is applied first (wherever it appears), then the other flags
+/// in order, so flags override the file. Throws ConfigError.
+CommandLine parseCommandLine(const std::vector<std::string>& args);
+
+/// The usage text listing every flag.
+std::string usage();
+
+/// Reads bearer tokens: one per line, blank lines and '#' comments ignored. Throws ConfigError
+/// when the file cannot be read or holds no token.
+std::vector<std::string> readTokenFile(const std::string& path);
+
+}  // namespace rkg::server

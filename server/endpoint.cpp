@@ -1,0 +1,438 @@
+// SPDX-License-Identifier: MIT
+// The SPARQL Protocol, Graph Store Protocol, health and metrics routes.
+#include "server/endpoint.h"
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "query/parse/parser.h"
+#include "query/results/format.h"
+#include "query/update/update.h"
+#include "storage/rdf_syntax.h"
+#include "storage/rdf_writer.h"
+
+namespace rkg::server {
+namespace {
+
+using storage::Term;
+
+/// Thrown out of a stream when the client went away, to stop producing.
+struct ClientGone {};
+
+constexpr std::string_view kRdfTypes[] = {"text/turtle", "application/n-triples",
+                                          "application/n-quads", "application/trig"};
+
+/// The RDF syntax for an Accept header (or a `format` name), nullopt for 406.
+std::optional<storage::RdfSyntax> negotiateRdf(const std::string& accept,
+                                               const std::string& format) {
+  if (!format.empty()) {
+    if (auto s = storage::syntaxFromName(format)) return s;
+    if (auto s = storage::syntaxFromMediaType(format)) return s;
+    return std::nullopt;
+  }
+  auto t = query::results::negotiate(accept, kRdfTypes);
+  if (!t) {  // text/plain is N-Triples' old media type; many tools still ask for it
+    if (query::results::quality(accept, "text/plain") > 0) return storage::RdfSyntax::NTriples;
+    return std::nullopt;
+  }
+  return storage::syntaxFromMediaType(*t);
+}
+
+/// Counts a running query for the concurrency limit; released when the reply is gone.
+class QuerySlot {
+ public:
+  explicit QuerySlot(std::atomic<int>& running) : running_(running) { ++running_; }
+  ~QuerySlot() { --running_; }
+  QuerySlot(const QuerySlot&) = delete;
+  QuerySlot& operator=(const QuerySlot&) = delete;
+
+ private:
+  std::atomic<int>& running_;
+};
+
+struct ParsedQuad {
+  Term s, p, o;
+  std::optional<Term> g;
+};
+
+bool constantTimeEqual(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return d == 0;
+}
+
+}  // namespace
+
+Reply errorReply(int status, const std::string& message) {
+  Reply r;
+  r.status = status;
+  r.contentType = "application/json";
+  r.body = nlohmann::json{{"error", message}, {"status", status}}.dump(
+      -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
+Reply errorReply(std::exception_ptr error) {
+  using query::update::UpdateError;
+  try {
+    std::rethrow_exception(error);
+  } catch (const ProtocolError& e) {
+    Reply r = errorReply(e.status, e.what());
+    r.headers = e.headers;
+    return r;
+  } catch (const query::parse::ParseError& e) {
+    return errorReply(400, e.what());
+  } catch (const storage::SyntaxError& e) {
+    return errorReply(400, "line " + std::to_string(e.line) + ", column " +
+                               std::to_string(e.column) + ": " + e.what());
+  } catch (const UpdateError& e) {
+    int status = e.kind == UpdateError::Kind::Forbidden        ? 403
+                 : e.kind == UpdateError::Kind::NotImplemented ? 501
+                                                               : 400;
+    return errorReply(status, e.what());
+  } catch (const NotImplemented& e) {
+    return errorReply(501, e.what());
+  } catch (const QueryTimeout& e) {
+    return errorReply(504, e.what());
+  } catch (const WriterStopped& e) {
+    return errorReply(503, e.what());
+  } catch (const std::exception& e) {
+    return errorReply(500, e.what());
+  } catch (...) {
+    return errorReply(500, "internal error");
+  }
+}
+
+Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
+                   QueryService& queries, query::update::PatternEvaluator* evaluator,
+                   std::vector<std::string> tokens, Metrics& metrics)
+    : config_(config),
+      store_(store),
+      writer_(writer),
+      queries_(queries),
+      evaluator_(evaluator),
+      tokens_(std::move(tokens)),
+      metrics_(metrics) {}
+
+void Endpoint::authorizeWrite(const HttpRequest& request) const {
+  if (config_.readOnly) throw ProtocolError(403, "the server is read-only");
+  if (tokens_.empty()) return;
+  auto token = bearerToken(request);
+  if (!token)
+    throw ProtocolError(401, "this route needs a bearer token",
+                        {{"WWW-Authenticate", "Bearer realm=\"rkg\""}});
+  for (const auto& t : tokens_)
+    if (constantTimeEqual(t, *token)) return;
+  throw ProtocolError(403, "the bearer token is not accepted");
+}
+
+std::string Endpoint::freshBlankPrefix() {
+  static std::atomic<std::uint64_t> counter{0};
+  static const std::uint64_t seed =
+      std::random_device{}() ^
+      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "b%llx%llx_",
+                static_cast<unsigned long long>(seed & 0xffffffffffULL),
+                static_cast<unsigned long long>(++counter));
+  return buf;
+}
+
+Reply Endpoint::sparql(const HttpRequest& http) {
+  auto start = std::chrono::steady_clock::now();
+  Metrics::Kind kind = Metrics::Other;
+  Reply reply;
+  try {
+    SparqlRequest req = parseSparqlRequest(http, config_.unionDefaultGraph);
+    if (auto* q = std::get_if<QueryRequest>(&req)) {
+      kind = Metrics::Query;
+      reply = query(*q);
+    } else if (auto* u = std::get_if<UpdateRequest>(&req)) {
+      kind = Metrics::Update;
+      reply = update(http, *u);
+    } else {
+      reply = serviceDescription(http, std::get<ServiceDescriptionRequest>(req));
+    }
+  } catch (...) {
+    reply = errorReply(std::current_exception());
+  }
+  metrics_.record(kind, reply.status,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return reply;
+}
+
+Reply Endpoint::query(const QueryRequest& request) {
+  std::shared_ptr<PreparedQuery> prepared = queries_.prepare(request);
+  Reply r;
+  std::optional<query::results::Format> format;
+  std::optional<storage::RdfSyntax> syntax;
+  if (prepared->kind() == AnswerKind::Graph) {
+    syntax = negotiateRdf(request.accept, request.format);
+    if (!syntax)
+      throw ProtocolError(406,
+                          "no acceptable RDF syntax (offer: Turtle, N-Triples, N-Quads, TriG)");
+    r.contentType = std::string(storage::mediaType(*syntax));
+  } else {
+    format = request.format.empty() ? query::results::negotiateFormat(request.accept)
+                                    : query::results::parseFormat(request.format);
+    if (!format)
+      throw ProtocolError(406, "no acceptable results format (offer: JSON, XML, CSV, TSV)");
+    r.contentType = std::string(query::results::mediaType(*format));
+    if (*format == query::results::Format::Csv || *format == query::results::Format::Tsv)
+      r.contentType += "; charset=utf-8";
+  }
+  if (metrics_.queriesRunning.load() >= config_.maxConcurrentQueries) {
+    ++metrics_.rejectedBusy;
+    throw ProtocolError(503, "too many queries at once; retry later",
+                        {{"Retry-After", std::to_string(config_.retryAfterSeconds)}});
+  }
+  auto slot = std::make_shared<QuerySlot>(metrics_.queriesRunning);
+  auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
+  QueryLimits limits;
+  if (config_.queryTimeoutMs > 0)
+    limits.deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.queryTimeoutMs);
+  limits.maxRows = config_.maxResultRows;
+  r.stream = [prepared, snapshot, slot, limits, format, syntax](const Reply::Write& write) {
+    auto sink = [&](std::string_view chunk) {
+      if (!write(chunk)) throw ClientGone{};
+    };
+    try {
+      if (format) {
+        auto writer = query::results::makeWriter(*format, sink);
+        prepared->run(*snapshot, limits, writer.get(), nullptr);
+      } else {
+        storage::RdfWriter out(*syntax, sink);
+        TripleSink triples = [&](const storage::TermView& s, const storage::TermView& p,
+                                 const storage::TermView& o) { out.write(s, p, o); };
+        prepared->run(*snapshot, limits, nullptr, &triples);
+        out.finish();
+      }
+    } catch (const ClientGone&) {
+    }
+  };
+  return r;
+}
+
+Reply Endpoint::update(const HttpRequest& http, const UpdateRequest& request) {
+  authorizeWrite(http);
+  auto parsed = query::parse::parseUpdate(request.text);
+  query::update::UpdateOptions options;
+  options.loadDir = config_.loadDir;
+  options.usingGraphs = request.usingGraphs;
+  options.usingNamedGraphs = request.usingNamedGraphs;
+  options.blankPrefix = freshBlankPrefix();
+  options.evaluator = evaluator_;
+  query::update::UpdateResult result;
+  writer_.run(
+      [&](storage::WriteTxn& txn) { result = query::update::execute(txn, parsed, options); });
+  Reply r;
+  r.contentType = "application/json";
+  r.body = nlohmann::json{{"operations", result.operations},
+                          {"inserted", result.inserted},
+                          {"deleted", result.deleted}}
+               .dump();
+  return r;
+}
+
+Reply Endpoint::serviceDescription(const HttpRequest& http, const ServiceDescriptionRequest&) {
+  std::string host = http.header("host");
+  if (host.empty()) host = config_.bind + ":" + std::to_string(config_.port);
+  std::string ttl =
+      "@prefix sd: <http://www.w3.org/ns/sparql-service-description#> .\n"
+      "@prefix fmt: <http://www.w3.org/ns/formats/> .\n\n"
+      "[] a sd:Service ;\n"
+      "  sd:endpoint <http://" +
+      host +
+      "/sparql> ;\n"
+      "  sd:supportedLanguage sd:SPARQL11Query, sd:SPARQL11Update ;\n"
+      "  sd:resultFormat fmt:SPARQL_Results_JSON, fmt:SPARQL_Results_XML, fmt:SPARQL_Results_CSV,\n"
+      "    fmt:SPARQL_Results_TSV, fmt:N-Triples, fmt:Turtle, fmt:N-Quads, fmt:TriG ;\n"
+      "  sd:inputFormat fmt:N-Triples, fmt:Turtle, fmt:N-Quads, fmt:TriG ;\n";
+  if (config_.unionDefaultGraph) ttl += "  sd:feature sd:UnionDefaultGraph ;\n";
+  ttl += "  sd:defaultDataset [ a sd:Dataset ; sd:defaultGraph [ a sd:Graph ] ] .\n";
+  Reply r;
+  r.contentType = "text/turtle; charset=utf-8";
+  r.body = std::move(ttl);
+  return r;
+}
+
+Reply Endpoint::graphStore(const HttpRequest& http) {
+  auto start = std::chrono::steady_clock::now();
+  Metrics::Kind kind = Metrics::GraphRead;
+  Reply reply;
+  try {
+    GraphStoreRequest req = parseGraphStoreRequest(http);
+    if (req.isWrite()) {
+      kind = Metrics::GraphWrite;
+      authorizeWrite(http);
+      reply = graphWrite(req);
+    } else {
+      reply = graphRead(req);
+    }
+  } catch (...) {
+    reply = errorReply(std::current_exception());
+  }
+  metrics_.record(kind, reply.status,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return reply;
+}
+
+Reply Endpoint::graphRead(const GraphStoreRequest& req) {
+  auto syntax = negotiateRdf(req.accept, "");
+  if (!syntax)
+    throw ProtocolError(406, "no acceptable RDF syntax (offer: Turtle, N-Triples, N-Quads, TriG)");
+  auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
+  storage::TermId g = storage::kDefaultGraph;
+  if (req.graph) {
+    auto id = snapshot->lookup(Term::iri(*req.graph));
+    if (!id || !snapshot->graphExists(*id))
+      throw ProtocolError(404, "no graph <" + *req.graph + ">");
+    g = *id;
+  }
+  Reply r;
+  r.contentType = std::string(storage::mediaType(*syntax));
+  if (req.method == GraphStoreRequest::Method::Head) return r;
+  std::optional<Term> graphTerm;
+  if (req.graph) graphTerm = Term::iri(*req.graph);
+  r.stream = [snapshot, g, syntax, graphTerm](const Reply::Write& write) {
+    try {
+      storage::RdfWriter out(*syntax, [&](std::string_view c) {
+        if (!write(c)) throw ClientGone{};
+      });
+      storage::QuadPattern pat;
+      pat.g = g;
+      auto cursor = snapshot->scan(pat);
+      std::unordered_map<storage::TermId, Term> cache;
+      auto term = [&](storage::TermId id) -> const Term& {
+        auto it = cache.find(id);
+        if (it == cache.end()) {
+          if (cache.size() > 100000) cache.clear();
+          it = cache.emplace(id, snapshot->decode(id)).first;
+        }
+        return it->second;
+      };
+      for (storage::Quad q; cursor.next(q);) {
+        Term s = term(q.s), p = term(q.p), o = term(q.o);
+        out.write(s.view(), p.view(), o.view(),
+                  graphTerm ? graphTerm->view() : storage::TermView{});
+      }
+      out.finish();
+    } catch (const ClientGone&) {
+    }
+  };
+  return r;
+}
+
+Reply Endpoint::graphWrite(const GraphStoreRequest& req) {
+  using M = GraphStoreRequest::Method;
+  std::vector<ParsedQuad> quads;
+  if (req.method != M::Delete) {
+    if (req.contentType.empty()) throw ProtocolError(415, "the body needs a Content-Type");
+    auto syntax = storage::syntaxFromMediaType(req.contentType);
+    if (!syntax && req.contentType == "text/plain") syntax = storage::RdfSyntax::NTriples;
+    if (!syntax)
+      throw ProtocolError(415, "unsupported Content-Type '" + req.contentType +
+                                   "' (use text/turtle, application/n-triples, "
+                                   "application/n-quads or application/trig)");
+    storage::ParseOptions po;
+    po.syntax = *syntax;
+    po.baseIri = req.graph.value_or("http://localhost/data");
+    po.blankPrefix = freshBlankPrefix();
+    storage::parseString(
+        req.body, po,
+        [&](const storage::TermView& s, const storage::TermView& p, const storage::TermView& o,
+            const storage::TermView&) {
+          quads.push_back({Term::fromView(s), Term::fromView(p), Term::fromView(o), std::nullopt});
+        });
+  }
+  bool created = false, missing = false;
+  writer_.run([&](storage::WriteTxn& txn) {
+    created = missing = false;
+    storage::TermId g = storage::kDefaultGraph;
+    if (req.graph) {
+      auto id = txn.lookup(Term::iri(*req.graph));
+      bool exists = id && txn.graphExists(*id);
+      if (req.method == M::Delete) {
+        if (!exists) {
+          missing = true;
+          return;
+        }
+        txn.clearGraph(*id, true);
+        return;
+      }
+      g = id ? *id : txn.intern(Term::iri(*req.graph));
+      created = !exists;
+      if (created) txn.createGraph(g);
+    }
+    if (req.method == M::Delete) {
+      txn.clearGraph(g, false);
+      return;
+    }
+    if (req.method == M::Put) txn.clearGraph(g, false);
+    for (const auto& q : quads)
+      txn.insert(storage::Quad{txn.intern(q.s), txn.intern(q.p), txn.intern(q.o), g});
+  });
+  if (missing) throw ProtocolError(404, "no graph <" + *req.graph + ">");
+  Reply r;
+  r.status = created ? 201 : 204;
+  return r;
+}
+
+Reply Endpoint::health() {
+  try {
+    auto txn = store_.read();
+    (void)txn.count(storage::QuadPattern{}, 1);
+    Reply r;
+    r.contentType = "application/json";
+    r.body = R"({"status":"ok"})";
+    return r;
+  } catch (...) {
+    return errorReply(503, "the store does not answer");
+  }
+}
+
+Reply Endpoint::stats() {
+  storage::StoreStats s = store_.read().stats();
+  Reply r;
+  r.contentType = "application/json";
+  r.body = nlohmann::json{{"quads", s.quads},
+                          {"terms", s.terms},
+                          {"namedGraphs", s.namedGraphs},
+                          {"fileBytes", s.fileBytes}}
+               .dump();
+  return r;
+}
+
+Reply Endpoint::metrics() {
+  std::string out = metrics_.render();
+  WriterQueue::Stats w = writer_.stats();
+  auto counter = [&](const char* name, const char* help, std::uint64_t v,
+                     const char* type = "counter") {
+    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" +
+           name + " " + std::to_string(v) + "\n";
+  };
+  counter("rkg_writes_total", "Writes committed through the writer queue.", w.writes);
+  counter("rkg_writes_failed_total", "Writes that failed (no effect).", w.failed);
+  counter("rkg_commits_total", "Transactions committed (group commit).", w.commits);
+  counter("rkg_write_queue_length", "Writes waiting for the writer.", w.queued, "gauge");
+  std::error_code ec;
+  std::uint64_t bytes = 0;
+  for (const char* suffix : {"", "-wal"}) {
+    auto n = std::filesystem::file_size(store_.path() + suffix, ec);
+    if (!ec) bytes += n;
+  }
+  counter("rkg_store_bytes", "Size of the store file and its write-ahead log.", bytes, "gauge");
+  counter("rkg_executor_running", "1 while the task executor runs a task (no executor yet: 0).", 0,
+          "gauge");
+  Reply r;
+  r.contentType = "text/plain; version=0.0.4";
+  r.body = std::move(out);
+  return r;
+}
+
+}  // namespace rkg::server

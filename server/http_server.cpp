@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// Route registration and the translation between httplib's request/response and ours.
+#include "server/http_server.h"
+
+#include <httplib.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "server/log.h"
+
+namespace rkg::server {
+namespace {
+
+HttpRequest toRequest(const httplib::Request& req) {
+  HttpRequest r;
+  r.method = req.method;
+  r.path = req.path;
+  if (auto q = req.target.find('?'); q != std::string::npos) r.query = req.target.substr(q + 1);
+  for (const auto& [k, v] : req.headers) {
+    std::string name = k;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    r.headers.emplace_back(std::move(name), v);
+  }
+  r.body = req.body;
+  return r;
+}
+
+void apply(Reply reply, httplib::Response& res) {
+  res.status = reply.status;
+  for (auto& [k, v] : reply.headers) res.set_header(k.c_str(), v);
+  if (reply.stream) {
+    auto stream = std::move(reply.stream);
+    res.set_chunked_content_provider(reply.contentType, [stream](size_t, httplib::DataSink& sink) {
+      try {
+        stream([&](std::string_view c) { return sink.write(c.data(), c.size()); });
+      } catch (const std::exception& e) {  // headers are gone: all we can do is cut the body
+        log(LogLevel::Warn, std::string("response cut: ") + e.what());
+        return false;
+      }
+      sink.done();
+      return true;
+    });
+  } else if (!reply.contentType.empty()) {
+    res.set_content(std::move(reply.body), reply.contentType.c_str());
+  }
+}
+
+}  // namespace
+
+HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
+    : config_(config), endpoint_(endpoint), http_(std::make_unique<httplib::Server>()) {
+  auto& s = *http_;
+  int threads = config_.threads;
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  s.set_payload_max_length(config_.maxBodyBytes);
+  s.set_socket_options([](socket_t sock) {
+    int one = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  });
+  s.set_exception_handler(
+      [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        Reply r = errorReply(ep);
+        log(LogLevel::Error, req.method + " " + req.path + ": " + r.body);
+        apply(std::move(r), res);
+      });
+  s.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    if (res.status >= 500)
+      log(LogLevel::Warn, req.method + " " + req.path + " -> " + std::to_string(res.status));
+    else if (logEnabled(LogLevel::Debug))
+      log(LogLevel::Debug, req.method + " " + req.path + " -> " + std::to_string(res.status));
+  });
+  if (!config_.corsOrigin.empty()) {
+    std::string origin = config_.corsOrigin;
+    s.set_post_routing_handler([origin](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Access-Control-Allow-Origin", origin);
+      res.set_header("Vary", "Origin");
+    });
+    s.Options(R"(/(sparql|data))", [](const httplib::Request&, httplib::Response& res) {
+      res.status = 204;
+      res.set_header("Access-Control-Allow-Methods", "GET, HEAD, POST, PUT, DELETE, OPTIONS");
+      res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Accept");
+      res.set_header("Access-Control-Max-Age", "600");
+    });
+  }
+  auto sparql = [this](const httplib::Request& req, httplib::Response& res) {
+    apply(endpoint_.sparql(toRequest(req)), res);
+  };
+  auto data = [this](const httplib::Request& req, httplib::Response& res) {
+    apply(endpoint_.graphStore(toRequest(req)), res);
+  };
+  s.Get("/sparql", sparql)
+      .Post("/sparql", sparql)
+      .Put("/sparql", sparql)
+      .Delete("/sparql", sparql)
+      .Patch("/sparql", sparql);
+  s.Get("/data", data)
+      .Put("/data", data)
+      .Post("/data", data)
+      .Delete("/data", data)
+      .Patch("/data", data);
+  s.Get("/health", [this](const httplib::Request&, httplib::Response& res) {
+    apply(endpoint_.health(), res);
+  });
+  s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+    apply(endpoint_.metrics(), res);
+  });
+  s.Get("/stats",
+        [this](const httplib::Request&, httplib::Response& res) { apply(endpoint_.stats(), res); });
+}
+
+HttpServer::~HttpServer() = default;
+
+bool HttpServer::bind() {
+  if (config_.port == 0) {
+    port_ = http_->bind_to_any_port(config_.bind);
+    return port_ > 0;
+  }
+  port_ = config_.port;
+  return http_->bind_to_port(config_.bind, config_.port);
+}
+
+void HttpServer::listen() { http_->listen_after_bind(); }
+
+void HttpServer::stop() { http_->stop(); }
+
+}  // namespace rkg::server

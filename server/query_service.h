@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// The narrow interface through which the server answers SPARQL queries.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "query/results/writer.h"
+#include "server/protocol.h"
+#include "storage/quad_store.h"
+#include "storage/term.h"
+
+namespace rkg::server {
+
+/// The shape of an answer, known once the query is parsed (it decides content negotiation).
+enum class AnswerKind { Solutions, Boolean, Graph };
+
+/// Receives the triples of a CONSTRUCT or DESCRIBE answer.
+using TripleSink = std::function<void(const storage::TermView& s, const storage::TermView& p,
+                                      const storage::TermView& o)>;
+
+/// The query's limits.
+struct QueryLimits {
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  std::uint64_t maxRows = 0;  ///< 0: no limit
+};
+
+/// The query ran past its deadline (HTTP 504).
+class QueryTimeout : public std::runtime_error {
+ public:
+  QueryTimeout() : std::runtime_error("the query ran past its deadline") {}
+};
+
+/// A feature the server cannot run (HTTP 501).
+class NotImplemented : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A parsed query ready to run on a snapshot.
+class PreparedQuery {
+ public:
+  virtual ~PreparedQuery() = default;
+  virtual AnswerKind kind() const = 0;
+  /// Streams the answer: Solutions/Boolean into `rows`, Graph into `triples`.
+  virtual void run(const storage::Snapshot& snapshot, const QueryLimits& limits,
+                   query::results::ResultsWriter* rows, const TripleSink* triples) = 0;
+  /// The plan, for EXPLAIN.
+  virtual std::string explain(const storage::Snapshot& snapshot) = 0;
+};
+
+/// Turns protocol query requests into prepared queries. prepare() throws
+/// query::parse::ParseError for bad queries (HTTP 400).
+class QueryService {
+ public:
+  virtual ~QueryService() = default;
+  virtual std::unique_ptr<PreparedQuery> prepare(const QueryRequest& request) = 0;
+};
+
+/// The query service of a build without the query engine: it parses (so malformed queries
+/// still get 400 with the parser's position) and then answers 501.
+std::unique_ptr<QueryService> makeParseOnlyQueryService();
+
+}  // namespace rkg::server
