@@ -127,11 +127,18 @@ bool isInternal(std::string_view var) { return !var.empty() && (var[0] == '?' ||
 class Translator {
  public:
   Op group(const ast::GroupGraphPattern& g) {
-    // §18.2.2.6 Translate(GroupGraphPattern)
+    std::vector<Expr> filters;
+    Op body = groupBody(g, filters);
+    return filter(std::move(filters), std::move(body));
+  }
+
+  // §18.2.2.6 Translate(GroupGraphPattern), with the group's own FILTERs returned apart:
+  // OPTIONAL takes exactly those as its LeftJoin condition (a filter of a nested group stays
+  // inside the right-hand side even though the empty-BGP join around it folds away).
+  Op groupBody(const ast::GroupGraphPattern& g, std::vector<Expr>& filters) {
     if (g.elements.size() == 1 && std::holds_alternative<ast::SubSelectElement>(g.elements[0].v))
       return queryOp(*std::get<ast::SubSelectElement>(g.elements[0].v).query);
     Op result = emptyBgp();
-    std::vector<Expr> filters;
     for (const auto& e : g.elements) {
       std::visit(
           [&](const auto& x) {
@@ -139,14 +146,9 @@ class Translator {
             if constexpr (std::is_same_v<T, ast::TriplesBlock>) {
               result = join(std::move(result), triples(x.triples));
             } else if constexpr (std::is_same_v<T, ast::OptionalElement>) {
-              Op a = group(x.group);
-              if (a.is<Filter>()) {
-                auto& f = a.as<Filter>();
-                Op inner = std::move(*f.input);
-                result = leftJoin(std::move(result), std::move(inner), std::move(f.exprs));
-              } else {
-                result = leftJoin(std::move(result), std::move(a), {});
-              }
+              std::vector<Expr> condition;
+              Op a = groupBody(x.group, condition);
+              result = leftJoin(std::move(result), std::move(a), std::move(condition));
             } else if constexpr (std::is_same_v<T, ast::MinusElement>) {
               result = minus(std::move(result), group(x.group));
             } else if constexpr (std::is_same_v<T, ast::UnionElement>) {
@@ -170,7 +172,7 @@ class Translator {
           },
           e.v);
     }
-    return filter(std::move(filters), std::move(result));
+    return result;
   }
 
   // The WHERE clause plus solution modifiers of a (sub-)query (§18.2.4, §18.2.5).

@@ -227,16 +227,6 @@ void Lexer::fail(const std::string& msg) const {
   throw ParseError(msg, line_, columnOf(text_, lineStart_, pos_));
 }
 
-void Lexer::advance(std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (text_[pos_] == '\n') {
-      ++line_;
-      lineStart_ = pos_ + 1;
-    }
-    ++pos_;
-  }
-}
-
 void Lexer::skipSpaceAndComments() {
   while (pos_ < text_.size()) {
     char c = text_[pos_];

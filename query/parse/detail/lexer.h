@@ -89,16 +89,11 @@ class Lexer {
   char peekc(std::size_t ahead = 0) const {
     return pos_ + ahead < text_.size() ? text_[pos_ + ahead] : '\0';
   }
-  void advance(std::size_t n);
 
   std::string_view text_;
   std::size_t pos_ = 0;
   unsigned line_ = 1;
   std::size_t lineStart_ = 0;
-  // position of the token being lexed, for errors
-  unsigned tokLine_ = 1;
-  std::size_t tokStart_ = 0;
-  std::size_t tokLineStart_ = 0;
 };
 
 /// The 1-based column (in code points) of byte `offset` on the line starting at `lineStart`.

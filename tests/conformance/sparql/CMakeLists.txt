@@ -10,3 +10,7 @@ if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
   add_test(NAME conformance.sparql11
            COMMAND rkg_sparql_conformance --no-skip-list ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
 endif()
+
+add_executable(rkg_sparql_manifest_tests manifest_test.cpp)
+target_link_libraries(rkg_sparql_manifest_tests PRIVATE rkg_sparql_test_manifest GTest::gtest_main)
+gtest_discover_tests(rkg_sparql_manifest_tests TEST_PREFIX "conformance.sparql.")
