@@ -10,7 +10,7 @@
 
 #include "query/parse/parser.h"
 #include "query/results/format.h"
-#include "query/update/update.h"
+#include "server/update/update.h"
 #include "storage/rdf_syntax.h"
 #include "storage/rdf_writer.h"
 
@@ -77,7 +77,7 @@ Reply errorReply(int status, const std::string& message) {
 }
 
 Reply errorReply(std::exception_ptr error) {
-  using query::update::UpdateError;
+  using update::UpdateError;
   try {
     std::rethrow_exception(error);
   } catch (const ProtocolError& e) {
@@ -108,7 +108,7 @@ Reply errorReply(std::exception_ptr error) {
 }
 
 Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
-                   QueryService& queries, query::update::PatternEvaluator* evaluator,
+                   QueryService& queries, update::PatternEvaluator* evaluator,
                    std::vector<std::string> tokens, Metrics& metrics)
     : config_(config),
       store_(store),
@@ -221,15 +221,14 @@ Reply Endpoint::query(const QueryRequest& request) {
 Reply Endpoint::update(const HttpRequest& http, const UpdateRequest& request) {
   authorizeWrite(http);
   auto parsed = query::parse::parseUpdate(request.text);
-  query::update::UpdateOptions options;
+  update::UpdateOptions options;
   options.loadDir = config_.loadDir;
   options.usingGraphs = request.usingGraphs;
   options.usingNamedGraphs = request.usingNamedGraphs;
   options.blankPrefix = freshBlankPrefix();
   options.evaluator = evaluator_;
-  query::update::UpdateResult result;
-  writer_.run(
-      [&](storage::WriteTxn& txn) { result = query::update::execute(txn, parsed, options); });
+  update::UpdateResult result;
+  writer_.run([&](storage::WriteTxn& txn) { result = update::execute(txn, parsed, options); });
   Reply r;
   r.contentType = "application/json";
   r.body = nlohmann::json{{"operations", result.operations},

@@ -16,7 +16,7 @@
 #include "server/writer_queue.h"
 #include "storage/quad_store.h"
 
-namespace rkg::query::update {
+namespace rkg::server::update {
 class PatternEvaluator;
 }
 
@@ -45,7 +45,7 @@ class Endpoint {
  public:
   /// `tokens` empty: writes need no token. `evaluator` may be null (no WHERE updates).
   Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
-           QueryService& queries, query::update::PatternEvaluator* evaluator,
+           QueryService& queries, update::PatternEvaluator* evaluator,
            std::vector<std::string> tokens, Metrics& metrics);
 
   /// /sparql: SPARQL 1.1 Protocol (query, update, service description).
@@ -74,7 +74,7 @@ class Endpoint {
   storage::QuadStore& store_;
   WriterQueue& writer_;
   QueryService& queries_;
-  query::update::PatternEvaluator* evaluator_;
+  update::PatternEvaluator* evaluator_;
   std::vector<std::string> tokens_;
   Metrics& metrics_;
 };
