@@ -8,7 +8,7 @@ target_link_libraries(rkg_sparql_conformance PRIVATE rkg_sparql_test_manifest rk
 
 if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
   add_test(NAME conformance.sparql11
-           COMMAND rkg_sparql_conformance --no-skip-list ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
+           COMMAND rkg_sparql_conformance ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
 endif()
 
 add_executable(rkg_sparql_manifest_tests manifest_test.cpp)
