@@ -1,7 +1,21 @@
 # SPDX-License-Identifier: MIT
-# Executor parts: behaviour trees, perception, visual-servoing control, then the executor itself.
-foreach(part bt perception control)
+# Executor parts: behaviour trees, perception, visual-servoing control, task graphs, then the
+# executor itself (pull -> specify -> tick -> conceptualize -> abstract -> union).
+foreach(part bt perception control task)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+if(TARGET rkg_task AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/executor.cpp)
+  find_package(nlohmann_json REQUIRED)
+  add_library(rkg_executor
+    abstraction.cpp
+    conceptualizer.cpp
+    executor.cpp
+    task_service.cpp
+    detail/store_event_writer.cpp
+  )
+  target_link_libraries(rkg_executor PUBLIC rkg_task rkg_bt rkg_storage Threads::Threads
+                        PRIVATE nlohmann_json::nlohmann_json)
+endif()

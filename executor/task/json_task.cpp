@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+// JSON task submissions, parsed with nlohmann-json into task descriptions.
+#include "executor/task/json_task.h"
+
+#include <nlohmann/json.hpp>
+
+namespace rkg::task {
+
+using nlohmann::json;
+
+namespace {
+
+bool isAbsoluteIri(std::string_view s) {
+  return s.starts_with("http://") || s.starts_with("https://") || s.starts_with("urn:");
+}
+
+class Reader {
+ public:
+  explicit Reader(const Vocabulary& v) : vocab_(v) {}
+
+  std::string name(const json& j, const std::string& path) const {
+    if (!j.is_string() || j.get<std::string>().empty())
+      throw TaskGraphError(path, "must be a non-empty string");
+    const std::string s = j.get<std::string>();
+    if (isAbsoluteIri(s)) return s;
+    if (s.find_first_of(" <>\"{}|^`\\") != std::string::npos)
+      throw TaskGraphError(path, "\"" + s + "\" is not a valid name");
+    return vocab_.kgr(s);
+  }
+
+  std::string scalar(const json& j, const std::string& path) const {
+    if (j.is_string()) return j.get<std::string>();
+    if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+    if (j.is_number()) return j.dump();
+    throw TaskGraphError(path, "must be a string, number or boolean");
+  }
+
+  bt::NodeSpec node(const json& j, const std::string& path) const {
+    if (!j.is_object()) throw TaskGraphError(path, "a tree node must be an object");
+    for (const auto& [key, value] : j.items()) {
+      (void)value;
+      if (key != "type" && key != "name" && key != "params" && key != "children")
+        throw TaskGraphError(path, "unknown key \"" + key + "\"");
+    }
+    bt::NodeSpec spec;
+    if (!j.contains("type") || !j["type"].is_string() || j["type"].get<std::string>().empty())
+      throw TaskGraphError(path, "needs a \"type\" string");
+    spec.type = j["type"].get<std::string>();
+    if (j.contains("name")) {
+      if (!j["name"].is_string()) throw TaskGraphError(path + ".name", "must be a string");
+      spec.name = j["name"].get<std::string>();
+    }
+    if (j.contains("params")) {
+      const json& params = j["params"];
+      if (!params.is_object()) throw TaskGraphError(path + ".params", "must be an object");
+      for (const auto& [key, value] : params.items()) {
+        const std::string p = path + ".params." + key;
+        if (key == "targets" && value.is_array()) {
+          std::vector<std::string> iris;
+          for (std::size_t i = 0; i < value.size(); ++i)
+            iris.push_back(name(value[i], p + "[" + std::to_string(i) + "]"));
+          std::sort(iris.begin(), iris.end());
+          std::string joined;
+          for (const auto& s : iris) joined += (joined.empty() ? "" : " ") + s;
+          spec.params.set(key, joined);
+        } else if (key == "features" && value.is_array()) {
+          std::string joined;
+          for (std::size_t i = 0; i < value.size(); ++i) {
+            const json& f = value[i];
+            const std::string fp = p + "[" + std::to_string(i) + "]";
+            if (!f.is_object() || !f.contains("u") || !f.contains("v") || !f["u"].is_number() ||
+                !f["v"].is_number())
+              throw TaskGraphError(fp, "a feature is {\"u\": number, \"v\": number, \"of\": name}");
+            std::string enc = f["u"].dump() + " " + f["v"].dump();
+            if (f.contains("of")) enc += " " + name(f["of"], fp + ".of");
+            joined += (joined.empty() ? "" : ";") + enc;
+          }
+          spec.params.set(key, joined);
+        } else {
+          spec.params.set(key, scalar(value, p));
+        }
+      }
+    }
+    if (j.contains("children")) {
+      const json& children = j["children"];
+      if (!children.is_array()) throw TaskGraphError(path + ".children", "must be an array");
+      for (std::size_t i = 0; i < children.size(); ++i)
+        spec.children.push_back(node(children[i], path + ".children[" + std::to_string(i) + "]"));
+    }
+    return spec;
+  }
+
+ private:
+  const Vocabulary& vocab_;
+};
+
+/// Gives every unnamed node "<type>_<pre-order index>", as the registry would.
+void nameNodes(bt::NodeSpec& spec, int& counter) {
+  int id = counter++;
+  if (spec.name.empty()) spec.name = spec.type + "_" + std::to_string(id);
+  for (auto& c : spec.children) nameNodes(c, counter);
+}
+
+}  // namespace
+
+std::string requestedJsonId(std::string_view text) {
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("id") || !j["id"].is_string()) return {};
+  return j["id"].get<std::string>();
+}
+
+TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
+                              std::string_view assignedId) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw TaskGraphError("$", std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw TaskGraphError("$", "a task must be a JSON object");
+  static const char* const kKeys[] = {"id",          "context",     "objects",  "actor", "place",
+                                      "controlMode", "combination", "tickRate", "tree"};
+  for (const auto& [key, value] : j.items()) {
+    (void)value;
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
+      throw TaskGraphError("$", "unknown key \"" + key + "\"");
+  }
+  Reader r(vocab);
+  TaskDescription task;
+  const std::string id(assignedId);
+  task.iri = vocab.taskIri(id);
+  if (j.contains("context")) {
+    const json& c = j["context"];
+    if (c.is_string()) {
+      task.contextIri = vocab.kgr("ctx_" + id);
+      task.contextLabel = c.get<std::string>();
+    } else if (c.is_object()) {
+      task.contextIri =
+          c.contains("iri") ? r.name(c["iri"], "$.context.iri") : vocab.kgr("ctx_" + id);
+      if (c.contains("label")) task.contextLabel = r.scalar(c["label"], "$.context.label");
+    } else {
+      throw TaskGraphError("$.context", "must be a string or {\"iri\", \"label\"}");
+    }
+  }
+  if (j.contains("objects")) {
+    const json& objs = j["objects"];
+    if (!objs.is_array()) throw TaskGraphError("$.objects", "must be an array");
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const std::string p = "$.objects[" + std::to_string(i) + "]";
+      const json& o = objs[i];
+      TaskObject obj;
+      if (o.is_string()) {
+        obj.iri = r.name(o, p);
+      } else if (o.is_object() && o.contains("name")) {
+        obj.iri = r.name(o["name"], p + ".name");
+        if (o.contains("label")) obj.label = r.scalar(o["label"], p + ".label");
+        if (o.contains("dbpedia")) {
+          const json& d = o["dbpedia"];
+          if (!d.is_string() || d.get<std::string>().empty())
+            throw TaskGraphError(p + ".dbpedia", "must be a DBpedia resource name or IRI");
+          const std::string s = d.get<std::string>();
+          obj.sameAs.push_back(isAbsoluteIri(s) ? s : std::string(kDbr) + s);
+        }
+      } else {
+        throw TaskGraphError(p, "an object is a name or {\"name\", \"dbpedia\", \"label\"}");
+      }
+      task.objects.push_back(std::move(obj));
+    }
+    std::sort(task.objects.begin(), task.objects.end(),
+              [](const TaskObject& a, const TaskObject& b) { return a.iri < b.iri; });
+  }
+  if (j.contains("actor")) task.actor = r.name(j["actor"], "$.actor");
+  if (j.contains("place")) task.place = r.name(j["place"], "$.place");
+  if (j.contains("controlMode")) {
+    const std::string m = r.scalar(j["controlMode"], "$.controlMode");
+    if (m == "velocity")
+      task.controlMode = vocab.kgs("VelocityControl");
+    else if (m == "waypoint")
+      task.controlMode = vocab.kgs("WaypointControl");
+    else
+      throw TaskGraphError("$.controlMode", "must be \"velocity\" or \"waypoint\"");
+  }
+  if (j.contains("combination")) {
+    const std::string m = r.scalar(j["combination"], "$.combination");
+    if (m == "parallel")
+      task.combination = vocab.kgs("ParallelCombination");
+    else if (m == "sequential")
+      task.combination = vocab.kgs("SequentialCombination");
+    else
+      throw TaskGraphError("$.combination", "must be \"parallel\" or \"sequential\"");
+  }
+  if (j.contains("tickRate")) {
+    const json& rate = j["tickRate"];
+    if (!rate.is_number() || !(rate.get<double>() > 0) || rate.get<double>() > 100000)
+      throw TaskGraphError("$.tickRate", "must be a rate in (0, 1e5] Hz");
+    task.tickRate = rate.get<double>();
+  }
+  if (j.contains("tree")) {
+    bt::NodeSpec tree = r.node(j["tree"], "$.tree");
+    int counter = 0;
+    nameNodes(tree, counter);
+    task.tree = std::move(tree);
+  }
+  return task;
+}
+
+}  // namespace rkg::task
