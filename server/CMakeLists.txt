@@ -7,8 +7,8 @@ find_package(nlohmann_json REQUIRED)
 # rkg_server: protocol parsing, configuration, the writer queue and the routes, without main()
 # so that unit tests link it.
 # rkg_update: SPARQL 1.1 Update execution against a write transaction.
-add_library(rkg_update update/update.cpp)
-target_link_libraries(rkg_update PUBLIC rkg_query_parse rkg_storage)
+add_library(rkg_update update/update.cpp update/engine_evaluator.cpp)
+target_link_libraries(rkg_update PUBLIC rkg_query_parse rkg_storage PRIVATE rkg_query_eval)
 
 add_library(rkg_server
   config.cpp
@@ -18,10 +18,11 @@ add_library(rkg_server
   writer_queue.cpp
   endpoint.cpp
   parse_only_query_service.cpp
+  engine_query_service.cpp
   http_server.cpp
 )
 target_link_libraries(rkg_server
-  PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results
+  PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 add_executable(rkg rkg_cli.cpp)

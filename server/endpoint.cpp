@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <thread>
 
+#include "query/eval/context.h"
 #include "query/parse/parser.h"
 #include "query/results/format.h"
+#include "server/detail/chunk_channel.h"
 #include "server/update/update.h"
 #include "storage/rdf_syntax.h"
 #include "storage/rdf_writer.h"
@@ -51,6 +54,20 @@ class QuerySlot {
 
  private:
   std::atomic<int>& running_;
+};
+
+/// A query running on its own thread; destroying it stops the query and joins the thread.
+struct QueryJob {
+  detail::ChunkChannel channel;
+  std::unique_ptr<QuerySlot> slot;
+  std::thread thread;
+  void join() {
+    if (thread.joinable()) thread.join();
+  }
+  ~QueryJob() {
+    channel.close();
+    join();
+  }
 };
 
 struct ParsedQuad {
@@ -100,6 +117,10 @@ Reply errorReply(std::exception_ptr error) {
     return errorReply(504, e.what());
   } catch (const WriterStopped& e) {
     return errorReply(503, e.what());
+  } catch (const query::eval::DeadlineExceeded& e) {
+    return errorReply(504, e.what());
+  } catch (const query::eval::EvaluationError& e) {
+    return errorReply(400, e.what());
   } catch (const std::exception& e) {
     return errorReply(500, e.what());
   } catch (...) {
@@ -190,17 +211,21 @@ Reply Endpoint::query(const QueryRequest& request) {
     throw ProtocolError(503, "too many queries at once; retry later",
                         {{"Retry-After", std::to_string(config_.retryAfterSeconds)}});
   }
-  auto slot = std::make_shared<QuerySlot>(metrics_.queriesRunning);
+  // The query runs on its own thread and hands chunks over a bounded channel. The reply
+  // waits for the first chunk: a query that fails before producing one (deadline, error)
+  // still gets its status, a small answer goes out whole, a large one streams.
+  auto job = std::make_shared<QueryJob>();
   auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
   QueryLimits limits;
   if (config_.queryTimeoutMs > 0)
     limits.deadline =
         std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.queryTimeoutMs);
   limits.maxRows = config_.maxResultRows;
-  r.stream = [prepared, snapshot, slot, limits, format, syntax](const Reply::Write& write) {
-    auto sink = [&](std::string_view chunk) {
-      if (!write(chunk)) throw ClientGone{};
-    };
+  limits.cancel = &job->channel.cancelled();
+  job->slot = std::make_unique<QuerySlot>(metrics_.queriesRunning);
+  detail::ChunkChannel* channel = &job->channel;
+  job->thread = std::thread([channel, prepared, snapshot, limits, format, syntax] {
+    auto sink = [channel](std::string_view chunk) { channel->push(chunk); };
     try {
       if (format) {
         auto writer = query::results::makeWriter(*format, sink);
@@ -212,8 +237,28 @@ Reply Endpoint::query(const QueryRequest& request) {
         prepared->run(*snapshot, limits, nullptr, &triples);
         out.finish();
       }
-    } catch (const ClientGone&) {
+      channel->finish(nullptr);
+    } catch (const detail::ChannelClosed&) {
+      channel->finish(nullptr);
+    } catch (...) {
+      channel->finish(std::current_exception());
     }
+  });
+  job->channel.waitForOutput();
+  if (job->channel.done()) {
+    job->join();
+    if (auto error = job->channel.error()) return errorReply(error);
+    r.body = job->channel.drain();
+    return r;
+  }
+  r.stream = [job](const Reply::Write& write) {
+    std::string chunk;
+    while (job->channel.pop(chunk))
+      if (!write(chunk)) {
+        job->channel.close();
+        return;
+      }
+    if (auto error = job->channel.error()) std::rethrow_exception(error);
   };
   return r;
 }

@@ -2,6 +2,7 @@
 // The narrow interface through which the server answers SPARQL queries.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -28,6 +29,8 @@ using TripleSink = std::function<void(const storage::TermView& s, const storage:
 struct QueryLimits {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   std::uint64_t maxRows = 0;  ///< 0: no limit
+  /// Turns true when the client has gone; the query should stop.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// The query ran past its deadline (HTTP 504).
@@ -65,5 +68,8 @@ class QueryService {
 /// The query service of a build without the query engine: it parses (so malformed queries
 /// still get 400 with the parser's position) and then answers 501.
 std::unique_ptr<QueryService> makeParseOnlyQueryService();
+
+/// The query service over query/engine.h (QueryEngine).
+std::unique_ptr<QueryService> makeEngineQueryService();
 
 }  // namespace rkg::server

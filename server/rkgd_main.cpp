@@ -20,6 +20,7 @@
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
+#include "server/update/engine_evaluator.h"
 #include "server/writer_queue.h"
 #include "storage/quad_store.h"
 
@@ -98,8 +99,9 @@ int main(int argc, char** argv) {
     rkg::storage::QuadStore store(config.db, so);
     WriterQueue writer(store, config.groupCommitMaxBatch);
     Metrics metrics;
-    auto queries = makeParseOnlyQueryService();
-    Endpoint endpoint(config, store, writer, *queries, nullptr, tokens, metrics);
+    auto queries = makeEngineQueryService();
+    auto evaluator = update::makeEngineEvaluator();
+    Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
     if (!server.bind()) {
       log(LogLevel::Error, "cannot listen on " + config.bind + ":" + std::to_string(config.port));

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// QueryService over the query engine: the form from the parser, the answer from QueryEngine.
+#include "query/engine.h"
+#include "query/eval/context.h"
+#include "query/parse/parser.h"
+#include "server/query_service.h"
+
+namespace rkg::server {
+namespace {
+
+class EnginePreparedQuery final : public PreparedQuery {
+ public:
+  EnginePreparedQuery(const query::QueryEngine& engine, const QueryRequest& request,
+                      AnswerKind kind)
+      : engine_(engine), text_(request.text), kind_(kind) {
+    options_.unionDefaultGraph = request.unionDefaultGraph;
+    options_.defaultGraphUris = request.defaultGraphs;
+    options_.namedGraphUris = request.namedGraphs;
+  }
+  AnswerKind kind() const override { return kind_; }
+
+  void run(const storage::Snapshot& snapshot, const QueryLimits& limits,
+           query::results::ResultsWriter* rows, const TripleSink* triples) override {
+    query::QueryOptions o = options_;
+    o.deadline = limits.deadline;
+    o.rowLimit = limits.maxRows;
+    o.cancel = limits.cancel;
+    query::results::TableBuilder unused;
+    query::WriterSink sink(rows ? *rows : unused, triples ? *triples : TripleSink{});
+    try {
+      engine_.execute(snapshot, text_, o, sink);
+    } catch (const query::eval::DeadlineExceeded&) {
+      throw QueryTimeout();
+    }
+  }
+
+  std::string explain(const storage::Snapshot& snapshot) override {
+    return engine_.explain(snapshot, text_, options_);
+  }
+
+ private:
+  const query::QueryEngine& engine_;
+  std::string text_;
+  AnswerKind kind_;
+  query::QueryOptions options_;
+};
+
+class EngineQueryService final : public QueryService {
+ public:
+  std::unique_ptr<PreparedQuery> prepare(const QueryRequest& request) override {
+    auto form = query::parse::parseQuery(request.text).form;
+    AnswerKind kind = form == query::ast::QueryForm::Select ? AnswerKind::Solutions
+                      : form == query::ast::QueryForm::Ask  ? AnswerKind::Boolean
+                                                            : AnswerKind::Graph;
+    return std::make_unique<EnginePreparedQuery>(engine_, request, kind);
+  }
+
+ private:
+  query::QueryEngine engine_;
+};
+
+}  // namespace
+
+std::unique_ptr<QueryService> makeEngineQueryService() {
+  return std::make_unique<EngineQueryService>();
+}
+
+}  // namespace rkg::server
