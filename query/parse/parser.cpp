@@ -194,10 +194,12 @@ class Parser {
     ~DepthGuard() { --p.depth_; }
   };
 
+  // Where a token was; the column is computed only when an error is reported.
   struct Pos {
-    unsigned line, column;
+    unsigned line;
+    std::size_t lineStart, offset;
   };
-  Pos pos(const Token& t) const { return {t.line, columnOf(lex_.source(), t.lineStart, t.offset)}; }
+  Pos pos(const Token& t) const { return {t.line, t.lineStart, t.offset}; }
 
   // ---------------------------------------------------------------- tokens
 
@@ -205,6 +207,9 @@ class Parser {
 
   [[noreturn]] void errorAt(const Token& t, const std::string& msg) const {
     throw ParseError(msg, t.line, columnOf(lex_.source(), t.lineStart, t.offset));
+  }
+  [[noreturn]] void errorAt(const Pos& p, const std::string& msg) const {
+    throw ParseError(msg, p.line, columnOf(lex_.source(), p.lineStart, p.offset));
   }
 
   std::string found() const {
@@ -488,7 +493,7 @@ class Parser {
         Expr e = withAggregates([&] { return expression(); });
         if (!isKw("AS")) expected("AS in a SELECT expression");
         next();
-        const Token at = tok_;
+        const Pos at = pos(tok_);
         positions.push_back(pos(tok_));
         std::string v = var();
         for (const auto& s : q.select)
@@ -729,7 +734,7 @@ class Parser {
         continue;
       }
       if (!is(TokenKind::LParen)) break;
-      const Token at = tok_;
+      const Pos at = pos(tok_);
       next();
       std::vector<std::optional<storage::Term>> row;
       row.reserve(b.vars.size());
@@ -768,8 +773,7 @@ class Parser {
   // §18.2.4.1 and §18.2.1: the scoping rules of SELECT.
   void checkSelect(const Query& q, const std::vector<Pos>& positions) {
     auto fail = [&](std::size_t item, const std::string& msg) {
-      if (item < positions.size())
-        throw ParseError(msg, positions[item].line, positions[item].column);
+      if (item < positions.size()) errorAt(positions[item], msg);
       throwStatic(msg);
     };
     VarSet whereVars;
@@ -937,7 +941,7 @@ class Parser {
     BindElement b;
     b.expr = expression();
     expectKw("AS");
-    const Token at = tok_;
+    const Pos at = pos(tok_);
     b.var = var();
     expect(TokenKind::RParen);
     // §18.2.1: the variable must not be in scope from the preceding elements of the group.
@@ -1412,7 +1416,7 @@ class Parser {
     Expr e;
     e.kind = ExprKind::Builtin;
     e.name = std::string(b->name);
-    const Token at = tok_;
+    const Pos at = pos(tok_);
     next();
     switch (b->shape) {
       case ArgShape::NilOnly:
