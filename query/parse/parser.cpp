@@ -251,8 +251,8 @@ class Parser {
   // ---------------------------------------------------------------- IRIs, terms
 
   // Absolute IRIs are kept exactly as written; relative ones resolve against the base.
-  std::string resolve(std::string_view iri) const {
-    if (base_.empty() || storage::hasIriScheme(iri)) return std::string(iri);
+  std::string resolve(std::string&& iri) const {
+    if (base_.empty() || storage::hasIriScheme(iri)) return std::move(iri);
     return storage::resolveIri(base_, iri);
   }
 
@@ -260,7 +260,7 @@ class Parser {
   std::string iri() {
     std::string r;
     if (is(TokenKind::IriRef)) {
-      r = resolve(tok_.value);
+      r = resolve(std::move(tok_.value));
     } else if (is(TokenKind::PNameLn) || is(TokenKind::PNameNs)) {
       r = prefixedName();
     } else {
@@ -301,7 +301,7 @@ class Parser {
   void baseDecl() {
     next();
     if (!is(TokenKind::IriRef)) expected("an IRI after BASE");
-    base_ = resolve(tok_.value);
+    base_ = resolve(std::move(tok_.value));
     next();
   }
 
@@ -309,17 +309,17 @@ class Parser {
   void prefixDecl() {
     next();
     if (!is(TokenKind::PNameNs)) expected("a prefix such as 'ex:' after PREFIX");
-    std::string prefix = tok_.value;
+    std::string prefix = std::move(tok_.value);
     next();
     if (!is(TokenKind::IriRef)) expected("an IRI in PREFIX declaration");
-    prefixes_[std::move(prefix)] = resolve(tok_.value);
+    prefixes_[std::move(prefix)] = resolve(std::move(tok_.value));
     next();
   }
 
   // [78] Var ::= VAR1 | VAR2
   std::string var() {
     if (!is(TokenKind::Var)) expected("a variable");
-    std::string v = tok_.value;
+    std::string v = std::move(tok_.value);
     next();
     return v;
   }
@@ -350,10 +350,10 @@ class Parser {
 
   // [129] RDFLiteral ::= String ( LANGTAG | ( '^^' iri ) )?
   Node rdfLiteral() {
-    std::string lexical = tok_.value;
+    std::string lexical = std::move(tok_.value);
     next();
     if (is(TokenKind::LangTag)) {
-      std::string lang = tok_.value;
+      std::string lang = std::move(tok_.value);
       next();
       return Node::literal(std::move(lexical), std::string(vocab::kRdfLangString), std::move(lang));
     }
@@ -1499,7 +1499,7 @@ class Parser {
       expect(TokenKind::Equal, "'=' after SEPARATOR");
       if (!is(TokenKind::String)) expected("a string after SEPARATOR =");
       e.hasSeparator = true;
-      e.separator = tok_.value;
+      e.separator = std::move(tok_.value);
       next();
     }
     aggregatesAllowed_ = true;
