@@ -165,7 +165,8 @@ void varsOutsideAggregates(const Expr& e, std::vector<const std::string*>& out) 
 
 class Parser {
  public:
-  Parser(std::string_view text, const Options& options) : lex_(text), base_(options.baseIri) {
+  Parser(std::string_view text, const Options& options)
+      : lex_(text), base_(options.baseIri), baseIsAbsolute_(storage::hasIriScheme(base_)) {
     for (const auto& [p, ns] : options.prefixes) prefixes_[p] = ns;
     next();
   }
@@ -252,7 +253,7 @@ class Parser {
 
   // Absolute IRIs are kept exactly as written; relative ones resolve against the base.
   std::string resolve(std::string&& iri) const {
-    if (base_.empty() || storage::hasIriScheme(iri)) return std::move(iri);
+    if (!baseIsAbsolute_ || storage::hasIriScheme(iri)) return std::move(iri);
     return storage::resolveIri(base_, iri);
   }
 
@@ -302,6 +303,7 @@ class Parser {
     next();
     if (!is(TokenKind::IriRef)) expected("an IRI after BASE");
     base_ = resolve(std::move(tok_.value));
+    baseIsAbsolute_ = storage::hasIriScheme(base_);
     next();
   }
 
@@ -1772,6 +1774,7 @@ class Parser {
   Lexer lex_;
   Token tok_;
   std::string base_;
+  bool baseIsAbsolute_ = false;  // relative references resolve only against an absolute base
   std::unordered_map<std::string, std::string> prefixes_;
 
   unsigned anonCounter_ = 0;

@@ -78,6 +78,15 @@ TEST(Parser, OptionsBaseAndPredefinedPrefixes) {
   EXPECT_EQ(firstTriples(q)[0].p.value, "http://kgs/p");
 }
 
+TEST(Parser, RelativeIrisStayAsWrittenWithoutAbsoluteBase) {
+  Query q = parseQuery("SELECT * { <a/../b> <p> ?o }");
+  EXPECT_EQ(firstTriples(q)[0].s.value, "a/../b");
+  Query r = parseQuery("BASE <rel/> SELECT * { <x> <p> ?o }");
+  EXPECT_EQ(firstTriples(r)[0].s.value, "x");
+  Query t = parseQuery("BASE <http://h/a/> BASE <b/> SELECT * { <x> <p> ?o }");
+  EXPECT_EQ(firstTriples(t)[0].s.value, "http://h/a/b/x");
+}
+
 TEST(Parser, UndefinedPrefixIsAnError) {
   ParseError e = errorOf("SELECT * {\n  ?s nope:p ?o }");
   EXPECT_EQ(e.line, 2u);
