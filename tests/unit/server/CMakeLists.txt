@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: MIT
+add_executable(rkg_server_tests
+  config_test.cpp
+  protocol_test.cpp
+  writer_queue_test.cpp
+  update_test.cpp
+  endpoint_test.cpp
+)
+target_link_libraries(rkg_server_tests PRIVATE rkg_server GTest::gtest_main)
+gtest_discover_tests(rkg_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
+
+# The systemd unit is valid (skipped when systemd-analyze is absent).
+add_test(NAME server.systemd_unit_verifies
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${CMAKE_SOURCE_DIR}/deploy/rkgd.service)
+set_tests_properties(server.systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+target_compile_definitions(rkg_server_tests PRIVATE RKG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

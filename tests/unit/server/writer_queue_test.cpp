@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// The writer queue: group commit, each write all-or-nothing, readers never waiting.
+#include "server/writer_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+using namespace rkg::server;
+using namespace rkg::storage;
+
+namespace {
+struct TempStore {
+  std::filesystem::path dir;
+  std::unique_ptr<QuadStore> store;
+  TempStore() {
+    dir = std::filesystem::temp_directory_path() /
+          ("rkg_wq_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++));
+    std::filesystem::create_directories(dir);
+    store = std::make_unique<QuadStore>((dir / "s.db").string());
+  }
+  ~TempStore() {
+    store.reset();
+    std::filesystem::remove_all(dir);
+  }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+WriterQueue::Write insertOne(int i) {
+  return [i](WriteTxn& t) {
+    t.insert(Quad{t.intern(Term::iri("http://s/" + std::to_string(i))),
+                  t.intern(Term::iri("http://p")),
+                  t.intern(Term::literal(std::to_string(i), vocab::kXsdInteger)), kDefaultGraph});
+  };
+}
+}  // namespace
+
+TEST(WriterQueue, ConcurrentWritesShareCommitsAndAllLand) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 64);
+  std::vector<std::future<void>> fs;
+  for (int i = 0; i < 500; ++i) fs.push_back(q.submit(insertOne(i)));
+  for (auto& f : fs) f.get();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 500u);
+  auto st = q.stats();
+  EXPECT_EQ(st.writes, 500u);
+  EXPECT_LE(st.commits, 500u);
+  EXPECT_GE(st.commits, 1u);
+}
+
+TEST(WriterQueue, AFailingWriteHasNoEffectAndOthersInItsBatchCommit) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 64);
+  // Hold the writer busy so that the next three writes queue up and share one batch.
+  std::promise<void> release;
+  auto gate = release.get_future().share();
+  auto blocker = q.submit([gate](WriteTxn&) { gate.wait(); });
+  auto a = q.submit(insertOne(1));
+  auto bad = q.submit([](WriteTxn& t) {
+    insertOne(2)(t);  // a partial effect that must be undone
+    throw std::runtime_error("boom");
+  });
+  auto c = q.submit(insertOne(3));
+  release.set_value();
+  blocker.get();
+  a.get();
+  c.get();
+  EXPECT_THROW(bad.get(), std::runtime_error);
+  auto r = ts.store->read();
+  EXPECT_EQ(r.count(QuadPattern{}), 2u);
+  EXPECT_FALSE(r.lookup(Term::iri("http://s/2")).has_value() &&
+               r.count(QuadPattern{r.lookup(Term::iri("http://s/2")), {}, {}, {}}) > 0);
+  EXPECT_GE(q.stats().replays, 1u);
+  EXPECT_EQ(q.stats().failed, 1u);
+}
+
+TEST(WriterQueue, ReadersDoNotWaitForALongWrite) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 8);
+  q.run(insertOne(0));
+  std::promise<void> inside, release;
+  auto gate = release.get_future().share();
+  auto longWrite = q.submit([&, gate](WriteTxn& t) {
+    insertOne(1)(t);
+    inside.set_value();
+    gate.wait();
+  });
+  inside.get_future().wait();
+  // The write transaction is open and uncommitted: a reader sees the old snapshot at once.
+  auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 1u);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  release.set_value();
+  longWrite.get();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 2u);
+}
+
+TEST(WriterQueue, StopCommitsQueuedWritesThenRefuses) {
+  TempStore ts;
+  auto q = std::make_unique<WriterQueue>(*ts.store, 4);
+  std::vector<std::future<void>> fs;
+  for (int i = 0; i < 20; ++i) fs.push_back(q->submit(insertOne(i)));
+  q->stop();
+  for (auto& f : fs) f.get();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 20u);
+  EXPECT_THROW(q->submit(insertOne(99)).get(), WriterStopped);
+}
