@@ -7,13 +7,17 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "query/engine.h"
+#include "query/results/writer.h"
 #include "storage/bulk_loader.h"
 #include "storage/quad_store.h"
 #include "storage/rdf_writer.h"
@@ -28,6 +32,7 @@ Commands:
   load    load RDF files into a store
   dump    write a store's quads as N-Quads, TriG, N-Triples or Turtle
   stats   print counts of a store
+  query   run a SPARQL query against a store
 
 Run `rkg COMMAND --help` for a command's options.
 )";
@@ -56,6 +61,15 @@ constexpr const char* kStatsUsage = R"(usage: rkg stats --db PATH [--check]
 
 Prints quads, terms, named graphs, file size and the largest predicates.
   --check   also run SQLite's integrity check; exit status 1 unless it says ok
+)";
+
+constexpr const char* kQueryUsage =
+    R"(usage: rkg query --db PATH [--format table|json|xml|csv|tsv] [--union-default-graph]
+                 [--explain] 'SPARQL' | --file FILE.rq
+
+Runs a SPARQL query on a snapshot of the store and prints the answer (default: an aligned
+table; CONSTRUCT/DESCRIBE answers as N-Triples, or --format ttl|nt|nq|trig). --explain
+prints the algebra, the optimized algebra and the physical plan instead.
 )";
 
 struct Args {
@@ -256,6 +270,89 @@ int cmdStats(const Args& a) {
   return 0;
 }
 
+/// Writes a SELECT/ASK answer as columns padded to their widest value.
+void printTable(const rkg::query::results::QueryResult& r) {
+  if (r.boolean) {
+    std::printf("%s\n", *r.boolean ? "true" : "false");
+    return;
+  }
+  const auto& t = r.table;
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::size_t> width;
+  for (const auto& v : t.variables) width.push_back(v.size() + 1);
+  for (const auto& row : t.rows) {
+    auto& line = cells.emplace_back();
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      line.push_back(row[i] ? toNTriples(*row[i]) : "");
+      width[i] = std::max(width[i], line.back().size());
+    }
+  }
+  auto print = [&](const std::vector<std::string>& line) {
+    std::string out;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      out += line[i];
+      if (i + 1 < line.size()) out += std::string(width[i] - line[i].size() + 2, ' ');
+    }
+    std::printf("%s\n", out.c_str());
+  };
+  std::vector<std::string> header;
+  for (const auto& v : t.variables) header.push_back("?" + v);
+  print(header);
+  for (const auto& line : cells) print(line);
+  std::fprintf(stderr, "%zu row%s\n", cells.size(), cells.size() == 1 ? "" : "s");
+}
+
+int cmdQuery(const Args& a) {
+  if (a.help) return std::fputs(kQueryUsage, stdout), 0;
+  std::string db = requireDb(a);
+  std::string text;
+  if (auto it = a.opts.find("file"); it != a.opts.end()) {
+    std::ifstream in(it->second);
+    if (!in) throw std::runtime_error("cannot read " + it->second);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  } else if (a.positional.size() == 1) {
+    text = a.positional[0];
+  } else {
+    throw std::runtime_error("give one query (see rkg query --help)");
+  }
+  if (!std::filesystem::exists(db)) throw std::runtime_error("no store at " + db);
+  StoreOptions so;
+  so.readOnly = true;
+  QuadStore store(db, so);
+  auto snap = store.read();
+  rkg::query::QueryEngine engine;
+  rkg::query::QueryOptions qo;
+  qo.unionDefaultGraph = a.opts.count("union-default-graph") > 0;
+  if (a.opts.count("explain")) {
+    std::fputs(engine.explain(snap, text, qo).c_str(), stdout);
+    return 0;
+  }
+  std::string format = a.opts.count("format") ? a.opts.at("format") : "table";
+  auto syntax = syntaxFromName(format);
+  auto chunk = [](std::string_view c) { std::fwrite(c.data(), 1, c.size(), stdout); };
+  RdfWriter triples(syntax.value_or(RdfSyntax::NTriples), chunk);
+  auto tripleFn = [&](const TermView& s, const TermView& p, const TermView& o) {
+    triples.write(s, p, o);
+  };
+  if (format == "table" || syntax) {
+    rkg::query::results::TableBuilder table;
+    rkg::query::WriterSink sink(table, tripleFn);
+    auto st = engine.execute(snap, text, qo, sink);
+    if (st.form == rkg::query::QueryForm::Construct || st.form == rkg::query::QueryForm::Describe)
+      triples.finish();
+    else
+      printTable(table.result());
+    return 0;
+  }
+  auto writer = rkg::query::results::makeWriter(format, chunk);
+  if (!writer) throw std::runtime_error("unknown format " + format);
+  rkg::query::WriterSink sink(*writer, tripleFn);
+  auto st = engine.execute(snap, text, qo, sink);
+  if (st.form == rkg::query::QueryForm::Construct || st.form == rkg::query::QueryForm::Describe)
+    triples.finish();
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -268,6 +365,8 @@ int main(int argc, char** argv) {
     if (cmd == "load") return cmdLoad(parseArgs(argc, argv, 2, {"quiet"}));
     if (cmd == "dump") return cmdDump(parseArgs(argc, argv, 2, {}));
     if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {"check"}));
+    if (cmd == "query")
+      return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
