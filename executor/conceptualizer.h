@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+// Conceptualization (paper §III-B): each tick's trace becomes tick-instance events, written
+// as one batch per tick through an EventWriter into the task's history graph.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "executor/bt/trace.h"
+#include "storage/quad_store.h"
+#include "storage/term.h"
+
+namespace rkg::executor {
+
+/// Terms that every tick of one task reuses (predicates, classes, statuses, node IRIs, actor,
+/// place, the history graph at index 0). Writers may cache their ids per table.
+struct SharedTerms {
+  std::vector<storage::Term> terms;
+};
+
+/// One tick's events: the unit of visibility (a reader sees whole ticks or nothing of them).
+struct EventBatch {
+  /// A term reference: below kLocal an index into `shared->terms`, else into `local`.
+  using Ref = std::uint32_t;
+  static constexpr Ref kLocal = 0x80000000u;
+
+  std::shared_ptr<const SharedTerms> shared;  ///< terms()[0] is the graph
+  std::vector<storage::Term> local;           ///< this tick's own terms (instances, literals)
+  std::vector<std::array<Ref, 3>> triples;
+  std::uint64_t tick = 0;
+  /// When the tick ended (for tick-to-commit latency).
+  std::chrono::steady_clock::time_point created{};
+
+  Ref addLocal(storage::Term t) {
+    local.push_back(std::move(t));
+    return kLocal | static_cast<Ref>(local.size() - 1);
+  }
+  const storage::Term& term(Ref r) const {
+    return (r & kLocal) ? local[r & ~kLocal] : shared->terms[r];
+  }
+};
+
+/// Where tick events go. The default, StoreEventWriter, commits through QuadStore::write();
+/// the server can substitute its single writer queue with group commit.
+class EventWriter {
+ public:
+  virtual ~EventWriter() = default;
+  /// Hands over one tick. It must become visible atomically, in submission order. May return
+  /// before it is committed; a failure is reported by a later submit() or flush().
+  virtual void submit(EventBatch batch) = 0;
+  /// Blocks until every submitted batch is committed; throws the first write failure.
+  virtual void flush() = 0;
+};
+
+/// Counts of what a writer committed, and tick-to-commit latencies.
+struct WriterStats {
+  std::uint64_t batches = 0;
+  std::uint64_t commits = 0;
+  std::uint64_t quads = 0;
+  /// Microseconds from EventBatch::created to the commit that made it visible, per batch.
+  std::vector<std::uint32_t> latencyMicros;
+  /// The q-quantile (0..1) of latencyMicros, 0 when empty.
+  double latencyQuantile(double q) const;
+};
+
+/// Writes batches into a QuadStore. `PerTick`: each submit() commits one transaction on the
+/// caller's thread. `GroupCommit`: a writer thread commits whatever batches are pending in one
+/// transaction (so commits/s adapt when ticks outpace commits); each batch is still whole.
+class StoreEventWriter final : public EventWriter {
+ public:
+  enum class Mode { PerTick, GroupCommit };
+  explicit StoreEventWriter(storage::QuadStore& store, Mode mode = Mode::GroupCommit);
+  ~StoreEventWriter() override;
+  StoreEventWriter(const StoreEventWriter&) = delete;
+  StoreEventWriter& operator=(const StoreEventWriter&) = delete;
+
+  void submit(EventBatch batch) override;
+  void flush() override;
+  WriterStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// What the conceptualizer needs to know about the task and its tree, indexed by bt::NodeId.
+struct ConceptualizerSetup {
+  std::string historyGraph;
+  std::string actor;                     ///< empty: no sem:hasActor
+  std::string place;                     ///< empty: no sem:hasPlace
+  std::vector<std::string> nodeIris;     ///< the abstract node event of each node
+  std::vector<std::string> nodeClasses;  ///< kgs:SequenceNodeEvent, ... of each node
+  std::string kgs = "https://w3id.org/rkg/kgs#";
+  std::string revt = "https://w3id.org/rkg/revt#";
+};
+
+/// The IRI of node `nodeIri`'s tick instance at root tick `tick`: "<nodeIri>_t<tick>".
+std::string tickInstanceIri(const std::string& nodeIri, std::uint64_t tick);
+/// xsd:dateTime lexical form in UTC with milliseconds, e.g. "2026-12-14T02:00:03.250Z"
+/// (the storage layer inlines it, so timestamps are range-filterable).
+std::string dateTimeLexical(std::int64_t epochMillis);
+
+/// Turns traces into event batches. For every record of a tick, with I = the tick instance:
+///   I a <node class> ; kgs:hasStatus revt:Success|Running|Failure ; kgs:tickIndex n ;
+///     sem:hasTimeStamp t ; sem:hasActor a ; sem:hasPlace p .   <node> sem:hasSubEvent I .
+///   I kgs:nextEvent J          for J = trace.routedNext(I)   (sequence; failed fallback child)
+///   P kgs:hasConcurrentEvent I for P = trace.concurrentParent(I)   (parallel)
+class Conceptualizer {
+ public:
+  Conceptualizer(ConceptualizerSetup setup, EventWriter& writer);
+  /// Conceptualizes one tick; `epochMillis` is the wall time of the tick's start.
+  void conceptualize(const bt::TickTrace& trace, std::int64_t epochMillis);
+
+  std::uint64_t ticks() const { return ticks_; }
+  std::uint64_t events() const { return events_; }
+  std::uint64_t quads() const { return quads_; }
+
+ private:
+  enum SharedIndex : EventBatch::Ref {
+    kGraph,
+    kType,
+    kHasStatus,
+    kNextEvent,
+    kConcurrent,
+    kTickIndex,
+    kTimeStamp,
+    kActorP,
+    kPlaceP,
+    kSubEvent,
+    kSuccess,
+    kRunning,
+    kFailure,
+    kActor,
+    kPlace,
+    kFirstNode
+  };
+  std::shared_ptr<SharedTerms> shared_;
+  ConceptualizerSetup setup_;
+  EventWriter& writer_;
+  std::vector<EventBatch::Ref> instances_;  // per record of the current tick
+  std::uint64_t ticks_ = 0, events_ = 0, quads_ = 0;
+};
+
+}  // namespace rkg::executor

@@ -1,0 +1,335 @@
+// SPDX-License-Identifier: MIT
+// The executor: pull -> specify -> tick -> conceptualize -> abstract -> union.
+#include "executor/executor.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "executor/abstraction.h"
+
+namespace rkg::executor {
+
+using storage::Term;
+using storage::TermId;
+using task::Vocabulary;
+
+/// A task taken from the store: its graph, its description, or why it cannot run.
+struct Executor::Pulled {
+  std::string id;
+  std::string iri;
+  std::string graph;
+  task::TaskDescription description;
+  std::string invalid;  ///< a TaskGraphError message: the task fails without ticking
+};
+
+Executor::Executor(storage::QuadStore& store, bt::NodeRegistry registry, EventWriter& writer,
+                   ExecutorOptions options)
+    : store_(store),
+      registry_(std::move(registry)),
+      writer_(writer),
+      options_(std::move(options)),
+      vocab_(options_.namespaces),
+      codec_(vocab_, &registry_) {}
+
+Executor::~Executor() { stop(); }
+
+// ------------------------------------------------------------------- the pipeline
+
+bool Executor::runNext() {
+  std::optional<Pulled> task = pull();  // the oldest kgs:Queued task, now kgs:Executing
+  if (!task) return false;
+  execute(*task);
+  return true;
+}
+
+void Executor::execute(Pulled& task) {
+  if (!task.invalid.empty()) return finish(task, Outcome::Failed, task.invalid, nullptr);
+
+  // Specify: fill in what the task graph leaves open from the knowledge base (issue 7).
+  if (specify_) specify_(task.description, store_.read());
+  if (!task.description.tree)
+    return finish(task, Outcome::Failed, "the task has no behaviour tree and none was specified",
+                  nullptr);
+
+  // Build the tree; node ids map to the abstract node events of the task graph.
+  const bt::Clock& clock = options_.virtualClock != nullptr
+                               ? static_cast<const bt::Clock&>(*options_.virtualClock)
+                               : bt::SteadyClock::instance();
+  std::optional<bt::Tree> tree;
+  try {
+    tree.emplace(registry_.build(*task.description.tree, {.clock = &clock}));
+  } catch (const bt::BtError& e) {
+    return finish(task, Outcome::Failed, std::string("invalid tree: ") + e.what(), nullptr);
+  }
+  TreeNodes nodes;
+  for (const bt::Node* n : tree->nodes()) {
+    nodes.iris.push_back(codec_.nodeIri(task.description, n->name()));
+    nodes.classes.push_back(codec_.nodeClass(bt::NodeSpec{n->type(), n->name(), n->params(), {}}));
+  }
+
+  // Tick and conceptualize, until Success, Failure or cancellation.
+  ConceptualizerSetup setup{vocab_.historyGraph(task.id),
+                            task.description.actor,
+                            task.description.place,
+                            nodes.iris,
+                            nodes.classes,
+                            vocab_.namespaces().kgs,
+                            vocab_.namespaces().revt};
+  Conceptualizer conceptualizer(std::move(setup), writer_);
+  TickLog log;
+  std::string message;
+  const Outcome outcome = tick(task, *tree, conceptualizer, log, message);
+  writer_.flush();
+
+  // Abstract and union: only a success becomes experience in the knowledge base.
+  if (outcome != Outcome::Succeeded) return finish(task, outcome, message, nullptr);
+  const task::TripleSet experience = abstractExperience(task.description, nodes, log, codec_);
+  finish(task, outcome, message, &experience);
+}
+
+// ------------------------------------------------------------------- the stages
+
+std::optional<Executor::Pulled> Executor::pull() {
+  auto txn = store_.write();
+  auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
+  auto queued = txn.lookup(Term::iri(vocab_.kgs("Queued")));
+  if (!stateP || !queued) return std::nullopt;
+  storage::QuadPattern pattern;
+  pattern.p = *stateP;
+  pattern.o = *queued;
+  pattern.namedGraphsOnly = true;
+  auto cursor = txn.scan(pattern);
+  std::optional<storage::Quad> oldest;  // graphs get ids in the order tasks were stored
+  for (storage::Quad q; cursor.next(q);)
+    if (!oldest || q.g < oldest->g) oldest = q;
+  if (!oldest) return std::nullopt;
+
+  Pulled task;
+  task.iri = txn.decode(oldest->s).value;
+  task.graph = txn.decode(oldest->g).value;
+  task.id = std::string(task::localName(task.iri));
+  txn.erase(*oldest);
+  txn.insert({oldest->s, *stateP, txn.intern(Term::iri(vocab_.kgs("Executing"))), oldest->g});
+  txn.insert({oldest->s, txn.intern(Term::iri(Vocabulary::sem("hasBeginTimeStamp"))),
+              txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
+              oldest->g});
+  try {
+    task.description = codec_.fromRdf(task::TripleSet::fromGraph(txn, oldest->g));
+  } catch (const task::TaskGraphError& e) {
+    task.invalid = e.what();
+  }
+  txn.commit();
+  {
+    std::lock_guard lock(mutex_);
+    live_ = LiveTask{task.id, 0, bt::Status::Idle, {}};
+    cancelCurrent_ = cancelRequests_.erase(task.id) > 0;
+  }
+  emit({TaskEvent::Kind::State, task.id, "Executing"});
+  return task;
+}
+
+namespace {
+
+/// Feeds each tick's trace to the conceptualizer and the tick log, with its wall time.
+class TickRecorder final : public bt::TickObserver {
+ public:
+  TickRecorder(Conceptualizer& c, TickLog& log, bt::Clock::TimePoint start,
+               std::int64_t startMillis)
+      : conceptualizer_(c), log_(log), start_(start), startMillis_(startMillis) {}
+  void onTick(const bt::TickTrace& trace) override {
+    const std::int64_t millis =
+        startMillis_ +
+        std::chrono::duration_cast<std::chrono::milliseconds>(trace.time() - start_).count();
+    conceptualizer_.conceptualize(trace, millis);
+    log_.record(trace, millis);
+    current.clear();
+    for (const bt::TickRecord& r : trace.records()) {
+      const bool leaf = r.kind == bt::NodeKind::Action || r.kind == bt::NodeKind::Condition;
+      if (leaf && r.status == bt::Status::Running) current = r.node->name();
+    }
+    if (current.empty() && !trace.records().empty()) current = trace.records().back().node->name();
+  }
+  std::string current;
+
+ private:
+  Conceptualizer& conceptualizer_;
+  TickLog& log_;
+  bt::Clock::TimePoint start_;
+  std::int64_t startMillis_;
+};
+
+}  // namespace
+
+Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer,
+                                 TickLog& log, std::string& message) {
+  const bt::Clock& clock = tree.clock();
+  const auto period = std::chrono::nanoseconds(
+      std::llround(1e9 / (task.description.tickRate > 0 ? task.description.tickRate : 1.0)));
+  const bt::Clock::TimePoint start = clock.now();
+  TickRecorder recorder(conceptualizer, log, start, wallNow());
+  tree.setObserver(&recorder);
+  for (std::uint64_t k = 0;; ++k) {
+    const bt::Clock::TimePoint due = start + k * period;
+    if (options_.virtualClock != nullptr) {
+      if (options_.virtualClock->now() < due) options_.virtualClock->set(due);
+    } else {
+      std::unique_lock lock(mutex_);
+      wake_.wait_until(lock, due, [&] { return cancelCurrent_.load() || stopping_.load(); });
+    }
+    if (cancelCurrent_ || stopping_) {
+      tree.halt();
+      message = stopping_ ? "the executor stopped" : "cancelled";
+      return Outcome::Cancelled;
+    }
+    if (options_.maxTicksPerTask != 0 && k >= options_.maxTicksPerTask) {
+      tree.halt();
+      message = "no result after " + std::to_string(k) + " ticks";
+      return Outcome::Failed;
+    }
+    bt::Status status;
+    try {
+      status = tree.tick();
+    } catch (const std::exception& e) {
+      message = std::string("tick failed: ") + e.what();
+      return Outcome::Failed;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      live_ = LiveTask{task.id, tree.tickCount(), status, recorder.current};
+    }
+    emit({TaskEvent::Kind::Tick, task.id, "Executing", tree.tickCount() - 1, status,
+          recorder.current});
+    if (status == bt::Status::Success) return Outcome::Succeeded;
+    if (status == bt::Status::Failure) {
+      message = "the root node returned Failure";
+      return Outcome::Failed;
+    }
+  }
+}
+
+void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
+                      const task::TripleSet* experience) {
+  const char* state = outcome == Outcome::Succeeded ? "Succeeded"
+                      : outcome == Outcome::Failed  ? "Failed"
+                                                    : "Cancelled";
+  {
+    auto txn = store_.write();
+    const TermId g = txn.intern(Term::iri(task.graph));
+    const TermId t = txn.intern(Term::iri(task.iri));
+    const TermId p = txn.intern(Term::iri(vocab_.kgs("hasTaskState")));
+    storage::QuadPattern old;
+    old.s = t;
+    old.p = p;
+    old.g = g;
+    std::vector<storage::Quad> stale;
+    auto cursor = txn.scan(old);
+    for (storage::Quad q; cursor.next(q);) stale.push_back(q);
+    for (const storage::Quad& q : stale) txn.erase(q);
+    txn.insert({t, p, txn.intern(Term::iri(vocab_.kgs(state))), g});
+    txn.insert({t, txn.intern(Term::iri(Vocabulary::sem("hasEndTimeStamp"))),
+                txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
+                g});
+    if (!message.empty())
+      txn.insert({t, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
+                  txn.intern(Term::literal(message)), g});
+    if (experience != nullptr) {
+      unionIntoKnowledgeBase(txn, *experience, vocab_.knowledgeGraph(task.id));
+      if (!options_.retainRawTicks)
+        txn.clearGraph(txn.intern(Term::iri(vocab_.historyGraph(task.id))), true);
+    }
+    txn.commit();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    live_.reset();
+    cancelCurrent_ = false;
+  }
+  TaskEvent event{TaskEvent::Kind::State, task.id, state};
+  event.message = message;
+  emit(event);
+}
+
+// ------------------------------------------------------------------- the thread
+
+void Executor::start() {
+  if (thread_.joinable()) return;
+  stopping_ = false;
+  thread_ = std::thread([this] {
+    while (!stopping_) {
+      bool ran = false;
+      try {
+        ran = runNext();
+      } catch (const std::exception&) {
+        ran = false;  // a store failure: retry after the poll interval
+      }
+      if (ran) continue;
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, options_.pollInterval, [&] { return woken_ || stopping_.load(); });
+      woken_ = false;
+    }
+  });
+}
+
+void Executor::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Executor::wake() {
+  {
+    std::lock_guard lock(mutex_);
+    woken_ = true;
+  }
+  wake_.notify_all();
+}
+
+bool Executor::requestCancel(std::string_view taskId) {
+  {
+    std::lock_guard lock(mutex_);
+    if (live_ && live_->taskId == taskId) {
+      cancelCurrent_ = true;
+    } else {
+      cancelRequests_.emplace(taskId);
+      return false;
+    }
+  }
+  wake_.notify_all();
+  return true;
+}
+
+std::optional<LiveTask> Executor::live(std::string_view taskId) const {
+  std::lock_guard lock(mutex_);
+  if (live_ && live_->taskId == taskId) return live_;
+  return std::nullopt;
+}
+
+void Executor::emit(const TaskEvent& event) {
+  if (listener_) listener_(event);
+}
+
+std::int64_t Executor::wallNow() const {
+  if (options_.wallMillis) return options_.wallMillis();
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string TaskEvent::toJson() const {
+  nlohmann::json j;
+  j["task"] = taskId;
+  j["kind"] = kind == Kind::State ? "state" : "tick";
+  j["state"] = state;
+  if (kind == Kind::Tick) {
+    j["tick"] = tick;
+    j["status"] = std::string(bt::toString(rootStatus));
+    j["currentNode"] = currentNode;
+  }
+  if (!message.empty()) j["message"] = message;
+  return j.dump();
+}
+
+}  // namespace rkg::executor

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// The executor thread: pulls queued tasks from the store, specifies, ticks, conceptualizes,
+// abstracts and unions them into the knowledge base (paper Algorithm 1).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <thread>
+
+#include "executor/abstraction.h"
+#include "executor/bt/clock.h"
+#include "executor/bt/registry.h"
+#include "executor/conceptualizer.h"
+#include "executor/task/task_graph.h"
+#include "storage/quad_store.h"
+
+namespace rkg::executor {
+
+struct ExecutorOptions {
+  task::Namespaces namespaces;
+  /// Virtual time: the executor sets this clock to each tick's due time instead of sleeping,
+  /// so a task runs as fast as it can be ticked. Null: the steady clock and real sleeps.
+  bt::VirtualClock* virtualClock = nullptr;
+  /// Wall-clock milliseconds since the epoch at the start of a task (sem:hasTimeStamp of a tick
+  /// is this plus the tree clock's elapsed time). System clock when empty.
+  std::function<std::int64_t()> wallMillis;
+  /// A task that has not completed after this many ticks fails (0: no limit).
+  std::uint64_t maxTicksPerTask = 0;
+  /// How often the idle executor thread looks for queued tasks it was not told about.
+  std::chrono::milliseconds pollInterval{200};
+  /// Keep the raw tick instances of a successful task after abstraction (failed and
+  /// cancelled tasks always keep them).
+  bool retainRawTicks = true;
+};
+
+/// Something that happened to a task, for subscribers (SSE).
+struct TaskEvent {
+  enum class Kind { State, Tick };
+  Kind kind = Kind::State;
+  std::string taskId;
+  std::string state;  ///< Queued, Executing, Succeeded, Failed, Cancelled
+  std::uint64_t tick = 0;
+  bt::Status rootStatus = bt::Status::Idle;
+  std::string currentNode;  ///< the Running leaf of the tick, else the last node ticked
+  std::string message;      ///< why a task failed
+  /// {"task": .., "kind": "state"|"tick", ...}
+  std::string toJson() const;
+};
+
+/// What the executor knows about the task it is running.
+struct LiveTask {
+  std::string taskId;
+  std::uint64_t ticks = 0;
+  bt::Status rootStatus = bt::Status::Idle;
+  std::string currentNode;
+};
+
+/// Fills in what a task graph leaves open (issue 7: constraints from the knowledge base).
+/// Receives the task and a read snapshot of the store. The default does nothing.
+using SpecifyHook = std::function<void(task::TaskDescription&, const storage::Snapshot&)>;
+
+class Executor {
+ public:
+  /// `registry` holds every node type a task may use; add robot actions (constraint servoing)
+  /// with registry().addStatefulAction before start().
+  Executor(storage::QuadStore& store, bt::NodeRegistry registry, EventWriter& writer,
+           ExecutorOptions options = {});
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  /// Starts the executor thread, which runs queued tasks one after another.
+  void start();
+  /// Cancels the running task (state kgs:Cancelled) and joins the thread.
+  void stop();
+  /// Pulls the oldest queued task and runs it to its end on the calling thread; false if no
+  /// task is queued. (What the thread does in a loop; tests call it directly.)
+  bool runNext();
+  /// Tells the thread a task was queued.
+  void wake();
+  /// Asks for the task to be cancelled at its next tick; false if it is not being run.
+  bool requestCancel(std::string_view taskId);
+
+  void setSpecifier(SpecifyHook hook) { specify_ = std::move(hook); }
+  /// Called on the executor thread for every state change and tick. Keep it short.
+  void setListener(std::function<void(const TaskEvent&)> listener) {
+    listener_ = std::move(listener);
+  }
+  std::optional<LiveTask> live(std::string_view taskId) const;
+
+  bt::NodeRegistry& registry() { return registry_; }
+  const bt::NodeRegistry& registry() const { return registry_; }
+  const task::Vocabulary& vocabulary() const { return vocab_; }
+  const ExecutorOptions& options() const { return options_; }
+
+ private:
+  struct Pulled;
+  enum class Outcome { Succeeded, Failed, Cancelled };
+
+  std::optional<Pulled> pull();
+  void execute(Pulled& task);
+  Outcome tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer, TickLog& log,
+               std::string& message);
+  void finish(Pulled& task, Outcome outcome, const std::string& message,
+              const task::TripleSet* experience);
+  void emit(const TaskEvent& event);
+  std::int64_t wallNow() const;
+
+  storage::QuadStore& store_;
+  bt::NodeRegistry registry_;
+  EventWriter& writer_;
+  ExecutorOptions options_;
+  task::Vocabulary vocab_;
+  task::TaskGraphCodec codec_;
+  SpecifyHook specify_;
+  std::function<void(const TaskEvent&)> listener_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool woken_ = false;
+  std::set<std::string, std::less<>> cancelRequests_;
+  std::optional<LiveTask> live_;
+  std::atomic<bool> cancelCurrent_{false};
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+}  // namespace rkg::executor

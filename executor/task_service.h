@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+// The task API the HTTP routes call: submit (JSON or Turtle/TriG), list, get, cancel, and
+// event subscriptions for Server-Sent Events. Errors are typed so the server can map them.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "executor/executor.h"
+#include "storage/rdf_syntax.h"
+
+namespace rkg::executor {
+
+/// A request the service refuses. kind maps to HTTP: InvalidInput 400, NotFound 404,
+/// Conflict 409 (an id already taken, cancelling a finished task).
+class TaskServiceError : public std::runtime_error {
+ public:
+  enum class Kind { InvalidInput, NotFound, Conflict };
+  TaskServiceError(Kind kind, const std::string& message)
+      : std::runtime_error(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+  int httpStatus() const {
+    return kind_ == Kind::InvalidInput ? 400 : kind_ == Kind::NotFound ? 404 : 409;
+  }
+
+ private:
+  Kind kind_;
+};
+
+/// A task as GET /tasks/{id} shows it.
+struct TaskSummary {
+  std::string id;
+  std::string iri;
+  std::string state;  ///< Queued, Executing, Succeeded, Failed, Cancelled
+  std::string taskGraph, historyGraph;
+  std::string knowledgeGraph;  ///< set once the experience is in the knowledge base
+  std::string context;         ///< the context's label
+  std::uint64_t ticks = 0;     ///< root ticks recorded (live while Executing)
+  std::uint64_t events = 0;    ///< tick-instance events in the history graph
+  std::string currentNode;     ///< while Executing: the Running leaf of the last tick
+  std::string rootStatus;      ///< while Executing: the root's status after the last tick
+  std::string begin, end;      ///< xsd:dateTime lexical forms, empty if not yet
+  std::string message;         ///< why it failed or was cancelled
+  /// The JSON body of GET /tasks/{id} (one element of GET /tasks).
+  std::string toJson() const;
+};
+
+/// Keeps a subscription alive; unsubscribes when destroyed.
+class Subscription {
+ public:
+  Subscription() = default;
+  Subscription(Subscription&&) noexcept = default;
+  Subscription& operator=(Subscription&&) noexcept = default;
+  ~Subscription() {
+    if (cancel_) cancel_();
+  }
+
+ private:
+  friend class TaskService;
+  explicit Subscription(std::function<void()> cancel) : cancel_(std::move(cancel)) {}
+  std::function<void()> cancel_;
+};
+
+/// The C++ side of the REST task routes. Thread-safe. Submissions are validated completely
+/// (syntax, task graph, every node type and parameter against the executor's registry) and
+/// stored in one transaction as a task graph with kgs:Queued; nothing is stored otherwise.
+class TaskService {
+ public:
+  /// Installs itself as the executor's listener.
+  TaskService(storage::QuadStore& store, Executor& executor);
+  ~TaskService();
+
+  /// POST /tasks with a JSON body (json_task.h). Returns the queued task (Location:
+  /// location(summary.id)).
+  TaskSummary submitJson(std::string_view body);
+  /// POST /tasks with a Turtle or TriG task graph: one kgs:Task, its tree and context; the
+  /// statements go into the task's graph whatever graph the document names.
+  TaskSummary submitRdf(std::string_view text, storage::RdfSyntax syntax);
+  /// Dispatches on the media type: application/json, text/turtle, application/trig.
+  TaskSummary submit(std::string_view body, std::string_view mediaType);
+  /// GET /tasks: every task in the store, oldest first.
+  std::vector<TaskSummary> list() const;
+  /// GET /tasks/{id}.
+  TaskSummary get(std::string_view id) const;
+  /// POST /tasks/{id}/cancel: a queued task is cancelled at once, a running one at its next
+  /// tick (the returned state may still be Executing).
+  TaskSummary cancel(std::string_view id);
+  /// GET /tasks/{id}/events: `callback` receives every later event of the task on the
+  /// executor thread (copy and return quickly; TaskEvent::toJson is the SSE data line).
+  Subscription subscribe(std::string_view id, std::function<void(const TaskEvent&)> callback);
+
+  static std::string location(std::string_view id) { return "/tasks/" + std::string(id); }
+
+ private:
+  TaskSummary store(task::TripleSet triples, const task::TaskDescription& description);
+  void validate(const task::TaskDescription& description) const;
+  std::string nextId();
+  void dispatch(const TaskEvent& event);
+  TaskSummary summarize(const storage::Snapshot& snap, const std::string& taskIri,
+                        storage::TermId graph) const;
+
+  storage::QuadStore& store_;
+  Executor& executor_;
+  task::TaskGraphCodec codec_;
+  std::mutex submitMutex_;
+  std::uint64_t counter_ = 0;
+
+  struct Subscribers;
+  std::shared_ptr<Subscribers> subscribers_;
+};
+
+}  // namespace rkg::executor
