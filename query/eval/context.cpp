@@ -12,7 +12,9 @@ ExecContext::ExecContext(const storage::Snapshot& snapshot, Dataset dataset, std
       dataset_(std::move(dataset)),
       functions_(std::move(baseIri)),
       deadline_(deadline),
-      cancel_(cancel) {}
+      cancel_(cancel) {
+  decoded_.reserve(1024);
+}
 
 void ExecContext::checkNow() {
   if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw QueryCancelled();

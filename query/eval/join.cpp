@@ -33,9 +33,11 @@ bool compatibleMerge(const TermId* a, const TermId* b, TermId* out, std::size_t 
 // ---- RowTable ----
 
 std::uint64_t RowTable::hash(const TermId* row) const {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
   for (int k : keys_) {
-    h ^= row[k] + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h ^= row[k];
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
   }
   return h;
 }
@@ -43,7 +45,6 @@ std::uint64_t RowTable::hash(const TermId* row) const {
 void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys) {
   keys_ = std::move(keys);
   rows_ = Batch(op.width);
-  index_.clear();
   Batch b(op.width);
   op.open(ctx, seed);
   while (op.next(b)) {
@@ -51,16 +52,25 @@ void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::ve
     ctx.check();
   }
   op.close();
-  if (keys_.empty()) return;
-  // Rows missing a key go in every bucket's scan: keep keys only when always bound.
-  for (std::size_t i = 0; i < rows_.rows(); ++i) {
+  // Keys must be bound in every stored row; otherwise every probe scans all rows.
+  for (std::size_t i = 0; i < rows_.rows() && !keys_.empty(); ++i)
     for (int k : keys_)
       if (rows_.row(i)[k] == 0) {
         keys_.clear();
-        index_.clear();
-        return;
+        break;
       }
-    index_[hash(rows_.row(i))].push_back(static_cast<std::uint32_t>(i));
+  heads_.clear();
+  next_.clear();
+  if (keys_.empty()) return;
+  std::size_t buckets = 16;
+  while (buckets < rows_.rows() * 2) buckets *= 2;
+  mask_ = buckets - 1;
+  heads_.assign(buckets, 0);
+  next_.assign(rows_.rows(), 0);
+  for (std::size_t i = 0; i < rows_.rows(); ++i) {
+    std::uint32_t& head = heads_[hash(rows_.row(i)) & mask_];
+    next_[i] = head;
+    head = static_cast<std::uint32_t>(i + 1);
   }
 }
 

@@ -56,8 +56,8 @@ void FilterOp::explain(std::string& out, int depth) const {
 
 // ---- Extend ----
 
-ExtendOp::ExtendOp(OperatorPtr input, int slot, CompiledExpr e, std::string text)
-    : input_(std::move(input)), slot_(slot), expr_(std::move(e)), text_(std::move(text)) {}
+ExtendOp::ExtendOp(OperatorPtr input, std::vector<Assignment> assignments)
+    : input_(std::move(input)), assignments_(std::move(assignments)) {}
 
 void ExtendOp::open(ExecContext& ctx, const TermId* seed) {
   ctx_ = &ctx;
@@ -69,14 +69,18 @@ bool ExtendOp::next(Batch& out) {
   for (std::size_t i = 0; i < out.rows(); ++i) {
     TermId* r = out.row(i);
     ctx_->functions().beginSolution();
-    auto v = evalId(expr_, r, *ctx_);
-    if (r[slot_] == 0) r[slot_] = v ? *v : 0;
+    for (const auto& a : assignments_) {
+      auto v = evalId(a.expr, r, *ctx_);
+      if (r[a.slot] == 0) r[a.slot] = v ? *v : 0;
+    }
   }
   return true;
 }
 
 void ExtendOp::explain(std::string& out, int depth) const {
-  line(out, depth, "Extend #" + std::to_string(slot_) + " := " + text_, estimate);
+  std::string t = "Extend";
+  for (const auto& a : assignments_) t += " #" + std::to_string(a.slot) + ":=" + a.text;
+  line(out, depth, t, estimate);
   input_->explain(out, depth + 1);
 }
 
@@ -372,7 +376,10 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
       } else if (ag.name == "AVG") {
         t = s.avg->result();
       } else if (ag.name == "GROUP_CONCAT") {
+        // §18.5.1.7: the result is a simple literal (the W3C tests expect no language tag
+        // even when every element shares one), so drop the tag rkg_query_expr keeps.
         t = s.concat->result();
+        if (t && !t->lang.empty()) t = Term::literal(t->value);
       }
       if (t) id = ctx.intern(*t);
       out[static_cast<std::size_t>(ag.slot)] = id;

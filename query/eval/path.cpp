@@ -226,9 +226,40 @@ void PathOp::open(ExecContext& ctx, const TermId* seed) {
   if ((!s_.isVar && !s) || (!o_.isVar && !o)) return;
   PathEvaluator ev(ctx, graph_);
   Pairs pairs = ev.eval(path_, s, o);
-  // Closures give sets already; make duplicates of the zero-length step impossible.
+  // With variables at both ends a zero-length path only relates nodes of the graph, even
+  // when a binding that flows in names some other term.
+  auto inGraph = [&](TermId n) {
+    if (isLocalId(n)) return false;
+    std::vector<std::optional<TermId>> graphs;
+    switch (graph_.kind) {
+      case GraphSpec::Kind::Store:
+        graphs.push_back(storage::kDefaultGraph);
+        break;
+      case GraphSpec::Kind::Fixed:
+        graphs.push_back(graph_.id);
+        break;
+      case GraphSpec::Kind::Union:
+        graphs.push_back(std::nullopt);
+        break;
+      case GraphSpec::Kind::Set:
+        for (TermId g : *graph_.set) graphs.push_back(g);
+        break;
+      default:
+        break;
+    }
+    for (const auto& g : graphs) {
+      storage::QuadPattern ps, po;
+      ps.s = n;
+      po.o = n;
+      ps.g = po.g = g;
+      if (ctx.snapshot().count(ps, 1) || ctx.snapshot().count(po, 1)) return true;
+    }
+    return false;
+  };
+  const bool bothVars = s_.isVar && o_.isVar;
   std::vector<TermId> row(width);
   for (auto [a, b] : pairs) {
+    if (bothVars && a == b && (s || o) && !inGraph(a)) continue;
     std::copy(seed, seed + width, row.begin());
     if (s_.isVar) {
       if (row[s_.slot] && row[s_.slot] != a) continue;

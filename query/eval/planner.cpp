@@ -503,6 +503,30 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return o;
   }
 
+  // Whether `op` can run with every scan binding the GRAPH variable in place (instead of once
+  // per named graph): non-empty BGPs combined by joins, optionals and unions, under filters
+  // that do not mention the graph variable (inside GRAPH it is not in their scope).
+  static bool graphSlotSafe(const Op& op, const std::string& gvar) {
+    if (op.is<Bgp>()) return !op.as<Bgp>().triples.empty();
+    if (op.is<Join>())
+      return graphSlotSafe(*op.as<Join>().left, gvar) && graphSlotSafe(*op.as<Join>().right, gvar);
+    if (op.is<Union>())
+      return graphSlotSafe(*op.as<Union>().left, gvar) &&
+             graphSlotSafe(*op.as<Union>().right, gvar);
+    auto free = [&](const std::vector<Expr>& es) {
+      for (const auto& e : es)
+        if (opt::expressionVariables(e).count(gvar)) return false;
+      return true;
+    };
+    if (op.is<LeftJoin>()) {
+      const auto& j = op.as<LeftJoin>();
+      return free(j.filter) && graphSlotSafe(*j.left, gvar) && graphSlotSafe(*j.right, gvar);
+    }
+    if (op.is<Filter>())
+      return free(op.as<Filter>().exprs) && graphSlotSafe(*op.as<Filter>().input, gvar);
+    return false;
+  }
+
   OperatorPtr planNode(const Graph& gr, const Op& op, const GraphSpec&,
                        const std::set<std::string>& bound) {
     GraphSpec inner;
@@ -522,7 +546,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
     inner.kind = GraphSpec::Kind::Var;
     inner.slot = vars_.slot(gr.name.value);
     inner.set = namedSet();
-    if (gr.input->is<Bgp>() && !gr.input->as<Bgp>().triples.empty()) {
+    if (graphSlotSafe(*gr.input, gr.name.value)) {
       auto o = plan(*gr.input, inner, bound);
       o->certain.push_back(inner.slot);
       return o;
@@ -543,10 +567,14 @@ class Planner : public std::enable_shared_from_this<Planner> {
 
   OperatorPtr planNode(const Extend& x, const Op& op, const GraphSpec& g,
                        const std::set<std::string>& bound) {
-    OperatorPtr in = plan(*x.input, g, bound);
+    std::vector<const Extend*> chain{&x};
+    while (chain.back()->input->is<Extend>()) chain.push_back(&chain.back()->input->as<Extend>());
+    OperatorPtr in = plan(*chain.back()->input, g, bound);
+    std::vector<detail::Assignment> assignments;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+      assignments.push_back({vars_.slot((*it)->var), compile((*it)->expr, g), toSse((*it)->expr)});
     double est = in->estimate;
-    auto o = std::make_unique<detail::ExtendOp>(std::move(in), vars_.slot(x.var),
-                                                compile(x.expr, g), toSse(x.expr));
+    auto o = std::make_unique<detail::ExtendOp>(std::move(in), std::move(assignments));
     annotate(*o, op, est);
     return o;
   }

@@ -140,26 +140,26 @@ class BindJoinOp final : public Operator {
   bool rightOpen_ = false, leftDone_ = false;
 };
 
-/// Hash table over materialized rows keyed on the given slots.
+/// Hash table over materialized rows keyed on the given slots (chained through flat arrays:
+/// no allocation per bucket).
 class RowTable {
  public:
   void build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys);
   /// Calls f(rowPtr) for each stored row that may be compatible with `row`.
   template <class F>
   void probe(const TermId* row, F&& f) const {
-    if (keys_.empty()) {
-      for (std::size_t i = 0; i < rows_.rows(); ++i) f(rows_.row(i));
-      return;
-    }
-    bool allBound = true;
+    bool allBound = !keys_.empty();
     for (int k : keys_) allBound &= row[k] != 0;
     if (!allBound) {
       for (std::size_t i = 0; i < rows_.rows(); ++i) f(rows_.row(i));
       return;
     }
-    auto it = index_.find(hash(row));
-    if (it == index_.end()) return;
-    for (auto i : it->second) f(rows_.row(i));
+    for (std::uint32_t i = heads_[hash(row) & mask_]; i != 0; i = next_[i - 1]) {
+      const TermId* r = rows_.row(i - 1);
+      bool same = true;
+      for (int k : keys_) same &= r[k] == row[k];
+      if (same) f(r);
+    }
   }
   std::size_t size() const { return rows_.rows(); }
 
@@ -167,7 +167,8 @@ class RowTable {
   std::uint64_t hash(const TermId* row) const;
   std::vector<int> keys_;
   Batch rows_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;
+  std::vector<std::uint32_t> heads_, next_;  // 1-based row indexes, 0 ends a chain
+  std::uint64_t mask_ = 0;
 };
 
 /// Join by hashing the right side (for right sides that cannot be probed by binding).
@@ -260,9 +261,17 @@ class FilterOp final : public Operator {
   Batch in_;
 };
 
+/// One BIND / SELECT expression of an ExtendOp.
+struct Assignment {
+  int slot;
+  CompiledExpr expr;
+  std::string text;
+};
+
+/// A chain of Extends evaluated per row in order (one solution scope for BNODE(label)).
 class ExtendOp final : public Operator {
  public:
-  ExtendOp(OperatorPtr input, int slot, CompiledExpr e, std::string text);
+  ExtendOp(OperatorPtr input, std::vector<Assignment> assignments);
   void open(ExecContext& ctx, const TermId* seed) override;
   bool next(Batch& out) override;
   void close() override { input_->close(); }
@@ -270,9 +279,7 @@ class ExtendOp final : public Operator {
 
  private:
   OperatorPtr input_;
-  int slot_;
-  CompiledExpr expr_;
-  std::string text_;
+  std::vector<Assignment> assignments_;
   ExecContext* ctx_ = nullptr;
 };
 

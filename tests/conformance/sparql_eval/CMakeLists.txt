@@ -6,5 +6,5 @@ target_link_libraries(rkg_sparql_eval PRIVATE rkg_query rkg_sparql_test_manifest
 if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
   # Fails when fewer tests pass than the recorded floor (raise it as the engine improves).
   add_test(NAME conformance.sparql11.eval
-           COMMAND rkg_sparql_eval --quiet-skips --min-pass 1 ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
+           COMMAND rkg_sparql_eval --quiet-skips --min-pass 226 ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
 endif()
