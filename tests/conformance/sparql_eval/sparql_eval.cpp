@@ -20,10 +20,12 @@
 #include "storage/isomorphism.h"
 #include "storage/rdf_syntax.h"
 #include "tests/conformance/sparql/manifest.h"
+#include "tests/conformance/sparql_eval/rdf_xml.h"
 
 namespace fs = std::filesystem;
 using namespace rkg;
 using namespace rkg::conformance;
+using rkg::storage::TermId;
 
 namespace {
 
@@ -92,6 +94,14 @@ std::string skipReason(const TestEntry& t) {
 
 void load(storage::WriteTxn& txn, const std::string& url, std::optional<storage::Term> graph) {
   fs::path file = urlToPath(url);
+  if (file.extension() == ".rdf") {
+    TermId g = graph ? txn.intern(*graph) : storage::kDefaultGraph;
+    parseRdfXmlFile(file.string(), url,
+                    [&](const storage::Term& s, const storage::Term& p, const storage::Term& o) {
+                      txn.insert({txn.intern(s), txn.intern(p), txn.intern(o), g});
+                    });
+    return;
+  }
   storage::BulkLoader loader(txn);
   storage::LoadOptions lo;
   lo.syntax = storage::syntaxFromExtension(file.string());
