@@ -68,6 +68,15 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
         log(LogLevel::Error, req.method + " " + req.path + ": " + r.body);
         apply(std::move(r), res);
       });
+  // Errors httplib answers itself (no route, body too large, unparsable request) get a message.
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty() || res.has_header("Content-Type")) return;
+    std::string msg = res.status == 404   ? "no route " + req.path
+                      : res.status == 413 ? "the request body is too large"
+                      : res.status == 405 ? "method not allowed"
+                                          : "bad request";
+    apply(errorReply(res.status, msg), res);
+  });
   s.set_logger([](const httplib::Request& req, const httplib::Response& res) {
     if (res.status >= 500)
       log(LogLevel::Warn, req.method + " " + req.path + " -> " + std::to_string(res.status));

@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+# HTTP tests: each script starts a real rkgd on a free loopback port and drives it with
+# Python's urllib (curl is not guaranteed to be installed).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(t graph_store sparql_protocol security limits concurrency lifecycle)
+  add_test(NAME integration.http.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
+  set_tests_properties(integration.http.${t} PROPERTIES
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+    TIMEOUT 300)
+endforeach()
