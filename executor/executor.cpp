@@ -46,7 +46,9 @@ void Executor::execute(Pulled& task) {
   if (!task.invalid.empty()) return finish(task, Outcome::Failed, task.invalid, nullptr);
 
   // Specify: fill in what the task graph leaves open from the knowledge base (issue 7).
+  const bool hadTree = task.description.tree.has_value();
   if (specify_) specify_(task.description, store_.read());
+  if (!hadTree && task.description.tree) recordSpecification(task);
   if (!task.description.tree)
     return finish(task, Outcome::Failed, "the task has no behaviour tree and none was specified",
                   nullptr);
@@ -126,6 +128,18 @@ std::optional<Executor::Pulled> Executor::pull() {
   }
   emit({TaskEvent::Kind::State, task.id, "Executing"});
   return task;
+}
+
+void Executor::recordSpecification(Pulled& task) {
+  // The specified tree becomes part of the task graph (G_i of Algorithm 1).
+  task::TaskDescription written = task.description;
+  written.state.clear();
+  const task::TripleSet triples = codec_.toRdf(written);
+  auto txn = store_.write();
+  const TermId g = txn.intern(Term::iri(task.graph));
+  for (const task::Triple& t : triples.triples())
+    txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
+  txn.commit();
 }
 
 namespace {

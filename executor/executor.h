@@ -107,6 +107,7 @@ class Executor {
 
   std::optional<Pulled> pull();
   void execute(Pulled& task);
+  void recordSpecification(Pulled& task);
   Outcome tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer, TickLog& log,
                std::string& message);
   void finish(Pulled& task, Outcome outcome, const std::string& message,
