@@ -14,3 +14,13 @@ add_test(NAME server.systemd_unit_verifies
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${CMAKE_SOURCE_DIR}/deploy/rkgd.service)
 set_tests_properties(server.systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 target_compile_definitions(rkg_server_tests PRIVATE RKG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# W3C SPARQL 1.1 Update conformance (approved update-evaluation and update-syntax tests).
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/conformance/sparql/manifest.h)
+  add_executable(rkg_update_conformance w3c_update_runner.cpp)
+  target_link_libraries(rkg_update_conformance PRIVATE rkg_update rkg_sparql_test_manifest)
+  if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-sparql11-update.ttl)
+    add_test(NAME server.w3c_update
+             COMMAND rkg_update_conformance ${RKG_W3C_DIR}/sparql11/manifest-sparql11-update.ttl)
+  endif()
+endif()
