@@ -12,6 +12,10 @@
 
 namespace rkg::executor {
 
+namespace {
+constexpr std::size_t kMaxBatchesPerCommit = 256;
+}  // namespace
+
 struct StoreEventWriter::Impl {
   storage::QuadStore& store;
   Mode mode;
@@ -91,8 +95,17 @@ struct StoreEventWriter::Impl {
     for (;;) {
       wake.wait(lock, [&] { return stopping || !pending.empty(); });
       if (pending.empty()) return;
+      // At most kMaxBatchesPerCommit ticks per transaction, so a backlog commits in bounded
+      // steps instead of one ever-growing transaction.
       std::deque<EventBatch> batches;
-      batches.swap(pending);
+      if (pending.size() <= kMaxBatchesPerCommit) {
+        batches.swap(pending);
+      } else {
+        for (std::size_t i = 0; i < kMaxBatchesPerCommit; ++i) {
+          batches.push_back(std::move(pending.front()));
+          pending.pop_front();
+        }
+      }
       busy = true;
       lock.unlock();
       std::uint64_t quads = 0;

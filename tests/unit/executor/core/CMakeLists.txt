@@ -6,6 +6,7 @@ if(TARGET rkg_executor)
     abstraction_test.cpp
     routing_test.cpp
     service_test.cpp
+    throughput_test.cpp
   )
   target_link_libraries(rkg_executor_tests PRIVATE rkg_executor GTest::gtest_main)
   gtest_discover_tests(rkg_executor_tests)
