@@ -38,7 +38,11 @@ Executor::~Executor() { stop(); }
 bool Executor::runNext() {
   std::optional<Pulled> task = pull();  // the oldest kgs:Queued task, now kgs:Executing
   if (!task) return false;
-  execute(*task);
+  try {
+    execute(*task);
+  } catch (const std::exception& e) {  // the store or the event writer failed
+    finish(*task, Outcome::Failed, std::string("executor error: ") + e.what(), nullptr);
+  }
   return true;
 }
 
@@ -265,9 +269,27 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
 
 // ------------------------------------------------------------------- the thread
 
+void Executor::failInterrupted() {
+  auto txn = store_.write();
+  auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
+  auto executing = txn.lookup(Term::iri(vocab_.kgs("Executing")));
+  if (!stateP || !executing) return;
+  std::vector<storage::Quad> stale;
+  auto cursor = txn.scan({.p = *stateP, .o = *executing, .namedGraphsOnly = true});
+  for (storage::Quad q; cursor.next(q);) stale.push_back(q);
+  for (const storage::Quad& q : stale) {
+    txn.erase(q);
+    txn.insert({q.s, q.p, txn.intern(Term::iri(vocab_.kgs("Failed"))), q.g});
+    txn.insert({q.s, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
+                txn.intern(Term::literal("interrupted: the executor restarted")), q.g});
+  }
+  txn.commit();
+}
+
 void Executor::start() {
   if (thread_.joinable()) return;
   stopping_ = false;
+  failInterrupted();
   thread_ = std::thread([this] {
     while (!stopping_) {
       bool ran = false;

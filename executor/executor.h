@@ -77,7 +77,8 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  /// Starts the executor thread, which runs queued tasks one after another.
+  /// Starts the executor thread, which runs queued tasks one after another. Tasks a previous
+  /// process left kgs:Executing are first marked kgs:Failed.
   void start();
   /// Cancels the running task (state kgs:Cancelled) and joins the thread.
   void stop();
@@ -108,6 +109,7 @@ class Executor {
   std::optional<Pulled> pull();
   void execute(Pulled& task);
   void recordSpecification(Pulled& task);
+  void failInterrupted();
   Outcome tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer, TickLog& log,
                std::string& message);
   void finish(Pulled& task, Outcome outcome, const std::string& message,

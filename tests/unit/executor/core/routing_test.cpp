@@ -174,3 +174,28 @@ TEST(Executor, TickLimitFails) {
 
 }  // namespace
 }  // namespace rkg::executor::testing
+
+namespace rkg::executor::testing {
+namespace {
+
+TEST(Executor, TasksInterruptedByARestartAreFailed) {
+  Rig rig;
+  rig.service->submitJson(R"({"id": "stale", "tree": {"type": "AlwaysSuccess"}})");
+  {  // as if a previous process had pulled it and died
+    auto w = rig.store->write();
+    auto g = *w.lookup(storage::Term::iri(kVocab.taskGraph("stale")));
+    auto t = *w.lookup(storage::Term::iri(kVocab.taskIri("stale")));
+    auto p = *w.lookup(storage::Term::iri(kVocab.kgs("hasTaskState")));
+    w.erase({t, p, *w.lookup(storage::Term::iri(kVocab.kgs("Queued"))), g});
+    w.insert({t, p, w.intern(storage::Term::iri(kVocab.kgs("Executing"))), g});
+    w.commit();
+  }
+  rig.executor->start();
+  rig.executor->stop();
+  auto s = rig.service->get("stale");
+  EXPECT_EQ(s.state, "Failed");
+  EXPECT_EQ(s.message, "interrupted: the executor restarted");
+}
+
+}  // namespace
+}  // namespace rkg::executor::testing
