@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Executor parts: behaviour trees, perception, visual-servoing control, task graphs, then the
 # executor itself (pull -> specify -> tick -> conceptualize -> abstract -> union).
-foreach(part bt perception control task)
+foreach(part bt perception control task specify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
