@@ -3,3 +3,6 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bt/CMakeLists.txt AND TARGET rkg_bt)
   add_subdirectory(bt)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/specify/CMakeLists.txt AND TARGET rkg_specify)
+  add_subdirectory(specify)
+endif()
