@@ -47,6 +47,19 @@ std::optional<Term> objectOf(const storage::Snapshot& snap, TermId s, const std:
   return snap.decode(q.o);
 }
 
+/// The task of task graph `<graphs>task/<id>`: (task, graph) ids, if there is one.
+std::optional<std::pair<TermId, TermId>> findTask(const storage::Snapshot& snap,
+                                                  const task::Vocabulary& v, std::string_view id) {
+  auto g = snap.lookup(Term::iri(v.taskGraph(id)));
+  auto type = snap.lookup(Term::iri(Vocabulary::rdf("type")));
+  auto cls = snap.lookup(Term::iri(v.kgs("Task")));
+  if (!g || !type || !cls || !snap.graphExists(*g)) return std::nullopt;
+  auto cursor = snap.scan({.p = *type, .o = *cls, .g = *g});
+  storage::Quad q;
+  if (!cursor.next(q)) return std::nullopt;
+  return std::make_pair(q.s, *g);
+}
+
 }  // namespace
 
 TaskService::TaskService(storage::QuadStore& store, Executor& executor)
@@ -268,14 +281,11 @@ std::vector<TaskSummary> TaskService::list() const {
 }
 
 TaskSummary TaskService::get(std::string_view id) const {
-  const Vocabulary& v = codec_.vocabulary();
   if (!validId(id)) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
   auto snap = store_.read();
-  auto g = snap.lookup(Term::iri(v.taskGraph(id)));
-  auto t = snap.lookup(Term::iri(v.taskIri(id)));
-  if (!g || !t || !snap.graphExists(*g))
-    throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
-  return summarize(snap, v.taskIri(id), *g);
+  auto found = findTask(snap, codec_.vocabulary(), id);
+  if (!found) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
+  return summarize(snap, snap.decode(found->first).value, found->second);
 }
 
 TaskSummary TaskService::cancel(std::string_view id) {
@@ -284,8 +294,9 @@ TaskSummary TaskService::cancel(std::string_view id) {
   std::string state;
   {
     auto txn = store_.write();
-    const TermId g = *txn.lookup(Term::iri(v.taskGraph(id)));
-    const TermId t = *txn.lookup(Term::iri(v.taskIri(id)));
+    auto found = findTask(txn, v, id);
+    if (!found) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
+    const auto [t, g] = *found;
     const TermId p = txn.intern(Term::iri(v.kgs("hasTaskState")));
     storage::QuadPattern pattern;
     pattern.s = t;

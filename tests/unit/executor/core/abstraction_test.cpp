@@ -60,6 +60,22 @@ TEST(Abstraction, CollapsesIdenticalTicksAndKeepsStatusChanges) {
       pairs(*rig.store, kb, kVocab.kgs("hasChild")).count({node("ab", "root"), node("ab", "a")}));
 }
 
+TEST(Abstraction, KeepsTheRoutingOfEachRun) {
+  Rig rig;
+  rig.service->submitJson(R"({"id": "pa", "tree": {"type": "Parallel", "name": "root", "children": [
+      {"type": "Sim", "name": "a", "params": {"running": 50}},
+      {"type": "Sim", "name": "b", "params": {"running": 50}}]}})");
+  ASSERT_TRUE(rig.executor->runNext());
+  const std::string kb = kVocab.knowledgeGraph("pa");
+  EXPECT_EQ(pairs(*rig.store, kb, kVocab.kgs("hasConcurrentEvent")),
+            (P{{inst("pa", "root", 0), inst("pa", "a", 0)},
+               {inst("pa", "root", 0), inst("pa", "b", 0)},
+               {inst("pa", "root", 50), inst("pa", "a", 50)},
+               {inst("pa", "root", 50), inst("pa", "b", 50)}}));
+  EXPECT_EQ(pairs(*rig.store, rig.history("pa"), kVocab.kgs("hasConcurrentEvent")).size(), 102u);
+  EXPECT_TRUE(pairs(*rig.store, kb, kVocab.kgs("repeatCount")).count({inst("pa", "b", 0), "50"}));
+}
+
 TEST(Abstraction, RawTicksCanBeDroppedAfterSuccess) {
   ExecutorOptions options;
   options.retainRawTicks = false;

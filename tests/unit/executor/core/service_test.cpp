@@ -84,7 +84,7 @@ constexpr std::string_view kTriG = R"(
 @prefix revt: <https://w3id.org/rkg/revt#> . @prefix owl: <http://www.w3.org/2002/07/owl#> .
 @prefix dbr: <http://dbpedia.org/resource/> .
 <urn:any-graph-name> {
-  kgr:task_9 a kgs:Task ; kgs:usesObject kgr:Apple_2 ; kgs:hasRootNode revt:Root_9 ;
+  <http://example.org/tasks/task_9> a kgs:Task ; kgs:usesObject kgr:Apple_2 ; kgs:hasRootNode revt:Root_9 ;
       kgs:tickRate 100 ; kgs:hasTaskState kgs:Succeeded .
   kgr:Apple_2 a kgs:Object ; owl:sameAs dbr:Apple .
   revt:Root_9 a kgs:SequenceNodeEvent ; kgs:hasChild revt:Align_9 , revt:Grip_9 .
@@ -98,10 +98,12 @@ TEST(TaskService, RunsAHandWrittenTriGTaskGraph) {
   Rig rig;
   auto s = rig.service->submit(kTriG, "application/trig");
   EXPECT_EQ(s.id, "task_9");
-  EXPECT_EQ(s.state, "Queued");  // whatever the document said
+  EXPECT_EQ(s.iri, "http://example.org/tasks/task_9");  // any IRI; its local name is the id
+  EXPECT_EQ(s.state, "Queued");                         // whatever the document said
   EXPECT_EQ(s.taskGraph, kVocab.taskGraph("task_9"));
   ASSERT_TRUE(rig.executor->runNext());
   s = rig.service->get("task_9");
+  EXPECT_EQ(errorKind([&] { rig.service->cancel("task_9"); }), TaskServiceError::Kind::Conflict);
   EXPECT_EQ(s.state, "Succeeded");
   EXPECT_EQ(s.ticks, 3u);
   EXPECT_EQ(s.events, 3u * 2 + 1);  // root+Align on ticks 0-1; root, Align, Grip on tick 2
