@@ -10,10 +10,10 @@ namespace rkg::drivers {
 
 inline Eigen::Isometry3d toIsometry(const Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(p.orientation[0], p.orientation[1], p.orientation[2],
-                                  p.orientation[3])
-                   .normalized()
-                   .toRotationMatrix();
+  t.linear() =
+      Eigen::Quaterniond(p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3])
+          .normalized()
+          .toRotationMatrix();
   t.translation() = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
   return t;
 }

@@ -58,9 +58,9 @@ class DriverError : public std::runtime_error {
 
 /// Limits of one blocking move; zero means the driver's default.
 struct MoveOptions {
-  double maxLinearSpeed = 0;   ///< m/s
-  double maxAngularSpeed = 0;  ///< rad/s
-  double timeout = 0;          ///< seconds on the driver's clock
+  double maxLinearSpeed = 0;     ///< m/s
+  double maxAngularSpeed = 0;    ///< rad/s
+  double timeout = 0;            ///< seconds on the driver's clock
   double positionTolerance = 0;  ///< m (pose moves) or rad (joint moves)
 };
 

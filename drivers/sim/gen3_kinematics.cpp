@@ -152,7 +152,7 @@ Gen3Kinematics::Vector7 Gen3Kinematics::twistToJointVelocities(const Vector7& q,
 }
 
 std::optional<Gen3Kinematics::Vector7> Gen3Kinematics::inverse(const Eigen::Isometry3d& target,
-                                                                const Vector7& seed) const {
+                                                               const Vector7& seed) const {
   Vector7 q = seed;
   for (int it = 0; it < 500; ++it) {
     const Eigen::Isometry3d t = forward(q);

@@ -19,7 +19,7 @@ Mesh GripperGeometry::mesh(double opening) const {
     at.translation() = Eigen::Vector3d(side * (opening / 2 + t / 2), 0, zc);
     m.append(f, at);
   }
-  Mesh p = makeBox({stroke + 2 * t + 0.01, 0.05, 0.04}, 1);
+  Mesh p = makeBox({stroke + 2 * t + 0.01, 0.03, 0.04}, 1);
   p.paint(palm, 0.04, 9);
   Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
   at.translation() = Eigen::Vector3d(0, 0, padHalfLength - fingerLength - 0.02);

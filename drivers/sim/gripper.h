@@ -11,10 +11,10 @@ namespace rkg::drivers::sim {
 /// The fingers close along the tool x axis, symmetrically about the tool centre point (TCP),
 /// which sits at the centre of the finger pads; the tool z axis points out of the gripper.
 struct GripperGeometry {
-  double stroke = 0.085;        ///< m, opening at position 0
-  double speed = 0.10;          ///< m/s of opening change
-  double padHalfLength = 0.010; ///< pads span TCP z in [-padHalfLength, +padHalfLength]
-  double padHalfWidth = 0.011;  ///< pads span TCP y in [-padHalfWidth, +padHalfWidth]
+  double stroke = 0.085;         ///< m, opening at position 0
+  double speed = 0.10;           ///< m/s of opening change
+  double padHalfLength = 0.010;  ///< pads span TCP z in [-padHalfLength, +padHalfLength]
+  double padHalfWidth = 0.011;   ///< pads span TCP y in [-padHalfWidth, +padHalfWidth]
   double fingerThickness = 0.009;
   double fingerLength = 0.065;  ///< from the pad tip back towards the palm
 

@@ -104,12 +104,12 @@ Mesh makeBox(const Eigen::Vector3d& size, int n) {
   Mesh m;
   const Eigen::Vector3d h = size / 2;
   const Eigen::Vector3d ex(size.x(), 0, 0), ey(0, size.y(), 0), ez(0, 0, size.z());
-  addQuadGrid(m, {-h.x(), -h.y(), h.z()}, ex, ey, n, n);    // top
-  addQuadGrid(m, {-h.x(), h.y(), -h.z()}, ex, -ey, n, n);   // bottom
-  addQuadGrid(m, {h.x(), -h.y(), -h.z()}, ey, ez, n, n);    // +x
-  addQuadGrid(m, {-h.x(), h.y(), -h.z()}, -ey, ez, n, n);   // -x
-  addQuadGrid(m, {h.x(), h.y(), -h.z()}, -ex, ez, n, n);    // +y
-  addQuadGrid(m, {-h.x(), -h.y(), -h.z()}, ex, ez, n, n);   // -y
+  addQuadGrid(m, {-h.x(), -h.y(), h.z()}, ex, ey, n, n);   // top
+  addQuadGrid(m, {-h.x(), h.y(), -h.z()}, ex, -ey, n, n);  // bottom
+  addQuadGrid(m, {h.x(), -h.y(), -h.z()}, ey, ez, n, n);   // +x
+  addQuadGrid(m, {-h.x(), h.y(), -h.z()}, -ey, ez, n, n);  // -x
+  addQuadGrid(m, {h.x(), h.y(), -h.z()}, -ex, ez, n, n);   // +y
+  addQuadGrid(m, {-h.x(), -h.y(), -h.z()}, ex, ez, n, n);  // -y
   return m;
 }
 

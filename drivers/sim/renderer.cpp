@@ -3,6 +3,7 @@
 #include "drivers/sim/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -76,6 +77,10 @@ void Renderer::collect(const Mesh& mesh, const Eigen::Isometry3d& worldFromObjec
     out.depth = static_cast<float>(c.z());
     out.first = static_cast<int>(points_.size());
     out.count = static_cast<int>(f.vertices.size());
+    out.nx = static_cast<float>(n.x());
+    out.ny = static_cast<float>(n.y());
+    out.nz = static_cast<float>(n.z());
+    out.d = static_cast<float>(n.dot(c));
     out.color = cv::Scalar(std::min(255.0, f.color[0] * shade), std::min(255.0, f.color[1] * shade),
                            std::min(255.0, f.color[2] * shade));
     for (int i : f.vertices) {
@@ -102,11 +107,32 @@ void Renderer::render(const Scene& scene, const std::vector<Extra>& extras,
   // Fresh buffers: frames handed out earlier share their pixels and must not change.
   frame.color = cv::Mat(k_.height, k_.width, CV_8UC3,
                         cv::Scalar(scene.floorColor[0], scene.floorColor[1], scene.floorColor[2]));
-  frame.depth = options_.depth ? cv::Mat(k_.height, k_.width, CV_32F, cv::Scalar(0)) : cv::Mat();
-  for (const Face& f : faces_) {
+  if (options_.depth) faceIds_ = cv::Mat(k_.height, k_.width, CV_32S, cv::Scalar(0));
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    const Face& f = faces_[i];
     const cv::Point* pts = points_.data() + f.first;
     cv::fillConvexPoly(frame.color, pts, f.count, f.color, cv::LINE_AA, kShift);
-    if (options_.depth) cv::fillConvexPoly(frame.depth, pts, f.count, cv::Scalar(f.depth), cv::LINE_8, kShift);
+    if (options_.depth)
+      cv::fillConvexPoly(faceIds_, pts, f.count, cv::Scalar(static_cast<double>(i + 1)), cv::LINE_8,
+                         kShift);
+  }
+  frame.depth = cv::Mat();
+  if (options_.depth) {
+    // Exact depth per pixel: intersect the pixel's ray (x, y, 1) with its face's plane.
+    frame.depth = cv::Mat(k_.height, k_.width, CV_32F, cv::Scalar(0));
+    for (int v = 0; v < k_.height; ++v) {
+      const int* id = faceIds_.ptr<int>(v);
+      float* z = frame.depth.ptr<float>(v);
+      const float ry = static_cast<float>((v - k_.cy) / k_.fy);
+      for (int u = 0; u < k_.width; ++u) {
+        if (id[u] == 0) continue;
+        const Face& f = faces_[id[u] - 1];
+        const float rx = static_cast<float>((u - k_.cx) / k_.fx);
+        const float den = f.nx * rx + f.ny * ry + f.nz;
+        const float depth = std::abs(den) > 1e-6f ? f.d / den : f.depth;
+        z[u] = depth > 0 && depth < 4 * f.depth ? depth : f.depth;
+      }
+    }
   }
   if (options_.noiseSigma > 0) {
     std::mt19937 rng(static_cast<unsigned>(sequence) * 2654435761u + options_.seed);

@@ -38,6 +38,7 @@ class Renderer {
     float depth;
     int first, count;  ///< into points_
     cv::Scalar color;
+    float nx, ny, nz, d;  ///< the face's plane in camera coordinates: n . X = d
   };
   void collect(const Mesh& mesh, const Eigen::Isometry3d& worldFromObject,
                const Eigen::Isometry3d& cameraFromWorld);
@@ -48,6 +49,7 @@ class Renderer {
   Mesh table_;
   const Scene* tableFor_ = nullptr;
   cv::Mat noisePos_, noiseNeg_;
+  cv::Mat faceIds_;  ///< per pixel, 1 + the index of the face drawn last (0: none)
   std::vector<Face> faces_;
   std::vector<cv::Point> points_;
   Eigen::Vector3d light_;

@@ -48,9 +48,11 @@ Eigen::Isometry3d poseFrom(const json& j, const char* posKey) {
 Eigen::Isometry3d axisFrame(const std::string& axis) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   if (axis == "x")
-    t.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    t.linear() =
+        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   else if (axis == "y")
-    t.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    t.linear() =
+        Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   else if (axis != "z")
     throw SceneError("axis must be x, y or z, not " + axis);
   return t;
@@ -119,6 +121,7 @@ SceneObject parseObject(const json& j, unsigned seed) {
     throw SceneError("object " + o.name + ": needs a non-empty parts array");
   bool anyGraspPart = false;
   unsigned partSeed = seed;
+  if (j["parts"][0].contains("color")) rgbToBgr(j["parts"][0]["color"], o.mainColor);
   for (const json& p : j["parts"]) {
     PartResult part = makePart(p, partSeed++);
     const Eigen::Isometry3d local = poseFrom(p, "offset");
@@ -174,8 +177,10 @@ Scene Scene::fromJson(const std::string& text) {
     s.name = doc.value("name", "scene");
     if (doc.contains("table")) {
       const json& t = doc["table"];
-      if (t.contains("center")) s.tableCenter = {t["center"][0].get<double>(), t["center"][1].get<double>()};
-      if (t.contains("size")) s.tableSize = {t["size"][0].get<double>(), t["size"][1].get<double>()};
+      if (t.contains("center"))
+        s.tableCenter = {t["center"][0].get<double>(), t["center"][1].get<double>()};
+      if (t.contains("size"))
+        s.tableSize = {t["size"][0].get<double>(), t["size"][1].get<double>()};
       if (t.contains("color")) rgbToBgr(t["color"], s.tableColor);
     }
     if (doc.contains("robot")) {
@@ -318,8 +323,8 @@ void Scene::randomize(unsigned seed) {
     const double dx = u(rng) * o.jitterPosition, dy = u(rng) * o.jitterPosition;
     const double yaw = u(rng) * o.jitterYaw;
     o.pose.translation() += Eigen::Vector3d(dx, dy, 0);
-    o.pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                      o.pose.linear();
+    o.pose.linear() =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * o.pose.linear();
     if (o.joint) o.joint->closedPose = o.pose;
     if (!o.restingIn.empty()) {
       if (const SceneObject* c = find(o.restingIn)) o.poseInContainer = c->pose.inverse() * o.pose;

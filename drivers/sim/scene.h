@@ -14,10 +14,10 @@ namespace rkg::drivers::sim {
 /// The free space inside an open vessel, in the object's frame (standing on z = 0).
 struct Interior {
   bool round = true;
-  double radius = 0;              ///< round vessels: inner radius at the rim
-  Eigen::Vector2d halfSize{0, 0}; ///< boxes: inner half extents in x and y
-  double floor = 0;               ///< height of the inner floor
-  double height = 0;              ///< height of the rim
+  double radius = 0;               ///< round vessels: inner radius at the rim
+  Eigen::Vector2d halfSize{0, 0};  ///< boxes: inner half extents in x and y
+  double floor = 0;                ///< height of the inner floor
+  double height = 0;               ///< height of the rim
 };
 
 /// A prismatic joint: the object slides along `axis` (world frame) from its closed pose.
@@ -34,6 +34,7 @@ struct SceneObject {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Mesh mesh;       ///< all parts, object frame, painted
   Mesh graspMesh;  ///< the part the fingers close on (all parts unless said otherwise)
+  std::uint8_t mainColor[3] = {128, 128, 128};  ///< BGR of the first part: its appearance
   bool graspable = false;
   bool fixed = false;  ///< never moves (cabinet)
   std::optional<Interior> interior;
@@ -67,9 +68,9 @@ class Scene {
 
   std::string name;
   Eigen::Vector2d tableCenter{0.5, 0};
-  Eigen::Vector2d tableSize{1.2, 1.0};
+  Eigen::Vector2d tableSize{1.6, 1.4};
   std::uint8_t tableColor[3] = {170, 180, 188};  ///< BGR
-  std::uint8_t floorColor[3] = {70, 70, 70};
+  std::uint8_t floorColor[3] = {120, 125, 130};
   RobotStart start;
   std::vector<SceneObject> objects;
 

@@ -103,7 +103,8 @@ void SimArm::runBlocking(double timeout, const char* what) {
 void SimArm::moveToPose(const Pose& target, const MoveOptions& o) {
   requireNoFault("moveToPose");
   poseTarget_ = toIsometry(target);
-  if (!poseTarget_.matrix().allFinite()) throw DriverError(Fault::InvalidCommand, "non-finite pose");
+  if (!poseTarget_.matrix().allFinite())
+    throw DriverError(Fault::InvalidCommand, "non-finite pose");
   linearCap_ = o.maxLinearSpeed > 0 ? std::min(o.maxLinearSpeed, options_.maxLinearSpeed)
                                     : options_.maxLinearSpeed;
   angularCap_ = o.maxAngularSpeed > 0 ? std::min(o.maxAngularSpeed, options_.maxAngularSpeed)
@@ -144,6 +145,7 @@ void SimArm::setGripper(double position) {
   if (!std::isfinite(position)) throw DriverError(Fault::InvalidCommand, "non-finite gripper");
   gripperTarget_ = std::clamp(position, 0.0, 1.0);
   gripperMoving_ = true;
+  closeStartOpening_ = gripperOpening();
   const double limit = clock_.now() + 3.0;
   while (gripperMoving_) {
     clock_.step();
@@ -274,7 +276,7 @@ void SimArm::stepGripper(double dt) {
   }
   const Eigen::Isometry3d tool = toolIsometry();
   if (dir > 0 && held_.empty()) {
-    const double openingNow = gripperGeometry_.opening(gripper_);
+    const double openingNow = closeStartOpening_;
     const double openingNext = gripperGeometry_.opening(next);
     for (SceneObject& o : scene_.objects) {
       if (!o.graspable) continue;

@@ -88,6 +88,7 @@ class SimArm final : public RobotDriver {
   double bestError_ = 0, bestErrorTime_ = 0;
 
   double gripper_ = 0, gripperTarget_ = 0;
+  double closeStartOpening_ = 0;  ///< fingers enclose what lay between them when closing began
   bool gripperMoving_ = false;
   std::string held_;
   Eigen::Isometry3d heldInTool_ = Eigen::Isometry3d::Identity();

@@ -14,7 +14,10 @@ Eigen::Isometry3d CameraOptions::defaultMount() {
 
 SimCamera::SimCamera(SimClock& clock, const Scene& scene, const SimArm& arm,
                      const CameraOptions& options)
-    : clock_(clock), scene_(scene), arm_(arm), options_(options),
+    : clock_(clock),
+      scene_(scene),
+      arm_(arm),
+      options_(options),
       renderer_(options.intrinsics, options.render) {}
 
 Eigen::Isometry3d SimCamera::worldFromCamera() const {

@@ -74,7 +74,8 @@ TEST(Gen3Kinematics, JacobianMatchesFiniteDifferences) {
       const Eigen::Vector3d dv = (t1.translation() - t0.translation()) / h;
       const Eigen::AngleAxisd aa(t1.linear() * t0.linear().transpose());
       const Eigen::Vector3d dw = aa.axis() * aa.angle() / h;
-      EXPECT_TRUE(dv.isApprox(j.block<3, 1>(0, i), 1e-4) || (dv - j.block<3, 1>(0, i)).norm() < 1e-6)
+      EXPECT_TRUE(dv.isApprox(j.block<3, 1>(0, i), 1e-4) ||
+                  (dv - j.block<3, 1>(0, i)).norm() < 1e-6)
           << "trial " << trial << " joint " << i;
       EXPECT_LT((dw - j.block<3, 1>(3, i)).norm(), 1e-5) << "trial " << trial << " joint " << i;
     }

@@ -105,8 +105,8 @@ TEST(Scene, RandomizeIsReproducibleAndBounded) {
   EXPECT_FALSE(a.at("pen").pose.isApprox(c.at("pen").pose));
   EXPECT_LE((a.at("pen").pose.translation() - p0).cwiseAbs().maxCoeff(), 0.03 + 1e-12);
   // The apple has no jitter and stays put.
-  EXPECT_TRUE(a.at("apple").pose.isApprox(Scene::load(std::string(RKG_SCENES_DIR) +
-                                                      "/marker_pen.json").at("apple").pose));
+  EXPECT_TRUE(a.at("apple").pose.isApprox(
+      Scene::load(std::string(RKG_SCENES_DIR) + "/marker_pen.json").at("apple").pose));
 }
 
 }  // namespace rkg::drivers::sim

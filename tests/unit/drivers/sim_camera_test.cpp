@@ -37,8 +37,8 @@ TEST(SimCamera, ObjectAppearsAtItsProjection) {
   const Frame f = w->camera().grab();
   const Intrinsics k = w->camera().intrinsics();
   const Eigen::Vector3d apple = w->scene().at("apple").pose.translation();
-  const Eigen::Vector3d top = w->camera().worldFromCamera().inverse() *
-                              (apple + Eigen::Vector3d(0, 0, 0.036));
+  const Eigen::Vector3d top =
+      w->camera().worldFromCamera().inverse() * (apple + Eigen::Vector3d(0, 0, 0.036));
   const int u = int(k.fx * top.x() / top.z() + k.cx), v = int(k.fy * top.y() / top.z() + k.cy);
   ASSERT_TRUE(u > 5 && u < 635 && v > 5 && v < 475);
   const cv::Vec3b px = f.color.at<cv::Vec3b>(v, u);

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: MIT
+// Servo, grasp, release, approach and retreat actions.
+#include "executor/control/actions.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rkg::control {
+
+namespace {
+drivers::Pose translation(double x, double y, double z) { return {{x, y, z}, {1, 0, 0, 0}}; }
+
+void stopQuietly(drivers::RobotDriver& robot) {
+  try {
+    robot.stop();
+  } catch (const drivers::DriverError&) {
+    // A faulted arm is already stopped.
+  }
+}
+
+/// Depth of a fingertip: the farthest finger pixel just below its top edge in the image (the
+/// tip end).
+std::optional<double> tipDepth(const cv::Mat& depth, const Point2& tip) {
+  std::vector<float> d;
+  for (int dv = 1; dv <= 4; ++dv)
+    for (int du = -2; du <= 2; ++du) {
+      const int u = static_cast<int>(std::lround(tip.u)) + du;
+      const int v = static_cast<int>(std::lround(tip.v)) + dv;
+      if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+      const float z = depth.at<float>(v, u);
+      if (z > 0 && z < 0.3f) d.push_back(z);  // the finger, not the scene behind it
+    }
+  if (d.size() < 3) return std::nullopt;
+  return *std::max_element(d.begin(), d.end());
+}
+}  // namespace
+
+ServoAction::ServoAction(ActionContext ctx, std::vector<ConstraintSpec> constraints,
+                         ControllerOptions options)
+    : constraints_(std::move(constraints)),
+      controller_(ctx.robot, ctx.camera, ctx.clock, ctx.perception, std::move(options)) {}
+
+void ServoAction::start() {
+  reason_.clear();
+  controller_.start(constraints_);
+}
+
+StepStatus ServoAction::step() {
+  const StepStatus s = controller_.step();
+  if (s != StepStatus::Running) reason_ = controller_.report().reason;
+  return s;
+}
+
+void ServoAction::halt() { controller_.halt(); }
+
+std::string ServoAction::name() const {
+  std::string n;
+  for (const auto& c : constraints_) n += (n.empty() ? "" : " || ") + c.describe();
+  return n;
+}
+
+StepStatus GraspAction::step() {
+  try {
+    ctx_.robot.setGripper(1.0);
+  } catch (const drivers::DriverError& e) {
+    reason_ = e.what();
+    return StepStatus::Failure;
+  }
+  if (ctx_.robot.gripperPosition() > 0.97) {
+    reason_ = "nothing between the fingers";
+    return StepStatus::Failure;
+  }
+  reason_ = "holding";
+  return StepStatus::Success;
+}
+
+void GraspAction::halt() { stopQuietly(ctx_.robot); }
+
+StepStatus ReleaseAction::step() {
+  try {
+    ctx_.robot.setGripper(0.0);
+  } catch (const drivers::DriverError& e) {
+    reason_ = e.what();
+    return StepStatus::Failure;
+  }
+  return StepStatus::Success;
+}
+
+void ReleaseAction::halt() { stopQuietly(ctx_.robot); }
+
+StepStatus ApproachAction::step() {
+  try {
+    drivers::Frame f = ctx_.camera.grab();
+    ctx_.perception.update(f);
+    if (f.depth.empty()) {
+      reason_ = "camera has no depth";
+      return StepStatus::Failure;
+    }
+    const auto grasp = ctx_.perception.point({perception::kGripper, "grasp_point"});
+    const auto left = ctx_.perception.point({perception::kGripper, "left_tip"});
+    const auto right = ctx_.perception.point({perception::kGripper, "right_tip"});
+    if (!grasp || !left || !right) {
+      reason_ = "gripper not seen";
+      return StepStatus::Failure;
+    }
+    const auto top = ctx_.perception.depth(options_.object, 0.1);
+    if (!top) {
+      reason_ = options_.object + " not seen";
+      return StepStatus::Failure;
+    }
+    const auto zl = tipDepth(f.depth, *left), zr = tipDepth(f.depth, *right);
+    if (!zl || !zr) {
+      reason_ = "finger tips have no depth";
+      return StepStatus::Failure;
+    }
+    const drivers::Intrinsics k = ctx_.camera.intrinsics();
+    // The point between the finger tips, in the camera frame.
+    const double tip = (*zl + *zr) / 2;
+    const double tx = (grasp->u - k.cx) / k.fx * tip, ty = (grasp->v - k.cy) / k.fy * tip;
+    double dx = 0, dy = 0, t = *top + options_.reach - tip;
+    if (options_.path == ApproachOptions::Path::Grasp) {
+      const auto surface = ctx_.perception.nearestSurfacePoint(options_.object, k);
+      if (!surface) {
+        reason_ = options_.object + " has no depth";
+        return StepStatus::Failure;
+      }
+      dx = (*surface)[0] - tx;
+      dy = (*surface)[1] - ty;
+      t = (*surface)[2] + options_.reach - tip;
+    }
+    if (const auto around = ctx_.perception.surroundDepth(options_.object))
+      t = std::min(t, *around - tip - options_.clearance);
+    if (t <= 0 && std::hypot(dx, dy) < 1e-3) {
+      reason_ = "already there";
+      return StepStatus::Success;
+    }
+    drivers::MoveOptions mo;
+    mo.maxLinearSpeed = options_.speed;
+    ctx_.robot.moveRelative(translation(dx, dy, std::max(t, 0.0)), drivers::ReferenceFrame::Tool,
+                            mo);
+  } catch (const drivers::DriverError& e) {
+    reason_ = e.what();
+    return StepStatus::Failure;
+  }
+  reason_ = "reached";
+  return StepStatus::Success;
+}
+
+void ApproachAction::halt() { stopQuietly(ctx_.robot); }
+
+StepStatus RetreatAction::step() {
+  try {
+    drivers::MoveOptions mo;
+    mo.maxLinearSpeed = speed_;
+    ctx_.robot.moveRelative(translation(0, 0, -distance_), drivers::ReferenceFrame::Tool, mo);
+  } catch (const drivers::DriverError& e) {
+    reason_ = e.what();
+    return StepStatus::Failure;
+  }
+  return StepStatus::Success;
+}
+
+void RetreatAction::halt() { stopQuietly(ctx_.robot); }
+
+}  // namespace rkg::control

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+// Control actions in the stateful-action shape a behaviour tree wraps (start / step / halt):
+// servoing a set of constraints, and the grasp, release, approach and retreat primitives.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "executor/control/uibvs_controller.h"
+
+namespace rkg::control {
+
+/// What every action works with.
+struct ActionContext {
+  drivers::RobotDriver& robot;
+  drivers::Camera& camera;
+  drivers::Clock& clock;
+  perception::Perception& perception;
+};
+
+class Action {
+ public:
+  virtual ~Action() = default;
+  virtual void start() = 0;
+  /// Running until done; driver faults end in Failure with a reason, never an exception.
+  virtual StepStatus step() = 0;
+  virtual void halt() = 0;
+  virtual std::string name() const = 0;
+  const std::string& reason() const { return reason_; }
+
+ protected:
+  std::string reason_;
+};
+
+/// Servo concurrent constraints (one is a single constraint node; several are a parallel).
+class ServoAction final : public Action {
+ public:
+  ServoAction(ActionContext ctx, std::vector<ConstraintSpec> constraints,
+              ControllerOptions options);
+  void start() override;
+  StepStatus step() override;
+  void halt() override;
+  std::string name() const override;
+  const ControlReport& report() const { return controller_.report(); }
+
+ private:
+  std::vector<ConstraintSpec> constraints_;
+  UibvsController controller_;
+};
+
+/// Close the gripper; Success when the fingers stop on an object before closing fully.
+class GraspAction final : public Action {
+ public:
+  explicit GraspAction(ActionContext ctx) : ctx_(ctx) {}
+  void start() override {}
+  StepStatus step() override;
+  void halt() override;
+  std::string name() const override { return "grasp"; }
+
+ private:
+  ActionContext ctx_;
+};
+
+/// Open the gripper fully.
+class ReleaseAction final : public Action {
+ public:
+  explicit ReleaseAction(ActionContext ctx) : ctx_(ctx) {}
+  void start() override {}
+  StepStatus step() override;
+  void halt() override;
+  std::string name() const override { return "release"; }
+
+ private:
+  ActionContext ctx_;
+};
+
+/// Move towards a perceived object using the depth image. `Grasp`: the finger tips (seen in
+/// the image, located by depth) go to the middle of the object's top surface, `reach` metres
+/// further along the tool axis; servoing beforehand has aligned the object with the fingers, so
+/// this last move is short. `Down`: straight along the tool axis until the finger tips are
+/// `reach` metres past the object's nearest surface (negative: above it; for placing over a
+/// container aligned by servoing). The tips never go closer than `clearance` to the surface
+/// around the object. Assumes the camera's axes are parallel to the tool's (eye-in-hand mount).
+struct ApproachOptions {
+  std::string object;
+  enum class Path { Grasp, Down } path = Path::Grasp;
+  double reach = 0.01;
+  double clearance = 0.006;
+  double speed = 0.08;  ///< m/s
+};
+
+class ApproachAction final : public Action {
+ public:
+  ApproachAction(ActionContext ctx, ApproachOptions options)
+      : ctx_(ctx), options_(std::move(options)) {}
+  void start() override {}
+  StepStatus step() override;
+  void halt() override;
+  std::string name() const override { return "approach(" + options_.object + ")"; }
+
+ private:
+  ActionContext ctx_;
+  ApproachOptions options_;
+};
+
+/// Move back along the tool axis by `distance` metres.
+class RetreatAction final : public Action {
+ public:
+  RetreatAction(ActionContext ctx, double distance, double speed = 0.1)
+      : ctx_(ctx), distance_(distance), speed_(speed) {}
+  void start() override {}
+  StepStatus step() override;
+  void halt() override;
+  std::string name() const override { return "retreat"; }
+
+ private:
+  ActionContext ctx_;
+  double distance_, speed_;
+};
+
+}  // namespace rkg::control

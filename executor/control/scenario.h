@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// Scenario files: a scene, the objects to perceive, a scripted sequence/parallel of constraints
+// and primitives, and the expected outcome; and their run in the simulator on the virtual clock.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "executor/control/actions.h"
+
+namespace rkg::control {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One node of a scenario's script. Parallel nodes hold constraints only (they are stacked
+/// into one controller); sequences run their children in order and stop at the first failure.
+struct TaskNode {
+  enum class Kind { Sequence, Parallel, Constraint, Approach, Grasp, Release, Retreat };
+  Kind kind = Kind::Sequence;
+  std::vector<TaskNode> children;
+  ConstraintSpec constraint;
+  ApproachOptions approach;
+  double distance = 0.1;
+  std::vector<MotorAxis> axes;  ///< constraint/parallel nodes: motor axes (empty: the scenario's)
+  std::string describe() const;
+};
+
+struct Expectation {
+  std::string held;                           ///< object in the gripper at the end
+  std::string insideObject, insideContainer;  ///< object resting inside a container at the end
+};
+
+struct Scenario {
+  std::string name;
+  std::string scene;  ///< scene file, resolved against the scenario's folder, then scenesDir
+  ControllerOptions controller;
+  std::vector<perception::ObjectModel> objects;  ///< resolved when run (colours from the scene)
+  std::vector<std::string> objectNames;
+  TaskNode task;
+  Expectation expect;
+
+  /// Parses a scenario document; `baseDir` resolves a relative scene path. Throws ScenarioError.
+  static Scenario fromJson(const std::string& text, const std::string& baseDir = ".");
+  static Scenario load(const std::string& path);
+};
+
+struct RunOptions {
+  std::optional<ControlMode> mode;  ///< overrides the scenario's
+  unsigned seed = 0;                ///< 0: the scene as written; else randomised poses and noise
+  std::string scenesDir;            ///< where scene names resolve when not beside the scenario
+};
+
+struct StepRecord {
+  std::string name;
+  StepStatus status = StepStatus::Running;
+  std::string reason;
+  double seconds = 0;  ///< virtual
+  std::vector<double> finalError;
+};
+
+struct ScenarioResult {
+  bool success = false;  ///< script succeeded and the expectation holds
+  bool scriptSucceeded = false;
+  std::string reason;
+  double virtualSeconds = 0;
+  long ticks = 0;  ///< 1 kHz simulator steps
+  double wallSeconds = 0;
+  std::string held;
+  std::string containerOfExpected;
+  std::vector<StepRecord> steps;
+  /// One JSON object: success, virtual seconds, ticks, steps with their final errors.
+  std::string toJson() const;
+};
+
+/// Runs a scenario in a fresh simulated workcell.
+ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options = {});
+
+/// The folder of the scene files shipped with the simulator (drivers/scenes).
+std::string defaultScenesDir();
+
+}  // namespace rkg::control

@@ -1,0 +1,390 @@
+// SPDX-License-Identifier: MIT
+// The UIBVS control step: perceive, stack errors, update the Jacobian, check verdicts, command.
+#include "executor/control/uibvs_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "drivers/pose_eigen.h"
+#include "executor/control/broyden_jacobian.h"
+
+namespace rkg::control {
+
+const char* stepStatusName(StepStatus s) {
+  switch (s) {
+    case StepStatus::Running:
+      return "running";
+    case StepStatus::Success:
+      return "success";
+    case StepStatus::Failure:
+      return "failure";
+  }
+  return "?";
+}
+
+const char* controlModeName(ControlMode m) {
+  return m == ControlMode::Velocity ? "velocity" : "waypoint";
+}
+
+std::optional<ControlMode> parseControlMode(std::string_view n) {
+  if (n == "velocity") return ControlMode::Velocity;
+  if (n == "waypoint") return ControlMode::Waypoint;
+  return std::nullopt;
+}
+
+std::optional<MotorAxis> parseMotorAxis(std::string_view n) {
+  if (n == "vx") return MotorAxis::Vx;
+  if (n == "vy") return MotorAxis::Vy;
+  if (n == "vz") return MotorAxis::Vz;
+  if (n == "wx") return MotorAxis::Wx;
+  if (n == "wy") return MotorAxis::Wy;
+  if (n == "wz") return MotorAxis::Wz;
+  return std::nullopt;
+}
+
+namespace {
+bool isLinear(MotorAxis a) {
+  return a == MotorAxis::Vx || a == MotorAxis::Vy || a == MotorAxis::Vz;
+}
+int component(MotorAxis a) { return static_cast<int>(a); }  // index into (v; w)
+
+/// Resolves an operand to its pixels through perception; empty when a feature is missing.
+std::vector<Point2> resolve(const Operand& o, const perception::Perception& p) {
+  if (!o.feature) return o.pixels;
+  if (o.isLine) {
+    const auto l = p.line(*o.feature);
+    if (!l) return {};
+    return {l->a, l->b};
+  }
+  const auto pt = p.point(*o.feature);
+  if (!pt) return {};
+  return {*pt};
+}
+}  // namespace
+
+struct UibvsController::Impl {
+  drivers::RobotDriver& robot;
+  drivers::Camera& camera;
+  drivers::Clock& clock;
+  perception::Perception& perception;
+  ControllerOptions options;
+
+  enum class Phase { Idle, Explore, Servo, Done };
+  Phase phase = Phase::Idle;
+  std::vector<ConstraintSpec> constraints;
+  int rows = 0;
+  BroydenJacobian jacobian;
+  bool reuse = false;
+  bool jacobianValid = false;
+  size_t exploreAxis = 0;
+  Eigen::VectorXd ePrev;
+  Eigen::Isometry3d posePrev = Eigen::Isometry3d::Identity();
+  double startTime = 0, nextStepTime = 0;
+  long lastSequence = -1;
+  int converged = 0, diverging = 0, missing = 0;
+  double bestNorm = 1e18;
+  ControlReport report;
+  std::string missingWhat;
+
+  Impl(drivers::RobotDriver& r, drivers::Camera& c, drivers::Clock& k, perception::Perception& p,
+       ControllerOptions o)
+      : robot(r), camera(c), clock(k), perception(p), options(std::move(o)) {}
+
+  std::optional<Eigen::VectorXd> evaluate() {
+    Eigen::VectorXd e(rows);
+    int r = 0;
+    for (const ConstraintSpec& c : constraints) {
+      const auto a = resolve(c.first, perception), b = resolve(c.second, perception);
+      if (a.empty() || b.empty()) {
+        missingWhat = (a.empty() ? c.first : c.second).describe();
+        return std::nullopt;
+      }
+      switch (c.type) {
+        case ConstraintType::PointToPoint: {
+          const auto v = pointToPointError(a[0], b[0]);
+          e[r++] = c.weight * v[0];
+          e[r++] = c.weight * v[1];
+          break;
+        }
+        case ConstraintType::PointToLine:
+          e[r++] = c.weight * pointToLineError(a[0], b[0], b[1]);
+          break;
+        case ConstraintType::LineToLine: {
+          const auto v = lineToLineError(a[0], a[1], b[0], b[1]);
+          e[r++] = c.weight * v[0];
+          e[r++] = c.weight * v[1];
+          break;
+        }
+        case ConstraintType::Parallel:
+          e[r++] = c.weight * parallelError(a[0], a[1], b[0], b[1]);
+          break;
+      }
+    }
+    return e;
+  }
+
+  /// A fresh frame through perception; waits (on the clock) a little for one when needed.
+  bool perceiveFresh(bool wait) {
+    drivers::Frame f = camera.grab();
+    for (int i = 0; wait && f.sequence == lastSequence && i < 20; ++i) {
+      clock.sleepFor(0.01);
+      f = camera.grab();
+    }
+    if (f.sequence == lastSequence) return false;
+    lastSequence = f.sequence;
+    perception.update(f);
+    return true;
+  }
+
+  Eigen::Isometry3d toolPose() { return drivers::toIsometry(robot.toolPose()); }
+
+  /// The motion between two tool poses on the controller's axes (tool frame of `from`).
+  Eigen::VectorXd motorDelta(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) const {
+    const Eigen::Isometry3d rel = from.inverse() * to;
+    const Eigen::AngleAxisd aa(rel.linear());
+    Eigen::Matrix<double, 6, 1> six;
+    six.head<3>() = rel.translation();
+    six.tail<3>() = aa.axis() * aa.angle();
+    Eigen::VectorXd dq(options.axes.size());
+    for (size_t i = 0; i < options.axes.size(); ++i) dq[i] = six[component(options.axes[i])];
+    return dq;
+  }
+
+  drivers::Pose motorPose(const Eigen::VectorXd& dq) const {
+    Eigen::Matrix<double, 6, 1> six = Eigen::Matrix<double, 6, 1>::Zero();
+    for (size_t i = 0; i < options.axes.size(); ++i) six[component(options.axes[i])] = dq[i];
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = six.head<3>();
+    const double angle = six.tail<3>().norm();
+    if (angle > 1e-12)
+      t.linear() = Eigen::AngleAxisd(angle, six.tail<3>() / angle).toRotationMatrix();
+    return drivers::toPose(t);
+  }
+
+  /// Scales a motor vector as a whole so no linear or angular axis exceeds its cap.
+  Eigen::VectorXd capped(Eigen::VectorXd v, double linCap, double angCap) const {
+    double s = 1.0;
+    for (size_t i = 0; i < options.axes.size(); ++i) {
+      const double cap = isLinear(options.axes[i]) ? linCap : angCap;
+      if (std::abs(v[i]) > cap) s = std::min(s, cap / std::abs(v[i]));
+    }
+    return v * s;
+  }
+
+  /// Motor vectors are kept in units of one exploratory motion per axis, so the Broyden
+  /// update and the damping treat metres and radians alike.
+  Eigen::VectorXd scale() const {
+    Eigen::VectorXd s(options.axes.size());
+    for (size_t i = 0; i < options.axes.size(); ++i)
+      s[i] = isLinear(options.axes[i]) ? options.exploreLinear : options.exploreAngular;
+    return s;
+  }
+
+  StepStatus finish(StepStatus s, std::string why) {
+    try {
+      robot.stop();
+    } catch (const drivers::DriverError&) {
+      // Already faulted: the arm is not moving.
+    }
+    phase = Phase::Done;
+    report.status = s;
+    report.reason = std::move(why);
+    report.elapsed = clock.now() - startTime;
+    return s;
+  }
+
+  StepStatus onMissing(bool stopArm) {
+    ++missing;
+    if (stopArm) robot.stop();
+    if (missing > options.lostFrames)
+      return finish(StepStatus::Failure, "lost feature " + missingWhat);
+    return StepStatus::Running;
+  }
+
+  StepStatus explore();
+  StepStatus servo();
+};
+
+StepStatus UibvsController::Impl::explore() {
+  if (!perceiveFresh(true)) return StepStatus::Running;
+  auto e = evaluate();
+  if (!e) return onMissing(false);
+  missing = 0;
+  const Eigen::Isometry3d pose = toolPose();
+  if (exploreAxis > 0) {
+    // The previous exploratory move on axis exploreAxis-1 is complete: its column.
+    const Eigen::VectorXd dq = motorDelta(posePrev, pose).cwiseQuotient(scale());
+    const size_t k = exploreAxis - 1;
+    if (std::abs(dq[k]) > 1e-3) jacobian.setColumn(static_cast<int>(k), (*e - ePrev) / dq[k]);
+  }
+  ePrev = *e;
+  posePrev = pose;
+  if (exploreAxis == options.axes.size()) {
+    phase = Phase::Servo;
+    jacobianValid = true;
+    nextStepTime = clock.now();
+    return StepStatus::Running;
+  }
+  Eigen::VectorXd move = Eigen::VectorXd::Zero(options.axes.size());
+  move[exploreAxis] =
+      isLinear(options.axes[exploreAxis]) ? options.exploreLinear : options.exploreAngular;
+  robot.moveRelative(motorPose(move), drivers::ReferenceFrame::Tool);
+  ++report.explorationMoves;
+  ++exploreAxis;
+  return StepStatus::Running;
+}
+
+StepStatus UibvsController::Impl::servo() {
+  const bool velocity = options.mode == ControlMode::Velocity;
+  if (velocity && clock.now() + 1e-9 < nextStepTime) return StepStatus::Running;
+  if (!perceiveFresh(!velocity)) return StepStatus::Running;
+  auto e = evaluate();
+  if (!e) return onMissing(velocity);
+  missing = 0;
+  ++report.steps;
+  const Eigen::Isometry3d pose = toolPose();
+  // Broyden over a baseline long enough to rise above feature noise: the reference moves on
+  // once the arm has moved by half an exploratory motion since it was taken.
+  const Eigen::VectorXd dq = motorDelta(posePrev, pose).cwiseQuotient(scale());
+  if (dq.norm() >= jacobian.minDq) {
+    if (jacobian.update(dq, *e - ePrev)) ++report.broydenUpdates;
+    ePrev = *e;
+    posePrev = pose;
+  }
+  report.error.assign(e->data(), e->data() + e->size());
+  report.errorNorm = e->norm();
+  report.elapsed = clock.now() - startTime;
+
+  bool within = true;
+  int r = 0;
+  for (const ConstraintSpec& c : constraints) {
+    const double tol = c.tolerance > 0 ? c.tolerance : options.tolerance;
+    for (int i = 0; i < constraintRows(c.type); ++i, ++r)
+      if (std::abs((*e)[r]) > tol) within = false;
+  }
+  converged = within ? converged + 1 : 0;
+  const int needed = velocity ? options.convergedFrames : std::max(1, options.convergedFrames / 2);
+  if (converged >= needed) return finish(StepStatus::Success, "converged");
+
+  bestNorm = std::min(bestNorm, report.errorNorm);
+  const bool worse = report.errorNorm > options.divergenceFactor * bestNorm &&
+                     report.errorNorm > 5 * options.tolerance;
+  diverging = worse ? diverging + 1 : 0;
+  if (diverging > options.divergenceFrames) return finish(StepStatus::Failure, "diverging");
+  if (report.elapsed > options.timeout) return finish(StepStatus::Failure, "timed out");
+
+  if (velocity) {
+    const Eigen::VectorXd v =
+        capped(jacobian.step(*e, options.velocityGain, options.damping).cwiseProduct(scale()),
+               options.maxLinearSpeed, options.maxAngularSpeed);
+    Eigen::Matrix<double, 6, 1> six = Eigen::Matrix<double, 6, 1>::Zero();
+    for (size_t i = 0; i < options.axes.size(); ++i) six[component(options.axes[i])] = v[i];
+    robot.sendTwist(drivers::toTwist(six), drivers::ReferenceFrame::Tool);
+    nextStepTime = std::max(nextStepTime + 1.0 / options.rate, clock.now());
+  } else {
+    const Eigen::VectorXd d =
+        capped(jacobian.step(*e, options.waypointGain, options.damping).cwiseProduct(scale()),
+               options.maxLinearStep, options.maxAngularStep);
+    robot.moveRelative(motorPose(d), drivers::ReferenceFrame::Tool);
+  }
+  return StepStatus::Running;
+}
+
+UibvsController::UibvsController(drivers::RobotDriver& robot, drivers::Camera& camera,
+                                 drivers::Clock& clock, perception::Perception& perception,
+                                 ControllerOptions options)
+    : impl_(std::make_unique<Impl>(robot, camera, clock, perception, std::move(options))) {}
+
+UibvsController::~UibvsController() = default;
+
+void UibvsController::start(std::vector<ConstraintSpec> constraints) {
+  Impl& m = *impl_;
+  int rows = 0;
+  for (const auto& c : constraints) {
+    c.validate();
+    rows += constraintRows(c.type);
+  }
+  const int cols = static_cast<int>(m.options.axes.size());
+  const bool keep = m.reuse && m.jacobianValid && m.jacobian.matrix().rows() == rows &&
+                    m.jacobian.matrix().cols() == cols;
+  m.constraints = std::move(constraints);
+  m.rows = rows;
+  if (!keep) {
+    m.jacobian.resize(rows, cols);
+    m.jacobianValid = false;
+  }
+  m.jacobian.alpha = m.options.broydenAlpha;
+  m.jacobian.minDq = 0.5;  // half an exploratory motion (motor units, see Impl::scale)
+  m.jacobian.minDe = 2.0;  // px: above the features' frame-to-frame noise
+  m.report = ControlReport();
+  m.startTime = m.clock.now();
+  m.nextStepTime = m.startTime;
+  m.exploreAxis = 0;
+  m.converged = m.diverging = m.missing = 0;
+  m.bestNorm = 1e18;
+  m.posePrev = m.toolPose();
+  m.phase = keep ? Impl::Phase::Servo : Impl::Phase::Explore;
+  if (keep) {
+    // Seed the previous error so the first Broyden update has a reference.
+    m.perceiveFresh(true);
+    if (auto e = m.evaluate()) {
+      m.ePrev = *e;
+    } else {
+      m.phase = Impl::Phase::Explore;
+      m.jacobian.resize(rows, cols);
+    }
+  }
+  if (rows == 0) m.finish(StepStatus::Success, "no constraints");
+}
+
+StepStatus UibvsController::step() {
+  Impl& m = *impl_;
+  if (m.phase == Impl::Phase::Done) return m.report.status;
+  if (m.phase == Impl::Phase::Idle) return m.finish(StepStatus::Failure, "not started");
+  try {
+    if (m.clock.now() - m.startTime > m.options.timeout)
+      return m.finish(StepStatus::Failure, "timed out");
+    return m.phase == Impl::Phase::Explore ? m.explore() : m.servo();
+  } catch (const drivers::DriverError& e) {
+    return m.finish(StepStatus::Failure, std::string("driver: ") + e.what());
+  }
+}
+
+void UibvsController::halt() {
+  Impl& m = *impl_;
+  if (m.phase == Impl::Phase::Done) return;
+  m.finish(StepStatus::Failure, "halted");
+}
+
+StepStatus UibvsController::run() {
+  Impl& m = *impl_;
+  while (true) {
+    const StepStatus s = step();
+    if (s != StepStatus::Running) return s;
+    if (m.options.mode == ControlMode::Velocity || m.phase == Impl::Phase::Explore)
+      m.clock.sleepFor(m.phase == Impl::Phase::Servo ? 1.0 / m.options.rate : 0.0);
+  }
+}
+
+const ControlReport& UibvsController::report() const { return impl_->report; }
+const ControllerOptions& UibvsController::options() const { return impl_->options; }
+
+std::vector<double> UibvsController::currentError() const {
+  auto e = impl_->evaluate();
+  if (!e) return {};
+  return {e->data(), e->data() + e->size()};
+}
+
+std::vector<double> UibvsController::jacobian() const {
+  const Eigen::MatrixXd j = impl_->jacobian.matrix() * impl_->scale().cwiseInverse().asDiagonal();
+  std::vector<double> out;
+  for (int r = 0; r < j.rows(); ++r)
+    for (int c = 0; c < j.cols(); ++c) out.push_back(j(r, c));
+  return out;
+}
+
+void UibvsController::setReuseJacobian(bool reuse) { impl_->reuse = reuse; }
+
+}  // namespace rkg::control

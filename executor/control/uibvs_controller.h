@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// Uncalibrated image-based visual servoing: stacked constraint errors, an estimated Jacobian
+// (exploration + Broyden), damped least squares, velocity and waypoint modes, and the
+// convergence / divergence / time-out verdicts, one control step at a time.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/camera.h"
+#include "drivers/clock.h"
+#include "drivers/robot_driver.h"
+#include "executor/control/constraints.h"
+#include "executor/perception/perception.h"
+
+namespace rkg::control {
+
+/// The result of one step, as a behaviour-tree action node reports it.
+enum class StepStatus { Running, Success, Failure };
+const char* stepStatusName(StepStatus s);
+
+/// Velocity: non-blocking tool twists at the control rate. Waypoint: blocking incremental moves.
+enum class ControlMode { Velocity, Waypoint };
+const char* controlModeName(ControlMode m);
+std::optional<ControlMode> parseControlMode(std::string_view name);
+
+/// Tool-frame motion axes the controller may use (its "joints").
+enum class MotorAxis { Vx, Vy, Vz, Wx, Wy, Wz };
+std::optional<MotorAxis> parseMotorAxis(std::string_view name);
+
+struct ControllerOptions {
+  ControlMode mode = ControlMode::Velocity;
+  std::vector<MotorAxis> axes{MotorAxis::Vx, MotorAxis::Vy, MotorAxis::Wz};
+  double rate = 15;               ///< Hz, velocity-mode control steps
+  double velocityGain = 1.2;      ///< 1/s: fraction of the error removed per second
+  double waypointGain = 0.6;      ///< fraction of the error removed per waypoint
+  double damping = 0.02;          ///< of the largest singular value
+  double tolerance = 3.0;         ///< px (weighted units) per row
+  int convergedFrames = 4;        ///< consecutive frames under tolerance for Success
+  double timeout = 40;            ///< s on the driver's clock
+  double divergenceFactor = 3.0;  ///< error norm over this times the best so far ...
+  int divergenceFrames = 20;      ///< ... for this many frames is a Failure
+  int lostFrames = 8;             ///< steps without every feature before Failure
+  double maxLinearSpeed = 0.05;   ///< m/s
+  double maxAngularSpeed = 0.5;   ///< rad/s
+  double maxLinearStep = 0.02;    ///< m per waypoint
+  double maxAngularStep = 0.15;   ///< rad per waypoint
+  double exploreLinear = 0.008;   ///< m per exploratory motion
+  double exploreAngular = 0.08;   ///< rad per exploratory motion
+  double broydenAlpha = 0.5;
+};
+
+/// What a controller run did, for events and tests.
+struct ControlReport {
+  StepStatus status = StepStatus::Running;
+  std::string reason;
+  std::vector<double> error;  ///< last stacked error (weighted)
+  double errorNorm = 0;
+  double elapsed = 0;  ///< s since start on the driver's clock
+  int steps = 0;
+  int broydenUpdates = 0;
+  int explorationMoves = 0;
+};
+
+/// Drives a set of concurrent constraints to zero. The shape is a stateful action:
+/// `start` (on start), `step` (on running, call repeatedly), `halt` (on halted). `step` does
+/// nothing until a new camera frame and the next control period arrive, so it may be ticked
+/// faster than the control rate. Driver faults and lost features end in Failure, never throw.
+class UibvsController {
+ public:
+  UibvsController(drivers::RobotDriver& robot, drivers::Camera& camera, drivers::Clock& clock,
+                  perception::Perception& perception, ControllerOptions options = {});
+  ~UibvsController();
+
+  /// Begins servoing `constraints` (stacked in order): resets the run and explores the
+  /// Jacobian unless one of matching shape is kept from the previous run.
+  void start(std::vector<ConstraintSpec> constraints);
+  StepStatus step();
+  /// Stops the arm; the run ends in Failure ("halted") unless it had already finished.
+  void halt();
+  /// Steps until the run ends, sleeping on the clock between velocity-mode steps.
+  StepStatus run();
+
+  const ControlReport& report() const;
+  const ControllerOptions& options() const;
+  /// The stacked error of the current frame, recomputed from perception (weighted rows);
+  /// empty when a feature is missing.
+  std::vector<double> currentError() const;
+  /// Row-major copy of the current Jacobian estimate (rows x axes), in px per m or rad.
+  std::vector<double> jacobian() const;
+  /// Keep the Jacobian between runs with the same rows and axes (skips exploration).
+  void setReuseJacobian(bool reuse);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rkg::control

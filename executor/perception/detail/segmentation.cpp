@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// Colour windows, blob moments and outlines, ellipse fits and the gripper's fingertips.
+#include "executor/perception/detail/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace rkg::perception::detail {
+
+namespace {
+double dist(const Point2& a, const Point2& b) { return std::hypot(a.u - b.u, a.v - b.v); }
+}  // namespace
+
+cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& m) {
+  cv::Mat mask;
+  const int lo = m.hue - m.hueTolerance, hi = m.hue + m.hueTolerance;
+  if (lo >= 0 && hi <= 179) {
+    cv::inRange(hsv, cv::Scalar(lo, m.satMin, m.valMin), cv::Scalar(hi, m.satMax, m.valMax), mask);
+  } else {
+    // The window wraps around red: two ranges.
+    cv::Mat a, b;
+    const int l = (lo + 180) % 180, h = hi % 180;
+    cv::inRange(hsv, cv::Scalar(l, m.satMin, m.valMin), cv::Scalar(179, m.satMax, m.valMax), a);
+    cv::inRange(hsv, cv::Scalar(0, m.satMin, m.valMin), cv::Scalar(h, m.satMax, m.valMax), b);
+    cv::bitwise_or(a, b, mask);
+  }
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
+  return mask;
+}
+
+std::vector<Component> findComponents(const cv::Mat& mask, cv::Point origin, double minArea) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, origin);
+  std::vector<Component> out;
+  for (auto& c : contours) {
+    Component k;
+    k.moments = cv::moments(c);
+    if (k.moments.m00 < minArea) continue;
+    k.contour = std::move(c);
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+BlobFeatures describe(const std::vector<const Component*>& parts) {
+  BlobFeatures b;
+  double m00 = 0, m10 = 0, m01 = 0, m20 = 0, m11 = 0, m02 = 0;
+  for (const Component* p : parts) {
+    m00 += p->moments.m00;
+    m10 += p->moments.m10;
+    m01 += p->moments.m01;
+    m20 += p->moments.m20;
+    m11 += p->moments.m11;
+    m02 += p->moments.m02;
+    b.contour.insert(b.contour.end(), p->contour.begin(), p->contour.end());
+  }
+  b.area = m00;
+  b.centroid = {m10 / m00, m01 / m00};
+  const double mu20 = m20 / m00 - b.centroid.u * b.centroid.u;
+  const double mu02 = m02 / m00 - b.centroid.v * b.centroid.v;
+  const double mu11 = m11 / m00 - b.centroid.u * b.centroid.v;
+  // Principal axis from the second central moments; extremities by projecting the outline.
+  const double theta = 0.5 * std::atan2(2 * mu11, mu20 - mu02);
+  const double du = std::cos(theta), dv = std::sin(theta);
+  double tmin = 1e9, tmax = -1e9;
+  for (const cv::Point& p : b.contour) {
+    const double t = (p.x - b.centroid.u) * du + (p.y - b.centroid.v) * dv;
+    tmin = std::min(tmin, t);
+    tmax = std::max(tmax, t);
+  }
+  b.endA = {b.centroid.u + tmin * du, b.centroid.v + tmin * dv};
+  b.endB = {b.centroid.u + tmax * du, b.centroid.v + tmax * dv};
+  const cv::RotatedRect r = cv::minAreaRect(b.contour);
+  double ang = r.angle * CV_PI / 180.0;
+  double len = r.size.width, wid = r.size.height;
+  if (wid > len) {
+    std::swap(len, wid);
+    ang += CV_PI / 2;
+  }
+  const double lu = std::cos(ang), lv = std::sin(ang);
+  b.longA = {r.center.x - lu * len / 2, r.center.y - lv * len / 2};
+  b.longB = {r.center.x + lu * len / 2, r.center.y + lv * len / 2};
+  b.shortA = {r.center.x + lv * wid / 2, r.center.y - lu * wid / 2};
+  b.shortB = {r.center.x - lv * wid / 2, r.center.y + lu * wid / 2};
+  b.bbox = cv::boundingRect(b.contour);
+  return b;
+}
+
+std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
+                                       const cv::Mat& occluders, cv::Size image) {
+  std::vector<cv::Point2f> visible;
+  visible.reserve(contour.size());
+  for (const cv::Point& p : contour) {
+    if (p.x <= 1 || p.y <= 1 || p.x >= image.width - 2 || p.y >= image.height - 2) continue;
+    if (!occluders.empty() && occluders.at<std::uint8_t>(p.y, p.x)) continue;
+    visible.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  }
+  if (visible.size() < 12 || visible.size() < contour.size() / 3) return std::nullopt;
+  const cv::RotatedRect e = cv::fitEllipse(visible);
+  if (!std::isfinite(e.center.x) || !std::isfinite(e.center.y)) return std::nullopt;
+  const cv::Rect box = cv::boundingRect(contour);
+  const double slack = std::max(box.width, box.height);
+  if (e.center.x < box.x - slack || e.center.x > box.x + box.width + slack ||
+      e.center.y < box.y - slack || e.center.y > box.y + box.height + slack)
+    return std::nullopt;
+  return Point2{e.center.x, e.center.y};
+}
+
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv) {
+  GripperFeatures g;
+  cv::inRange(hsv, cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), g.mask);
+  const int top = hsv.rows * 11 / 20;  // the fingers show in the lower part of the image
+  g.mask.rowRange(0, top).setTo(0);
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
+  cv::morphologyEx(g.mask, g.mask, cv::MORPH_OPEN, kernel);
+  const cv::Moments m = cv::moments(g.mask, true);
+  if (m.m00 < 400) return std::nullopt;
+  const int mid = static_cast<int>(m.m10 / m.m00);
+  // Each finger's tip: its topmost row on its side of the midline, and the mean column of its
+  // top 30 rows (many pixels, so edge noise averages out).
+  auto tip = [&](int u0, int u1) -> std::optional<Point2> {
+    u0 = std::clamp(u0, 0, hsv.cols);
+    u1 = std::clamp(u1, 0, hsv.cols);
+    if (u1 - u0 < 2) return std::nullopt;
+    const cv::Mat side = g.mask.colRange(u0, u1);
+    int minRow = -1;
+    for (int r = top; r < side.rows && minRow < 0; ++r)
+      if (cv::countNonZero(side.row(r)) >= 3) minRow = r;
+    if (minRow < 0) return std::nullopt;
+    const cv::Moments m =
+        cv::moments(side.rowRange(minRow, std::min(side.rows, minRow + 30)), true);
+    if (m.m00 < 10) return std::nullopt;
+    return Point2{m.m10 / m.m00 + u0, static_cast<double>(minRow)};
+  };
+  const auto left = tip(0, mid - 8), right = tip(mid + 8, hsv.cols);
+  if (!left || !right || right->u - left->u < 20) return std::nullopt;
+  g.left = *left;
+  g.right = *right;
+  cv::dilate(g.mask, g.mask, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  return g;
+}
+
+void keepOrder(Point2& a, Point2& b, const Point2& prevA, const Point2& prevB) {
+  if (dist(a, prevB) + dist(b, prevA) < dist(a, prevA) + dist(b, prevB)) std::swap(a, b);
+}
+
+}  // namespace rkg::perception::detail

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// Colour segmentation, shape features and gripper detection on OpenCV images (internal).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "executor/perception/perception.h"
+
+namespace rkg::perception::detail {
+
+/// Binary mask (CV_8U, 255 inside) of the pixels of `hsv` inside the colour window.
+cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& model);
+
+/// Shape features of one segmented blob, in full-image pixels.
+struct BlobFeatures {
+  double area = 0;
+  Point2 centroid, endA, endB;
+  Point2 longA, longB, shortA, shortB;
+  cv::Rect bbox;
+  std::vector<cv::Point> contour;  ///< full-image coordinates
+};
+
+/// One connected component of a mask.
+struct Component {
+  cv::Moments moments;
+  std::vector<cv::Point> contour;  ///< full-image coordinates
+  Point2 centroid() const { return {moments.m10 / moments.m00, moments.m01 / moments.m00}; }
+};
+
+/// Connected components of `mask` (offset by `origin`) of at least `minArea` pixels.
+std::vector<Component> findComponents(const cv::Mat& mask, cv::Point origin, double minArea);
+
+/// Features of the union of components (an object split by an occluder is still one object):
+/// raw moments add up, outlines are pooled.
+BlobFeatures describe(const std::vector<const Component*>& parts);
+
+/// Centre of an ellipse fitted to the outline points that are not next to `occluders`
+/// (full-image mask) nor on the image border; nothing when too little outline is visible.
+std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
+                                       const cv::Mat& occluders, cv::Size image);
+
+/// The gripper's fingertips in the lower part of the frame: dark, unsaturated pixels.
+struct GripperFeatures {
+  Point2 left, right;
+  cv::Mat mask;  ///< full-image mask of the gripper
+};
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv);
+
+/// Swaps the pair when that matches the previous pair better (stable line orientation).
+void keepOrder(Point2& a, Point2& b, const Point2& prevA, const Point2& prevB);
+
+}  // namespace rkg::perception::detail

@@ -1,0 +1,411 @@
+// SPDX-License-Identifier: MIT
+// Per-frame segmentation of the named objects and the gripper, KLT prediction between frames,
+// and the feature look-up that constraints use.
+#include "executor/perception/perception.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "executor/perception/detail/segmentation.h"
+
+namespace rkg::perception {
+
+ColorModel ColorModel::fromRgb(int r, int g, int b, int hueTolerance) {
+  cv::Mat px(1, 1, CV_8UC3, cv::Scalar(b, g, r)), hsv;
+  cv::cvtColor(px, hsv, cv::COLOR_BGR2HSV);
+  const cv::Vec3b h = hsv.at<cv::Vec3b>(0, 0);
+  ColorModel m;
+  m.hue = h[0];
+  m.hueTolerance = hueTolerance;
+  m.satMin = std::max(40, static_cast<int>(h[1]) / 2);
+  m.valMin = 40;
+  return m;
+}
+
+const char* trackStateName(TrackState s) {
+  switch (s) {
+    case TrackState::Unseen:
+      return "unseen";
+    case TrackState::Tracked:
+      return "tracked";
+    case TrackState::Predicted:
+      return "predicted";
+    case TrackState::Lost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+namespace {
+Point2 shifted(Point2 p, cv::Point2f d) { return {p.u + d.x, p.v + d.y}; }
+
+double quantile(std::vector<float>& v, double q) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+}  // namespace
+
+struct Perception::Impl {
+  struct Track {
+    ObjectModel model;
+    TrackState state = TrackState::Unseen;
+    int missed = 0;
+    bool seenThisFrame = false;
+    detail::BlobFeatures blob;
+    std::optional<Point2> center;
+    cv::Rect roi;
+    cv::Mat mask;  ///< full-image mask of the blob in the last frame it was seen (may be empty)
+    std::vector<cv::Point2f> kltPoints;
+    std::vector<float> depths;           ///< sampled depths of the blob
+    std::vector<cv::Point> depthPixels;  ///< where each sample was taken
+    std::optional<double> surround;
+  };
+
+  PerceptionOptions options;
+  std::vector<Track> tracks;
+  std::optional<detail::GripperFeatures> gripper;
+  int gripperMissed = 0;
+  cv::Mat prevGrey;
+  long lastSequence = -1;
+
+  Track* find(const std::string& name) {
+    for (auto& t : tracks)
+      if (t.model.name == name) return &t;
+    return nullptr;
+  }
+  const Track* find(const std::string& name) const {
+    for (const auto& t : tracks)
+      if (t.model.name == name) return &t;
+    return nullptr;
+  }
+
+  void update(const drivers::Frame& frame);
+  void segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow, bool hasFlow);
+  void measureDepth(Track& t, const cv::Mat& depth);
+};
+
+void Perception::Impl::update(const drivers::Frame& frame) {
+  if (frame.color.empty() || frame.color.type() != CV_8UC3) {
+    for (auto& t : tracks) {
+      ++t.missed;
+      if (t.state != TrackState::Unseen || t.missed > options.maxMissedFrames)
+        t.state = t.missed > options.maxMissedFrames ? TrackState::Lost : TrackState::Predicted;
+    }
+    return;
+  }
+  if (frame.sequence == lastSequence && !prevGrey.empty()) return;
+  lastSequence = frame.sequence;
+  cv::Mat hsv, grey;
+  cv::cvtColor(frame.color, hsv, cv::COLOR_BGR2HSV);
+  cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
+
+  gripper = detail::findGripper(hsv);
+  gripperMissed = gripper ? 0 : gripperMissed + 1;
+
+  // KLT: one call for all tracks' points, then each track's median flow.
+  std::vector<cv::Point2f> flows(tracks.size());
+  std::vector<bool> hasFlow(tracks.size(), false);
+  if (options.useKlt && !prevGrey.empty() && prevGrey.size() == grey.size()) {
+    std::vector<cv::Point2f> from, to;
+    std::vector<size_t> owner;
+    for (size_t i = 0; i < tracks.size(); ++i)
+      for (const auto& p : tracks[i].kltPoints) {
+        from.push_back(p);
+        owner.push_back(i);
+      }
+    if (!from.empty()) {
+      std::vector<std::uint8_t> status;
+      std::vector<float> err;
+      cv::calcOpticalFlowPyrLK(prevGrey, grey, from, to, status, err, cv::Size(15, 15), 2);
+      std::vector<std::vector<float>> du(tracks.size()), dv(tracks.size());
+      for (size_t k = 0; k < from.size(); ++k)
+        if (status[k]) {
+          du[owner[k]].push_back(to[k].x - from[k].x);
+          dv[owner[k]].push_back(to[k].y - from[k].y);
+        }
+      for (size_t i = 0; i < tracks.size(); ++i)
+        if (du[i].size() >= 3) {
+          flows[i] = {static_cast<float>(quantile(du[i], 0.5)),
+                      static_cast<float>(quantile(dv[i], 0.5))};
+          hasFlow[i] = true;
+        }
+    }
+  }
+  for (size_t i = 0; i < tracks.size(); ++i) segment(tracks[i], hsv, grey, flows[i], hasFlow[i]);
+
+  // Outline-fitted centres need every blob's mask as occluders of the others.
+  for (auto& t : tracks) {
+    t.center.reset();
+    if (!t.seenThisFrame) continue;
+    cv::Mat occluders = gripper ? gripper->mask.clone() : cv::Mat::zeros(grey.size(), CV_8U);
+    for (const auto& o : tracks)
+      if (&o != &t && o.seenThisFrame && !o.mask.empty()) occluders |= o.mask;
+    cv::dilate(occluders, occluders, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+    t.center = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
+  }
+  if (!frame.depth.empty() && frame.depth.type() == CV_32F)
+    for (auto& t : tracks)
+      if (t.seenThisFrame) measureDepth(t, frame.depth);
+  prevGrey = grey;
+}
+
+void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow,
+                               bool flowKnown) {
+  t.seenThisFrame = false;
+  const bool tracking = t.state == TrackState::Tracked || t.state == TrackState::Predicted;
+  const cv::Rect image(0, 0, hsv.cols, hsv.rows);
+  cv::Rect roi = image;
+  Point2 predicted = t.blob.centroid;
+  if (tracking) {
+    if (flowKnown) predicted = shifted(predicted, flow);
+    const int margin = static_cast<int>(options.maxJump);
+    roi = cv::Rect(t.roi.x + static_cast<int>(flow.x) - margin,
+                   t.roi.y + static_cast<int>(flow.y) - margin, t.roi.width + 2 * margin,
+                   t.roi.height + 2 * margin) &
+          image;
+    if (roi.area() == 0) roi = image;
+  }
+  const cv::Mat mask = detail::colorMask(hsv(roi), t.model.color);
+  const auto comps = detail::findComponents(mask, roi.tl(), t.model.minArea / 4);
+  // The object: the component nearest the prediction (or the largest on first sight), pooled
+  // with the other pieces close to it, as an occluder may cut an object in two.
+  int best = -1;
+  double bestScore = 1e18;
+  for (size_t i = 0; i < comps.size(); ++i) {
+    double score;
+    const Point2 c = comps[i].centroid();
+    if (tracking) {
+      score = std::hypot(c.u - predicted.u, c.v - predicted.v);
+      if (score > options.maxJump + std::hypot(t.roi.width, t.roi.height) / 2) continue;
+    } else {
+      score = -comps[i].moments.m00;
+    }
+    if (score < bestScore) {
+      bestScore = score;
+      best = static_cast<int>(i);
+    }
+  }
+  std::vector<const detail::Component*> parts;
+  if (best >= 0) {
+    const cv::Rect anchor = tracking ? t.roi : cv::boundingRect(comps[best].contour);
+    const double reach = std::hypot(anchor.width, anchor.height) / 2 + 8;
+    const Point2 centre = tracking ? predicted : comps[best].centroid();
+    double total = 0;
+    for (const auto& c : comps) {
+      const Point2 p = c.centroid();
+      if (&c == &comps[best] || std::hypot(p.u - centre.u, p.v - centre.v) < reach) {
+        parts.push_back(&c);
+        total += c.moments.m00;
+      }
+    }
+    if (total < t.model.minArea) parts.clear();
+  }
+  if (parts.empty()) {
+    ++t.missed;
+    if (tracking && flowKnown) {
+      detail::BlobFeatures& b = t.blob;
+      for (Point2* p : {&b.centroid, &b.endA, &b.endB, &b.longA, &b.longB, &b.shortA, &b.shortB})
+        *p = shifted(*p, flow);
+      t.roi.x += static_cast<int>(flow.x);
+      t.roi.y += static_cast<int>(flow.y);
+      for (auto& p : t.kltPoints) p += flow;
+    }
+    if (t.missed > options.maxMissedFrames)
+      t.state = TrackState::Lost;
+    else if (tracking)
+      t.state = TrackState::Predicted;
+    t.mask.release();
+    return;
+  }
+  detail::BlobFeatures blob = detail::describe(parts);
+  if (tracking) {
+    detail::keepOrder(blob.endA, blob.endB, t.blob.endA, t.blob.endB);
+    detail::keepOrder(blob.longA, blob.longB, t.blob.longA, t.blob.longB);
+    detail::keepOrder(blob.shortA, blob.shortB, t.blob.shortA, t.blob.shortB);
+  }
+  t.blob = std::move(blob);
+  t.roi = t.blob.bbox;
+  t.state = TrackState::Tracked;
+  t.missed = 0;
+  t.seenThisFrame = true;
+  t.mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  for (const detail::Component* p : parts)
+    cv::drawContours(t.mask, std::vector<std::vector<cv::Point>>{p->contour}, 0, cv::Scalar(255),
+                     cv::FILLED);
+  if (options.useKlt) {
+    // Re-seed the corners that KLT follows into the next frame.
+    const cv::Rect box = (t.blob.bbox + cv::Size(1, 1)) & cv::Rect(0, 0, hsv.cols, hsv.rows);
+    std::vector<cv::Point2f> corners;
+    cv::Mat inner;
+    cv::erode(t.mask(box), inner, cv::Mat());
+    cv::goodFeaturesToTrack(grey(box), corners, 20, 0.01, 4, inner);
+    for (auto& c : corners) c += cv::Point2f(static_cast<float>(box.x), static_cast<float>(box.y));
+    t.kltPoints = std::move(corners);
+  }
+}
+
+void Perception::Impl::measureDepth(Track& t, const cv::Mat& depth) {
+  t.depths.clear();
+  t.depthPixels.clear();
+  const cv::Rect box = t.blob.bbox & cv::Rect(0, 0, depth.cols, depth.rows);
+  const int step = std::max(1, static_cast<int>(std::sqrt(box.area() / 400.0)));
+  for (int y = box.y; y < box.y + box.height; y += step)
+    for (int x = box.x; x < box.x + box.width; x += step)
+      if (t.mask.at<std::uint8_t>(y, x)) {
+        const float d = depth.at<float>(y, x);
+        if (d > 0) {
+          t.depths.push_back(d);
+          t.depthPixels.emplace_back(x, y);
+        }
+      }
+  // The surface around the blob: a ring 6 to 16 px out, away from the gripper.
+  cv::Mat outer, inner;
+  const cv::Rect ring = cv::Rect(box.x - 16, box.y - 16, box.width + 32, box.height + 32) &
+                        cv::Rect(0, 0, depth.cols, depth.rows);
+  cv::dilate(t.mask(ring), outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, {33, 33}));
+  cv::dilate(t.mask(ring), inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, {13, 13}));
+  std::vector<float> around;
+  for (int y = 0; y < ring.height; y += 2)
+    for (int x = 0; x < ring.width; x += 2) {
+      if (!outer.at<std::uint8_t>(y, x) || inner.at<std::uint8_t>(y, x)) continue;
+      if (gripper && gripper->mask.at<std::uint8_t>(y + ring.y, x + ring.x)) continue;
+      const float d = depth.at<float>(y + ring.y, x + ring.x);
+      if (d > 0) around.push_back(d);
+    }
+  t.surround.reset();
+  if (around.size() >= 10) t.surround = quantile(around, 0.5);
+}
+
+Perception::Perception(std::vector<ObjectModel> objects, const PerceptionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  for (auto& o : objects) addObject(o);
+}
+
+Perception::~Perception() = default;
+Perception::Perception(Perception&&) noexcept = default;
+Perception& Perception::operator=(Perception&&) noexcept = default;
+
+void Perception::addObject(const ObjectModel& model) {
+  if (impl_->find(model.name)) return;
+  Impl::Track t;
+  t.model = model;
+  impl_->tracks.push_back(std::move(t));
+}
+
+bool Perception::knows(const std::string& object) const {
+  return object == kGripper || impl_->find(object) != nullptr;
+}
+
+void Perception::update(const drivers::Frame& frame) { impl_->update(frame); }
+
+void Perception::reset() {
+  for (auto& t : impl_->tracks) {
+    ObjectModel m = t.model;
+    t = Impl::Track();
+    t.model = std::move(m);
+  }
+  impl_->gripper.reset();
+  impl_->prevGrey.release();
+  impl_->lastSequence = -1;
+}
+
+TrackState Perception::state(const std::string& object) const {
+  if (object == kGripper) {
+    if (impl_->gripper) return TrackState::Tracked;
+    return impl_->gripperMissed > impl_->options.maxMissedFrames ? TrackState::Lost
+                                                                 : TrackState::Unseen;
+  }
+  const Impl::Track* t = impl_->find(object);
+  return t ? t->state : TrackState::Lost;
+}
+
+std::optional<Point2> Perception::point(const FeatureRef& ref) const {
+  if (ref.object == kGripper) {
+    if (!impl_->gripper) return std::nullopt;
+    const auto& g = *impl_->gripper;
+    if (ref.feature == "left_tip") return g.left;
+    if (ref.feature == "right_tip") return g.right;
+    if (ref.feature == "grasp_point")
+      return Point2{(g.left.u + g.right.u) / 2, (g.left.v + g.right.v) / 2};
+    return std::nullopt;
+  }
+  const Impl::Track* t = impl_->find(ref.object);
+  if (!t || (t->state != TrackState::Tracked && t->state != TrackState::Predicted))
+    return std::nullopt;
+  const auto& b = t->blob;
+  if (ref.feature == "centroid") return b.centroid;
+  if (ref.feature == "center") return t->center ? *t->center : b.centroid;
+  if (ref.feature == "end_a") return b.endA;
+  if (ref.feature == "end_b") return b.endB;
+  return std::nullopt;
+}
+
+std::optional<Line2> Perception::line(const FeatureRef& ref) const {
+  if (ref.object == kGripper) {
+    if (!impl_->gripper) return std::nullopt;
+    const auto& g = *impl_->gripper;
+    if (ref.feature == "finger_line") return Line2{g.left, g.right};
+    if (ref.feature == "slot") {
+      const Point2 m{(g.left.u + g.right.u) / 2, (g.left.v + g.right.v) / 2};
+      const double du = g.right.u - g.left.u, dv = g.right.v - g.left.v;
+      const double n = std::hypot(du, dv);
+      // Across the finger line, pointing up the image, 100 px long.
+      return Line2{m, {m.u + 100 * dv / n, m.v - 100 * du / n}};
+    }
+    return std::nullopt;
+  }
+  const Impl::Track* t = impl_->find(ref.object);
+  if (!t || (t->state != TrackState::Tracked && t->state != TrackState::Predicted))
+    return std::nullopt;
+  const auto& b = t->blob;
+  if (ref.feature == "axis") return Line2{b.endA, b.endB};
+  if (ref.feature == "long_axis") return Line2{b.longA, b.longB};
+  if (ref.feature == "short_axis") return Line2{b.shortA, b.shortB};
+  return std::nullopt;
+}
+
+double Perception::area(const std::string& object) const {
+  const Impl::Track* t = impl_->find(object);
+  return t && t->seenThisFrame ? t->blob.area : 0.0;
+}
+
+std::optional<double> Perception::depth(const std::string& object, double q) const {
+  const Impl::Track* t = impl_->find(object);
+  if (!t || t->depths.empty()) return std::nullopt;
+  std::vector<float> d = t->depths;
+  return quantile(d, std::clamp(q, 0.0, 1.0));
+}
+
+std::optional<std::array<double, 3>> Perception::nearestSurfacePoint(const std::string& object,
+                                                                     const drivers::Intrinsics& k,
+                                                                     double fraction) const {
+  const Impl::Track* t = impl_->find(object);
+  if (!t || t->depths.size() < 5) return std::nullopt;
+  std::vector<float> d = t->depths;
+  const double cut = quantile(d, std::clamp(fraction, 0.01, 1.0));
+  std::array<double, 3> sum{0, 0, 0};
+  int n = 0;
+  for (size_t i = 0; i < t->depths.size(); ++i) {
+    const double z = t->depths[i];
+    if (z > cut) continue;
+    sum[0] += (t->depthPixels[i].x - k.cx) / k.fx * z;
+    sum[1] += (t->depthPixels[i].y - k.cy) / k.fy * z;
+    sum[2] += z;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return std::array<double, 3>{sum[0] / n, sum[1] / n, sum[2] / n};
+}
+
+std::optional<double> Perception::surroundDepth(const std::string& object) const {
+  const Impl::Track* t = impl_->find(object);
+  if (!t) return std::nullopt;
+  return t->surround;
+}
+
+}  // namespace rkg::perception

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// The paper's tasks end to end in the simulator, on the virtual clock: every scenario file
+// parses, and each task ends with the object really grasped or really inside its container.
+#include "executor/control/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+
+namespace rkg::control {
+
+namespace {
+Scenario scenario(const std::string& name) {
+  return Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/" + name + ".json");
+}
+
+ScenarioResult run(const std::string& name, std::optional<ControlMode> mode = std::nullopt,
+                   unsigned seed = 0) {
+  RunOptions o;
+  o.mode = mode;
+  o.seed = seed;
+  const ScenarioResult r = runScenario(scenario(name), o);
+  std::cout << name << (mode ? std::string(" ") + controlModeName(*mode) : "") << ": " << r.toJson()
+            << "\n";
+  return r;
+}
+}  // namespace
+
+TEST(Scenario, EveryScenarioFileParses) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(RKG_SCENARIOS_DIR)) {
+    if (e.path().extension() != ".json") continue;
+    SCOPED_TRACE(e.path().string());
+    const Scenario s = Scenario::load(e.path().string());
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_FALSE(s.task.children.empty());
+    ++n;
+  }
+  EXPECT_GE(n, 4);
+}
+
+TEST(Scenario, RejectsMalformedScripts) {
+  EXPECT_THROW(Scenario::fromJson(R"({"scene": "x.json", "task": {"p2p": ["pen.centroid"]}})"),
+               ScenarioError);
+  EXPECT_THROW(Scenario::fromJson(R"({"scene": "x.json", "task": {"parallel": [{"grasp": {}}]}})"),
+               ScenarioError);
+  EXPECT_THROW(Scenario::fromJson(R"({"scene": "x.json", "task": {"par": ["pen", "pen.axis"]}})"),
+               ScenarioError);
+  EXPECT_THROW(Scenario::fromJson(R"({"scene": "x.json", "task": {"dance": {}}})"), ScenarioError);
+  EXPECT_THROW(Scenario::fromJson("[1, 2"), ScenarioError);
+}
+
+TEST(Scenario, GraspMarkerPenParallel) {
+  const auto r = run("grasp_pen_parallel");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.held, "pen");
+}
+
+TEST(Scenario, GraspMarkerPenSequence) {
+  const auto r = run("grasp_pen_sequence");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.held, "pen");
+}
+
+TEST(Scenario, GraspMarkerPenParallelWaypoint) {
+  const auto r = run("grasp_pen_parallel", ControlMode::Waypoint);
+  EXPECT_TRUE(r.success) << r.reason;
+}
+
+TEST(Scenario, GraspCanParallel) {
+  const auto r = run("grasp_can_parallel");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.held, "can");
+}
+
+TEST(Scenario, GraspCanSequence) {
+  const auto r = run("grasp_can_sequence");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.held, "can");
+}
+
+TEST(Scenario, PickAndPlaceLemonIntoBowl) {
+  const auto r = run("lemon_to_bowl");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "bowl");
+  EXPECT_EQ(r.held, "");
+}
+
+TEST(Scenario, PickAndPlaceAppleIntoBasket) {
+  const auto r = run("apple_to_basket");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "basket");
+}
+
+TEST(Scenario, ExpectationIsCheckedAgainstTheScene) {
+  // The same grasp, but expecting the pen in a container it was never put in: a real outcome
+  // check, not the script's own verdict.
+  Scenario s = scenario("grasp_pen_parallel");
+  s.expect.held.clear();
+  s.expect.insideObject = "pen";
+  s.expect.insideContainer = "apple";
+  const auto r = runScenario(s);
+  EXPECT_TRUE(r.scriptSucceeded);
+  EXPECT_FALSE(r.success);
+}
+
+}  // namespace rkg::control
