@@ -31,10 +31,9 @@ constexpr std::string_view kRdfTypes[] = {"text/turtle", "application/n-triples"
 /// The RDF syntax for an Accept header (or a `format` name), nullopt for 406.
 std::optional<storage::RdfSyntax> negotiateRdf(const std::string& accept,
                                                const std::string& format) {
-  if (!format.empty()) {
+  if (!format.empty()) {  // a format naming no RDF syntax leaves the choice to Accept
     if (auto s = storage::syntaxFromName(format)) return s;
     if (auto s = storage::syntaxFromMediaType(format)) return s;
-    return std::nullopt;
   }
   auto t = query::results::negotiate(accept, kRdfTypes);
   if (!t) {  // text/plain is N-Triples' old media type; many tools still ask for it
@@ -198,8 +197,8 @@ Reply Endpoint::query(const QueryRequest& request) {
                           "no acceptable RDF syntax (offer: Turtle, N-Triples, N-Quads, TriG)");
     r.contentType = std::string(storage::mediaType(*syntax));
   } else {
-    format = request.format.empty() ? query::results::negotiateFormat(request.accept)
-                                    : query::results::parseFormat(request.format);
+    if (!request.format.empty()) format = query::results::parseFormat(request.format);
+    if (!format) format = query::results::negotiateFormat(request.accept);
     if (!format)
       throw ProtocolError(406, "no acceptable results format (offer: JSON, XML, CSV, TSV)");
     r.contentType = std::string(query::results::mediaType(*format));

@@ -5,6 +5,7 @@
 #include <httplib.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <cctype>
@@ -46,6 +47,24 @@ void apply(Reply reply, httplib::Response& res) {
     });
   } else if (!reply.contentType.empty()) {
     res.set_content(std::move(reply.body), reply.contentType.c_str());
+  }
+}
+
+/// Debian's cpp-httplib 0.11 listens with a backlog of 5, so a burst of new connections is
+/// refused or reset. Linux lets listen() be called again on a listening socket to change the
+/// backlog: find ours (listening, bound to `port`) among our descriptors and raise it.
+void raiseListenBacklog(int port) {
+  for (int fd = 3; fd < 4096; ++fd) {
+    int listening = 0;
+    socklen_t len = sizeof listening;
+    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || !listening) continue;
+    sockaddr_storage addr{};
+    socklen_t alen = sizeof addr;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0) continue;
+    int p = addr.ss_family == AF_INET    ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
+            : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                                         : -1;
+    if (p == port) ::listen(fd, SOMAXCONN);
   }
 }
 
@@ -125,12 +144,16 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
 HttpServer::~HttpServer() = default;
 
 bool HttpServer::bind() {
+  bool ok;
   if (config_.port == 0) {
     port_ = http_->bind_to_any_port(config_.bind);
-    return port_ > 0;
+    ok = port_ > 0;
+  } else {
+    port_ = config_.port;
+    ok = http_->bind_to_port(config_.bind, config_.port);
   }
-  port_ = config_.port;
-  return http_->bind_to_port(config_.bind, config_.port);
+  if (ok) raiseListenBacklog(port_);
+  return ok;
 }
 
 void HttpServer::listen() { http_->listen_after_bind(); }

@@ -90,7 +90,8 @@ QueryRequest queryFrom(std::string text, const Params& ps, const HttpRequest& r,
   auto u = single(ps, "union-default-graph");
   q.unionDefaultGraph = u ? isTrue(u) : unionDefault;
   q.accept = r.header("accept");
-  q.format = single(ps, "format").value_or("");
+  // Clients such as SPARQLWrapper repeat `format` (and add output=, results=): the first wins.
+  if (auto f = all(ps, "format"); !f.empty()) q.format = f.front();
   return q;
 }
 

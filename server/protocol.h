@@ -53,7 +53,8 @@ struct QueryRequest {
   bool unionDefaultGraph = false;
   std::string accept;  ///< the Accept header
   /// A `format` parameter (json, xml, csv, tsv, nt, ttl, nq, trig or a media type), which
-  /// takes precedence over Accept (for browsers and curl one-liners).
+  /// takes precedence over Accept when it names a format of the answer (for browsers and
+  /// curl one-liners).
   std::string format;
 };
 

@@ -9,3 +9,14 @@ foreach(t graph_store sparql_protocol security limits concurrency lifecycle)
     ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
     TIMEOUT 300)
 endforeach()
+
+# Real clients from Debian (python3-sparqlwrapper, python3-rdflib) under the system Python;
+# skipped (77) when they are missing.
+find_program(RKG_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RKG_SYSTEM_PYTHON)
+  add_test(NAME integration.http.real_clients
+           COMMAND ${RKG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/real_clients_test.py)
+  set_tests_properties(integration.http.real_clients PROPERTIES
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+    SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()

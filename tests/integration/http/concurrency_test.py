@@ -52,7 +52,11 @@ class Concurrency(RkgdTest):
         def client(k):
             for j in range(25):
                 triples = " ".join(f"<http://c{k}/{j}> <http://p> {t} ." for t in range(12))
-                r = self.server.update(f"INSERT DATA {{ {triples} }}")
+                try:
+                    r = self.server.update(f"INSERT DATA {{ {triples} }}")
+                except OSError as e:  # a refused or reset connection is a failure too
+                    errors.append(repr(e))
+                    continue
                 if r.status != 200:
                     errors.append(r.text)
 
