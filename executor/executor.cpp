@@ -205,12 +205,14 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
       return Outcome::Failed;
     }
     bt::Status status;
+    const auto began = std::chrono::steady_clock::now();
     try {
       status = tree.tick();
     } catch (const std::exception& e) {
       message = std::string("tick failed: ") + e.what();
       return Outcome::Failed;
     }
+    if (options_.tickTimer) options_.tickTimer(std::chrono::steady_clock::now() - began);
     {
       std::lock_guard lock(mutex_);
       live_ = LiveTask{task.id, tree.tickCount(), status, recorder.current};

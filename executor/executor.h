@@ -39,6 +39,9 @@ struct ExecutorOptions {
   /// Keep the raw tick instances of a successful task after abstraction (failed and
   /// cancelled tasks always keep them).
   bool retainRawTicks = true;
+  /// Called after each tick with how long the tick took, conceptualization included (for
+  /// measurements; keep it cheap).
+  std::function<void(std::chrono::nanoseconds)> tickTimer;
 };
 
 /// Something that happened to a task, for subscribers (SSE).

@@ -41,6 +41,11 @@ void measure(bool realTime, bool every, int nodes, double seconds, int readers) 
   ExecutorOptions options;
   if (!realTime) options.virtualClock = &clock;
   options.maxTicksPerTask = static_cast<std::uint64_t>(seconds * 1000);
+  std::vector<std::uint32_t> tickMicros;
+  tickMicros.reserve(options.maxTicksPerTask);
+  options.tickTimer = [&](std::chrono::nanoseconds d) {
+    tickMicros.push_back(static_cast<std::uint32_t>(d.count() / 1000));
+  };
   Executor executor(*store, simRegistry(), writer, options);
   TaskService service(*store, executor);
   service.submitJson(R"({"id": "bench", "actor": "robot_1", "place": "table", "tickRate": 1000,
@@ -69,14 +74,18 @@ void measure(bool realTime, bool every, int nodes, double seconds, int readers) 
   done = true;
   for (auto& c : clients) c.join();
   const WriterStats s = writer.stats();
+  WriterStats ticks;  // reuse the quantile helper for tick durations
+  ticks.latencyMicros = tickMicros;
   std::printf(
       "[%s] %d-node tree, %s, %llu ticks in %.2f s: %.0f ticks/s, %.0f commits/s, %.0f quads/s, "
-      "tick-to-commit p50 %.2f ms p99 %.2f ms max %.2f ms; %d readers made %llu queries\n",
+      "tick-to-commit p50 %.2f ms p99 %.2f ms max %.2f ms; tick (with conceptualization) p99 "
+      "%.3f ms; %d readers made %llu queries\n",
       realTime ? "1 kHz real time" : "virtual time, as fast as possible", nodes,
       every ? "every node ticked" : "one leaf running at a time",
       static_cast<unsigned long long>(s.batches), elapsed, s.batches / elapsed, s.commits / elapsed,
       s.quads / elapsed, s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
-      s.latencyQuantile(1.0) / 1000, readers, static_cast<unsigned long long>(queries.load()));
+      s.latencyQuantile(1.0) / 1000, ticks.latencyQuantile(0.99) / 1000, readers,
+      static_cast<unsigned long long>(queries.load()));
   EXPECT_EQ(s.batches, options.maxTicksPerTask);
 }
 
