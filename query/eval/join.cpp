@@ -129,12 +129,28 @@ void BindJoinOp::explain(std::string& out, int depth) const {
 
 // ---- HashJoin ----
 
-HashJoinOp::HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys)
-    : left_(std::move(left)), right_(std::move(right)), keys_(std::move(keys)) {}
+HashJoinOp::HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys,
+                       std::vector<int> buildVars, bool reuse)
+    : left_(std::move(left)),
+      right_(std::move(right)),
+      keys_(std::move(keys)),
+      buildVars_(std::move(buildVars)),
+      reuse_(reuse) {
+  seedSafe = left_->seedSafe && reuse_;
+}
 
 void HashJoinOp::open(ExecContext& ctx, const TermId* seed) {
   ctx_ = &ctx;
-  table_.build(*right_, ctx, seed, keys_);
+  std::vector<TermId> key;
+  for (int v : buildVars_) key.push_back(seed[v]);
+  if (!reuse_ || !built_ || key != builtFor_) {
+    // The build side sees only its own variables of the seed.
+    std::vector<TermId> buildSeed(width, 0);
+    for (int v : buildVars_) buildSeed[static_cast<std::size_t>(v)] = seed[v];
+    table_.build(*right_, ctx, reuse_ ? buildSeed.data() : seed, keys_);
+    built_ = true;
+    builtFor_ = std::move(key);
+  }
   left_->open(ctx, seed);
   in_ = Batch(width);
 }
@@ -157,7 +173,7 @@ bool HashJoinOp::next(Batch& out) {
 void HashJoinOp::close() { left_->close(); }
 
 void HashJoinOp::explain(std::string& out, int depth) const {
-  line(out, depth, "HashJoin keys=" + slots(keys_), estimate);
+  line(out, depth, "HashJoin keys=" + slots(keys_) + (reuse_ ? " (build once)" : ""), estimate);
   left_->explain(out, depth + 1);
   right_->explain(out, depth + 1);
 }

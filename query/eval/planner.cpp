@@ -334,18 +334,101 @@ class Planner : public std::enable_shared_from_this<Planner> {
       return s;
     }
     std::vector<Triple> ordered = opt::orderTriples(b.triples, bound, est_);
+    const double opens = outerRows_;
+    outerRows_ = 1;
+    // Walk the order; a triple whose probes (rows so far times opens of this BGP) cost more
+    // than reading it once into a hash table becomes the build side of a hash join.
+    OperatorPtr chain;
+    std::vector<Triple> pending;
+    std::set<std::string> seen = bound, chainVars = bound;
+    double rows = 1, chainEst = 1;
+    auto flush = [&]() -> bool {
+      if (pending.empty()) return true;
+      OperatorPtr scan = scanOf(pending, op, g, chainVars, ranges);
+      if (!scan) return false;
+      for (const auto& t : pending)
+        for (const Node* n : {&t.s, &t.p, &t.o})
+          if (n->isVar()) chainVars.insert(n->value);
+      pending.clear();
+      chainEst = chainEst * std::max(1.0, scan->estimate);
+      if (!chain) {
+        chain = std::move(scan);
+      } else {
+        chain = std::make_unique<detail::BindJoinOp>(std::move(chain), std::move(scan));
+        annotate(*chain, op, chainEst);
+      }
+      return true;
+    };
+    for (const auto& t : ordered) {
+      const double e = std::max(rangeEstimate(t, seen, ranges), 0.001);
+      bool shares = false;
+      std::set<std::string> tv;
+      for (const Node* n : {&t.s, &t.p, &t.o})
+        if (n->isVar()) {
+          tv.insert(n->value);
+          shares |= seen.count(n->value) > 0;
+        }
+      const double standalone = est_.triple(t, bound);
+      bool ranged = false;
+      for (const auto& r : ranges) ranged |= t.o.isVar() && r.var == t.o.value;
+      if ((!pending.empty() || chain) && shares && !ranged && rows * opens >= 5000 &&
+          standalone < 0.5 * rows * opens) {
+        if (!flush()) return std::make_unique<detail::EmptyOp>("unknown term");
+        OperatorPtr build = scanOf({t}, op, g, bound, ranges);
+        if (!build) return std::make_unique<detail::EmptyOp>("unknown term");
+        std::set<std::string> keys;
+        for (const auto& v : tv)
+          if (seen.count(v) && !bound.count(v)) keys.insert(v);
+        std::set<std::string> visible;
+        for (const auto& v : tv)
+          if (bound.count(v)) visible.insert(v);
+        chainEst *= e;
+        for (const auto& v : tv) chainVars.insert(v);
+        chain = std::make_unique<detail::HashJoinOp>(std::move(chain), std::move(build),
+                                                     slotsOf(keys), slotsOf(visible), true);
+        annotate(*chain, op, chainEst);
+      } else {
+        pending.push_back(t);
+      }
+      rows *= e;
+      for (const auto& v : tv) seen.insert(v);
+    }
+    if (!flush()) return std::make_unique<detail::EmptyOp>("unknown term");
+    chain->seedSafe = true;
+    return chain;
+  }
+
+  // The estimate of `t`, counting the id range of a pushed-down filter on its object.
+  double rangeEstimate(const Triple& t, const std::set<std::string>& bound,
+                       const std::vector<RangeBound>& ranges) {
+    double e = est_.triple(t, bound);
+    if (!t.o.isVar() || bound.count(t.o.value) || t.s.isVar() == false || t.p.isVar()) return e;
+    for (const auto& r : ranges) {
+      if (r.var != t.o.value || !r.range) continue;
+      auto p = ctx_.find(t.p.term());
+      if (!p) return 0;
+      storage::QuadPattern pat;
+      pat.p = *p;
+      pat.objectRange = r.range;
+      e = std::min(e, static_cast<double>(ctx_.snapshot().count(pat, 1000)));
+    }
+    return e;
+  }
+
+  // One BgpScan over `triples` in the given order (nullptr when a constant is unknown).
+  OperatorPtr scanOf(const std::vector<Triple>& ordered, const Op& op, const GraphSpec& g,
+                     const std::set<std::string>& bound, const std::vector<RangeBound>& ranges) {
     std::vector<TriplePlan> plans;
     std::set<std::string> seen = bound;
     double estimate = 1;
     for (const auto& t : ordered) {
-      estimate *= std::max(est_.triple(t, seen), 0.001);
+      estimate *= std::max(rangeEstimate(t, seen, ranges), 0.001);
       TriplePlan tp;
       tp.s = scanTerm(t.s);
       tp.p = scanTerm(t.p);
       tp.o = scanTerm(t.o);
       if ((!tp.s.isVar && !tp.s.id) || (!tp.p.isVar && !tp.p.id) || (!tp.o.isVar && !tp.o.id))
-        return std::make_unique<detail::EmptyOp>("unknown term in " + toSse(t.s) + " " +
-                                                 toSse(t.p) + " " + toSse(t.o));
+        return nullptr;
       tp.text = toSse(t.s) + " " + toSse(t.p) + " " + toSse(t.o);
       if (t.o.isVar() && !seen.count(t.o.value)) {
         // Intersect the ranges on this variable; add the dictionary range for the
@@ -401,7 +484,9 @@ class Planner : public std::enable_shared_from_this<Planner> {
     OperatorPtr a = leftFirst ? std::move(l0) : std::move(r0);
     std::set<std::string> more = bound;
     for (auto& v : opt::certainVariables(first)) more.insert(v);
+    outerRows_ = std::max(1.0, a->estimate);
     OperatorPtr b = plan(second, g, more);
+    outerRows_ = 1;
     double est = a->estimate * std::max(1.0, b->estimate);
     if (b->seedSafe) {
       auto o = std::make_unique<detail::BindJoinOp>(std::move(a), std::move(b));
@@ -716,6 +801,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
   ExecContext& ctx_;
   VariableTable& vars_;
   StoreEstimator est_;
+  double outerRows_ = 1;  // how often the BGP being planned will be opened (bind joins)
 };
 
 }  // namespace

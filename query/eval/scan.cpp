@@ -158,13 +158,26 @@ bool BgpScanOp::openLevel(std::size_t i) {
     case GraphSpec::Kind::Nothing:
       return false;
   }
+  l.open = true;
+  l.hasPrev = false;
+  l.replay = nullptr;
+  l.recording = false;
   if (!t.ranges.empty() && !pat.o) {
     if (l.range >= t.ranges.size()) return false;
     pat.objectRange = std::pair(t.ranges[l.range].lo, t.ranges[l.range].hi);
+  } else {
+    l.key = {pat.s.value_or(0), pat.p.value_or(0), pat.o.value_or(0), pat.g ? *pat.g : ~TermId{0}};
+    auto it = cache_.find(l.key);
+    if (it != cache_.end()) {
+      l.replay = &it->second;
+      l.replayPos = 0;
+      return true;
+    }
+    // Record only patterns asked for a second time: most probes are never repeated.
+    l.recording = cachedQuads_ < kCacheLimit && !seen_.insert(KeyHash{}(l.key)).second;
+    l.recorded.clear();
   }
   l.cursor = ctx_->snapshot().scan(pat);
-  l.open = true;
-  l.hasPrev = false;
   return true;
 }
 
@@ -178,8 +191,23 @@ bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
   storage::Quad q;
   for (;;) {
     if (!l.open) return false;
+    if (l.replay) {
+      if (l.replayPos >= l.replay->size()) {
+        l.open = false;
+        return false;
+      }
+      q = (*l.replay)[l.replayPos++];
+      if (!match(t, q, l.row.data(), outRow)) continue;
+      return true;
+    }
     if (!l.cursor.next(q)) {
       l.open = false;
+      if (l.recording) {
+        cachedQuads_ += l.recorded.size() + 1;
+        cache_.emplace(l.key, std::move(l.recorded));
+        l.recorded = {};
+        l.recording = false;
+      }
       if (ranged && l.range + 1 < t.ranges.size()) {
         ++l.range;
         if (openLevel(i)) continue;
@@ -196,23 +224,37 @@ bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
     } else if (graph_.kind == GraphSpec::Kind::Set && !graph_.inSet(q.g)) {
       continue;
     }
-    std::copy(l.row.begin(), l.row.end(), outRow);
-    auto put = [&](const ScanTerm& st, TermId v) {
-      if (!st.isVar) return true;
-      TermId& cell = outRow[st.slot];
-      if (cell && cell != v) return false;
-      cell = v;
-      return true;
-    };
-    if (!put(t.s, q.s) || !put(t.p, q.p) || !put(t.o, q.o)) continue;
-    if (graph_.kind == GraphSpec::Kind::Var) {
-      if (!graph_.inSet(q.g)) continue;
-      TermId& cell = outRow[graph_.slot];
-      if (cell && cell != q.g) continue;
-      cell = q.g;
+    if (l.recording) {
+      l.recorded.push_back(q);
+      if (l.recorded.size() > kCacheLimit / 16) {
+        l.recording = false;
+        l.recorded = {};
+      }
     }
+    if (!match(t, q, l.row.data(), outRow)) continue;
     return true;
   }
+}
+
+// Extends `in` with the quad's values; false when they clash with bindings.
+bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q, const TermId* in,
+                      TermId* outRow) const {
+  std::copy(in, in + width, outRow);
+  auto put = [&](const ScanTerm& st, TermId v) {
+    if (!st.isVar) return true;
+    TermId& cell = outRow[st.slot];
+    if (cell && cell != v) return false;
+    cell = v;
+    return true;
+  };
+  if (!put(t.s, q.s) || !put(t.p, q.p) || !put(t.o, q.o)) return false;
+  if (graph_.kind == GraphSpec::Kind::Var) {
+    if (!graph_.inSet(q.g)) return false;
+    TermId& cell = outRow[graph_.slot];
+    if (cell && cell != q.g) return false;
+    cell = q.g;
+  }
+  return true;
 }
 
 bool BgpScanOp::next(Batch& out) {

@@ -2,11 +2,13 @@
 // The physical operators of rkg_query_eval (internal: the planner builds them).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -88,6 +90,14 @@ class BgpScanOp final : public Operator {
   void explain(std::string& out, int depth) const override;
 
  private:
+  using Key = std::array<TermId, 4>;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (TermId x : k) h = (h ^ x) * 0xff51afd7ed558ccdull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
   struct Level {
     std::vector<TermId> row;  // bindings before this level's triple
     storage::QuadCursor cursor;
@@ -95,13 +105,25 @@ class BgpScanOp final : public Operator {
     bool open = false;
     storage::Quad prev;
     bool hasPrev = false;
+    // Matches of a pattern already scanned in this query are replayed from memory (the same
+    // bindings reach inner levels again and again in cross products and repeated probes).
+    const std::vector<storage::Quad>* replay = nullptr;
+    std::size_t replayPos = 0;
+    Key key{};
+    bool recording = false;
+    std::vector<storage::Quad> recorded;
   };
+  static constexpr std::size_t kCacheLimit = 1u << 18;  // quads kept per operator
   bool openLevel(std::size_t i);
   bool advance(std::size_t i, TermId* outRow);
+  bool match(const TriplePlan& t, const storage::Quad& q, const TermId* in, TermId* outRow) const;
   std::vector<TriplePlan> triples_;
   GraphSpec graph_;
   ExecContext* ctx_ = nullptr;
   std::vector<Level> levels_;
+  std::unordered_map<Key, std::vector<storage::Quad>, KeyHash> cache_;
+  std::size_t cachedQuads_ = 0;
+  std::unordered_set<std::size_t> seen_;
   std::vector<TermId> result_;
   std::size_t depth_ = 0;
   bool done_ = true;
@@ -174,7 +196,10 @@ class RowTable {
 /// Join by hashing the right side (for right sides that cannot be probed by binding).
 class HashJoinOp final : public Operator {
  public:
-  HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys);
+  /// With `buildVars` (the slots the right side can see), the hash table is kept across
+  /// opens whose seed agrees on them (a build side probed from a bind join is built once).
+  HashJoinOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys,
+             std::vector<int> buildVars = {}, bool reuse = false);
   void open(ExecContext& ctx, const TermId* seed) override;
   bool next(Batch& out) override;
   void close() override;
@@ -182,10 +207,12 @@ class HashJoinOp final : public Operator {
 
  private:
   OperatorPtr left_, right_;
-  std::vector<int> keys_;
+  std::vector<int> keys_, buildVars_;
+  bool reuse_;
   RowTable table_;
   ExecContext* ctx_ = nullptr;
   bool built_ = false;
+  std::vector<TermId> builtFor_;
   Batch in_;
 };
 

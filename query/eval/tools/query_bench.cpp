@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // In-process query latency tool: loads a file into a store (optional), then runs query files
 // through the engine several times and prints the median latency and row count of each.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +18,12 @@
 using namespace rkg;
 
 namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
 
 class CountingSink final : public query::ResultSink {
  public:
@@ -80,7 +88,8 @@ int main(int argc, char** argv) {
   options.unionDefaultGraph = unionDefault;
   double logSum = 0;
   int n = 0;
-  std::printf("%-40s %10s %10s\n", "query", "median ms", "rows");
+  double cpuLogSum = 0;
+  std::printf("%-40s %10s %10s %10s\n", "query", "median ms", "cpu ms", "rows");
   for (const auto& f : files) {
     std::ifstream in(f);
     std::stringstream ss;
@@ -88,26 +97,34 @@ int main(int argc, char** argv) {
     std::string text = ss.str();
     auto snap = store.read();
     if (explain) std::cout << engine.explain(snap, text, options) << "\n";
-    std::vector<double> times;
+    std::vector<double> times, cpu;
     std::uint64_t rows = 0;
     std::optional<bool> answer;
     for (int k = 0; k < repeat; ++k) {
       CountingSink sink;
       auto t0 = std::chrono::steady_clock::now();
+      double c0 = threadCpuMs();
       engine.execute(snap, text, options, sink);
+      cpu.push_back(threadCpuMs() - c0);
       times.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       rows = sink.rows;
       answer = sink.answer;
     }
     std::sort(times.begin(), times.end());
+    std::sort(cpu.begin(), cpu.end());
     double med = times[times.size() / 2];
+    double cpuMed = cpu[cpu.size() / 2];
     logSum += std::log(std::max(med, 1e-3));
+    cpuLogSum += std::log(std::max(cpuMed, 1e-3));
     ++n;
     std::string name = f.substr(f.find_last_of('/') + 1);
-    std::printf("%-40s %10.3f %10llu%s\n", name.c_str(), med, static_cast<unsigned long long>(rows),
+    std::printf("%-40s %10.3f %10.3f %10llu%s\n", name.c_str(), med, cpuMed,
+                static_cast<unsigned long long>(rows),
                 answer ? (*answer ? " (true)" : " (false)") : "");
   }
-  if (n) std::printf("%-40s %10.3f\n", "geometric mean", std::exp(logSum / n));
+  if (n)
+    std::printf("%-40s %10.3f %10.3f\n", "geometric mean", std::exp(logSum / n),
+                std::exp(cpuLogSum / n));
   return 0;
 }
