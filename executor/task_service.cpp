@@ -91,10 +91,29 @@ void TaskService::validate(const task::TaskDescription& description) const {
                                                    ": the task's local name must be a task id "
                                                    "([A-Za-z0-9_.-]+)");
   if (!description.tree) return;  // specified from the knowledge base when it runs
+  // Unknown types and parameters, named by the node's IRI; then everything else the registry
+  // checks (children counts, parameter values, duplicate names), named by its node path.
+  const bt::NodeRegistry& registry = executor_.registry();
+  auto walk = [&](auto& self, const bt::NodeSpec& n) -> void {
+    const std::string iri = n.name.empty() ? description.iri : codec_.nodeIri(description, n.name);
+    const bt::NodeType* type = registry.find(n.type);
+    if (type == nullptr)
+      throw TaskServiceError(Kind::InvalidInput, iri + ": unknown node type \"" + n.type + "\"");
+    if (type->parameters) {
+      for (const auto& [key, value] : n.params.entries()) {
+        if (std::find(type->parameters->begin(), type->parameters->end(), key) ==
+            type->parameters->end())
+          throw TaskServiceError(Kind::InvalidInput, iri + ": unknown parameter \"" + key +
+                                                         "\" for node type " + n.type);
+      }
+    }
+    for (const bt::NodeSpec& c : n.children) self(self, c);
+  };
+  walk(walk, *description.tree);
   try {
-    executor_.registry().build(*description.tree);
+    registry.build(*description.tree);
   } catch (const bt::BtError& e) {
-    throw TaskServiceError(Kind::InvalidInput, std::string("invalid tree: ") + e.what());
+    throw TaskServiceError(Kind::InvalidInput, description.iri + ": invalid tree: " + e.what());
   }
 }
 

@@ -36,7 +36,16 @@ TEST(TaskService, InvalidSubmissionsAre400AndStoreNothing) {
       &message);
   EXPECT_EQ(kind, TaskServiceError::Kind::InvalidInput);
   EXPECT_NE(message.find("Teleport"), std::string::npos) << message;
-  EXPECT_NE(message.find("beam"), std::string::npos) << message;
+  EXPECT_EQ(message, kVocab.revt("task_1_beam") + ": unknown node type \"Teleport\"");
+  EXPECT_EQ(
+      errorKind(
+          [&] {
+            rig.service->submitJson(
+                R"({"id": "p", "tree": {"type": "Sim", "name": "s", "params": {"speed": 1}}})");
+          },
+          &message),
+      TaskServiceError::Kind::InvalidInput);
+  EXPECT_EQ(message, kVocab.revt("p_s") + ": unknown parameter \"speed\" for node type Sim");
   EXPECT_EQ(errorKind([&] {
               rig.service->submitJson(R"({"tree": {"type": "Retry", "name": "r",
                 "params": {"numAttempts": "many"}, "children": [{"type": "AlwaysSuccess"}]}})");
