@@ -180,3 +180,39 @@ TEST(Executor, PerTickWriterCommitsOncePerTick) {
 
 }  // namespace
 }  // namespace rkg::executor::testing
+
+namespace rkg::executor::testing {
+namespace {
+
+TEST(Executor, RealTimeTicksAtTheTaskRateAndCancelInterruptsTheWait) {
+  TempStore store;
+  StoreEventWriter writer(*store);
+  Executor executor(*store, simRegistry(), writer);  // steady clock, real sleeps
+  TaskService service(*store, executor);
+  service.submitJson(R"({"id": "rt", "tickRate": 200, "tree": {"type": "Sim", "name": "a",
+                         "params": {"running": 9}}})");
+  auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(executor.runNext());
+  const auto elapsed = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(elapsed, std::chrono::milliseconds(45));  // ticks 0..9, 5 ms apart
+  EXPECT_EQ(service.get("rt").ticks, 10u);
+  EXPECT_EQ(service.get("rt").state, "Succeeded");
+
+  // At 0.1 Hz the executor waits 10 s between ticks; a cancel ends the wait.
+  service.submitJson(R"({"id": "slow", "tickRate": 0.1, "tree": {"type": "Sim", "name": "a",
+                         "params": {"running": 5}}})");
+  executor.start();
+  for (int i = 0; i < 1000 && service.get("slow").ticks < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(service.get("slow").ticks, 1u);
+  t0 = std::chrono::steady_clock::now();
+  service.cancel("slow");
+  for (int i = 0; i < 2500 && service.get("slow").state == "Executing"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(service.get("slow").state, "Cancelled");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  executor.stop();
+}
+
+}  // namespace
+}  // namespace rkg::executor::testing
