@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 // StoreEventWriter: tick batches into the quad store, per tick or group-committed by a
 // writer thread, with term ids of each task's shared terms cached between commits.
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "executor/conceptualizer.h"
 
@@ -37,7 +39,7 @@ struct StoreEventWriter::Impl {
   /// Writes `batches` in one transaction. Called with the mutex released.
   std::uint64_t commit(std::deque<EventBatch>& batches) {
     auto txn = store.write();
-    std::uint64_t quads = 0;
+    std::vector<storage::Quad> quads;  // sorted before insertion, for B-tree locality
     std::map<const SharedTerms*, std::vector<storage::TermId>> fresh;
     for (const EventBatch& b : batches) {
       const SharedTerms* key = b.shared.get();
@@ -62,11 +64,12 @@ struct StoreEventWriter::Impl {
         return (r & EventBatch::kLocal) ? local[r & ~EventBatch::kLocal] : (*ids)[r];
       };
       const storage::TermId g = (*ids)[0];
-      for (const auto& t : b.triples) {
-        txn.insert({id(t[0]), id(t[1]), id(t[2]), g});
-        ++quads;
-      }
+      for (const auto& t : b.triples) quads.push_back({id(t[0]), id(t[1]), id(t[2]), g});
     }
+    std::sort(quads.begin(), quads.end(), [](const storage::Quad& a, const storage::Quad& b) {
+      return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
+    });
+    for (const storage::Quad& q : quads) txn.insert(q);
     txn.commit();
     for (auto& [key, ids] : fresh) {
       for (const EventBatch& b : batches) {
@@ -77,7 +80,7 @@ struct StoreEventWriter::Impl {
         }
       }
     }
-    return quads;
+    return quads.size();
   }
 
   void account(const std::deque<EventBatch>& batches, std::uint64_t quads) {
