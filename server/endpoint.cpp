@@ -2,6 +2,9 @@
 // The SPARQL Protocol, Graph Store Protocol, health and metrics routes.
 #include "server/endpoint.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -21,6 +24,9 @@ namespace rkg::server {
 namespace {
 
 using storage::Term;
+
+/// The niceness of query threads, above the writer's and the HTTP threads' 0.
+constexpr int kQueryNice = 10;
 
 /// Thrown out of a stream when the client went away, to stop producing.
 struct ClientGone {};
@@ -224,6 +230,9 @@ Reply Endpoint::query(const QueryRequest& request) {
   job->slot = std::make_unique<QuerySlot>(metrics_.queriesRunning);
   detail::ChunkChannel* channel = &job->channel;
   job->thread = std::thread([channel, prepared, snapshot, limits, format, syntax] {
+    // Queries yield the CPU to writes and to the HTTP threads: a heavy query mix must not
+    // starve the writer (raising one's own niceness needs no privilege).
+    setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kQueryNice);
     auto sink = [channel](std::string_view chunk) { channel->push(chunk); };
     try {
       if (format) {
