@@ -87,13 +87,14 @@ void BindJoinOp::open(ExecContext& ctx, const TermId* seed) {
   rightRows_ = Batch(width);
   left_->open(ctx, seed);
   leftPos_ = 0;
+  goal_ = 1;
   rightOpen_ = false;
   leftDone_ = false;
 }
 
 bool BindJoinOp::next(Batch& out) {
   out.clear();
-  while (!out.full()) {
+  while (out.rows() < goal_) {
     if (rightOpen_) {
       if (right_->next(rightRows_)) {
         for (std::size_t i = 0; i < rightRows_.rows(); ++i) out.push(rightRows_.row(i));
@@ -112,6 +113,7 @@ bool BindJoinOp::next(Batch& out) {
     right_->open(*ctx_, leftRows_.row(leftPos_++));
     rightOpen_ = true;
   }
+  goal_ = std::min(goal_ * 8, Batch::kTargetRows);
   return !out.empty();
 }
 

@@ -107,6 +107,7 @@ void BgpScanOp::open(ExecContext& ctx, const TermId* seed) {
   std::copy(seed, seed + width, levels_[0].row.begin());
   result_.assign(width, 0);
   depth_ = 0;
+  goal_ = 1;
   done_ = graph_.kind == GraphSpec::Kind::Nothing;
   if (!done_) done_ = !openLevel(0);
 }
@@ -260,7 +261,7 @@ bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q, const TermId*
 bool BgpScanOp::next(Batch& out) {
   out.clear();
   const std::size_t n = triples_.size();
-  while (!done_ && !out.full()) {
+  while (!done_ && out.rows() < goal_) {
     std::size_t i = depth_;
     TermId* target = i + 1 < n ? levels_[i + 1].row.data() : result_.data();
     if (advance(i, target)) {
@@ -278,6 +279,7 @@ bool BgpScanOp::next(Batch& out) {
       }
     }
   }
+  goal_ = std::min(goal_ * 8, Batch::kTargetRows);
   return !out.empty();
 }
 

@@ -126,6 +126,7 @@ class BgpScanOp final : public Operator {
   std::unordered_set<std::size_t> seen_;
   std::vector<TermId> result_;
   std::size_t depth_ = 0;
+  std::size_t goal_ = 1;  // rows per batch: grows from 1 so ASK and LIMIT stop early
   bool done_ = true;
 };
 
@@ -159,6 +160,7 @@ class BindJoinOp final : public Operator {
   ExecContext* ctx_ = nullptr;
   Batch leftRows_, rightRows_;
   std::size_t leftPos_ = 0;
+  std::size_t goal_ = 1;
   bool rightOpen_ = false, leftDone_ = false;
 };
 

@@ -25,29 +25,101 @@ double threadCpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
 }
 
+// JSON string escaping for the dump files.
+void appendJson(std::string& out, std::string_view s) {
+  out += '"';
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+}
+
+void appendTerm(std::string& out, const std::optional<storage::TermView>& t) {
+  if (!t) {
+    out += "null";
+    return;
+  }
+  out += t->isIri() ? "[\"uri\"," : t->isBlank() ? "[\"bnode\"," : "[\"literal\",";
+  appendJson(out, t->value);
+  out += ',';
+  if (!t->lang.empty())
+    appendJson(out, "@" + std::string(t->lang));
+  else if (t->isLiteral())
+    appendJson(out, t->datatype);
+  else
+    out += "null";
+  out += ']';
+}
+
+/// Counts rows; optionally keeps them as the bench kit's dump JSON (for comparing answers).
 class CountingSink final : public query::ResultSink {
  public:
-  void begin(std::span<const std::string>) override {}
+  explicit CountingSink(bool keep) : keep_(keep) {}
+  void begin(std::span<const std::string> vars) override {
+    form_ = "SELECT";
+    for (const auto& v : vars) vars_.push_back(v);
+  }
   void row(std::span<const std::optional<storage::TermView>> values) override {
     ++rows;
-    for (const auto& v : values)
-      if (v) bytes += v->value.size();
+    if (!keep_) return;
+    rows_ += rows_.empty() ? "[" : ",[";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i) rows_ += ',';
+      appendTerm(rows_, values[i]);
+    }
+    rows_ += ']';
   }
   void end() override {}
-  void boolean(bool value) override { answer = value; }
-  void triple(const storage::TermView& s, const storage::TermView&,
-              const storage::TermView&) override {
-    ++rows;
-    bytes += s.value.size();
+  void boolean(bool value) override {
+    answer = value;
+    form_ = "ASK";
   }
-  std::uint64_t rows = 0, bytes = 0;
+  void triple(const storage::TermView& s, const storage::TermView& p,
+              const storage::TermView& o) override {
+    ++rows;
+    form_ = "CONSTRUCT";
+    vars_ = {"s", "p", "o"};
+    if (!keep_) return;
+    rows_ += rows_.empty() ? "[" : ",[";
+    appendTerm(rows_, s);
+    rows_ += ',';
+    appendTerm(rows_, p);
+    rows_ += ',';
+    appendTerm(rows_, o);
+    rows_ += ']';
+  }
+  std::string json() const {
+    std::string out = "{\"form\":\"" + form_ + "\",\"vars\":[";
+    for (std::size_t i = 0; i < vars_.size(); ++i) {
+      if (i) out += ',';
+      appendJson(out, vars_[i]);
+    }
+    out += "],\"rows\":[" + rows_ + "],\"boolean\":";
+    out += answer ? (*answer ? "true" : "false") : "null";
+    return out + "}";
+  }
+  std::uint64_t rows = 0;
   std::optional<bool> answer;
+
+ private:
+  bool keep_;
+  std::string form_ = "SELECT", rows_;
+  std::vector<std::string> vars_;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string db, loadFile;
+  std::string db, loadFile, dumpDir;
   bool unionDefault = false, explain = false;
   int repeat = 15;
   std::vector<std::string> files;
@@ -61,6 +133,8 @@ int main(int argc, char** argv) {
       unionDefault = true;
     else if (a == "--explain")
       explain = true;
+    else if (a == "--dump" && i + 1 < argc)
+      dumpDir = argv[++i];
     else if (a == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
     else
@@ -68,7 +142,7 @@ int main(int argc, char** argv) {
   }
   if (db.empty()) {
     std::cerr << "usage: rkg_query_bench --db PATH [--load FILE] [--union] [--repeat N] "
-                 "[--explain] QUERY.rq...\n";
+                 "[--explain] [--dump DIR] QUERY.rq...\n";
     return 2;
   }
   storage::QuadStore store(db);
@@ -101,15 +175,24 @@ int main(int argc, char** argv) {
     std::uint64_t rows = 0;
     std::optional<bool> answer;
     for (int k = 0; k < repeat; ++k) {
-      CountingSink sink;
+      CountingSink sink(!dumpDir.empty() && k == 0);
       auto t0 = std::chrono::steady_clock::now();
       double c0 = threadCpuMs();
-      engine.execute(snap, text, options, sink);
+      auto st = engine.execute(snap, text, options, sink);
+      if (k == repeat - 1 && explain)
+        std::printf("  parse %.3f ms, optimize %.3f ms, plan %.3f ms, eval %.3f ms\n",
+                    st.parseMicros / 1e3, st.optimizeMicros / 1e3, st.planMicros / 1e3,
+                    st.evalMicros / 1e3);
       cpu.push_back(threadCpuMs() - c0);
       times.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       rows = sink.rows;
       answer = sink.answer;
+      if (!dumpDir.empty() && k == 0) {
+        std::string base = f.substr(f.find_last_of('/') + 1);
+        base = base.substr(0, base.rfind('.'));
+        std::ofstream(dumpDir + "/" + base + ".json") << sink.json();
+      }
     }
     std::sort(times.begin(), times.end());
     std::sort(cpu.begin(), cpu.end());
