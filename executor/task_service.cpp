@@ -376,6 +376,38 @@ Subscription TaskService::subscribe(std::string_view id,
   });
 }
 
+void TaskEventQueue::push(const TaskEvent& event) {
+  {
+    std::lock_guard lock(mutex_);
+    if (events_.size() >= capacity_) {
+      auto tick = std::find_if(events_.begin(), events_.end(),
+                               [](const TaskEvent& e) { return e.kind == TaskEvent::Kind::Tick; });
+      if (tick != events_.end()) {
+        events_.erase(tick);
+        ++dropped_;
+      } else if (event.kind == TaskEvent::Kind::Tick) {
+        ++dropped_;
+        return;
+      }
+    }
+    events_.push_back(event);
+  }
+  ready_.notify_one();
+}
+
+std::optional<TaskEvent> TaskEventQueue::pop(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  if (!ready_.wait_for(lock, timeout, [&] { return !events_.empty(); })) return std::nullopt;
+  TaskEvent e = std::move(events_.front());
+  events_.pop_front();
+  return e;
+}
+
+std::uint64_t TaskEventQueue::dropped() const {
+  std::lock_guard lock(mutex_);
+  return dropped_;
+}
+
 std::string TaskSummary::toJson() const {
   nlohmann::json j;
   j["id"] = id;

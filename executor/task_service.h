@@ -3,11 +3,15 @@
 // event subscriptions for Server-Sent Events. Errors are typed so the server can map them.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -68,6 +72,26 @@ class Subscription {
   std::function<void()> cancel_;
 };
 
+/// One subscriber's events, for the thread of an SSE connection to drain. Bounded: when full,
+/// the oldest tick event is dropped (state events are never dropped), so a slow client never
+/// slows the executor.
+class TaskEventQueue {
+ public:
+  explicit TaskEventQueue(std::size_t capacity = 1024) : capacity_(capacity) {}
+  void push(const TaskEvent& event);
+  /// The next event, or nullopt after `timeout` (an SSE keep-alive is then due).
+  std::optional<TaskEvent> pop(std::chrono::milliseconds timeout);
+  /// Tick events dropped because the queue was full.
+  std::uint64_t dropped() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<TaskEvent> events_;
+  std::size_t capacity_;
+  std::uint64_t dropped_ = 0;
+};
+
 /// The C++ side of the REST task routes. Thread-safe. Submissions are validated completely
 /// (syntax, task graph, every node type and parameter against the executor's registry) and
 /// stored in one transaction as a task graph with kgs:Queued; nothing is stored otherwise.
@@ -95,6 +119,11 @@ class TaskService {
   /// GET /tasks/{id}/events: `callback` receives every later event of the task on the
   /// executor thread (copy and return quickly; TaskEvent::toJson is the SSE data line).
   Subscription subscribe(std::string_view id, std::function<void(const TaskEvent&)> callback);
+
+  /// subscribe() into a queue: GET /tasks/{id}/events pops from it on its own thread.
+  Subscription subscribe(std::string_view id, const std::shared_ptr<TaskEventQueue>& queue) {
+    return subscribe(id, [queue](const TaskEvent& e) { queue->push(e); });
+  }
 
   static std::string location(std::string_view id) { return "/tasks/" + std::string(id); }
 

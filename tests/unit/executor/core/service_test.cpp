@@ -150,6 +150,23 @@ TEST(TaskService, SubscribersReceiveEvents) {
             TaskServiceError::Kind::NotFound);
 }
 
+TEST(TaskService, QueuedSubscriptionsDropTicksButNeverStates) {
+  Rig rig;
+  rig.service->submitJson(R"({"id": "q", "tree": {"type": "Sim", "name": "a",
+                              "params": {"running": 20}}})");
+  auto queue = std::make_shared<TaskEventQueue>(4);
+  auto sub = rig.service->subscribe("q", queue);
+  ASSERT_TRUE(rig.executor->runNext());
+  std::vector<TaskEvent> got;
+  while (auto e = queue->pop(std::chrono::milliseconds(0))) got.push_back(*e);
+  ASSERT_EQ(got.size(), 4u);
+  EXPECT_EQ(got.front().state, "Executing");
+  EXPECT_EQ(got.back().state, "Succeeded");
+  EXPECT_EQ(got[2].tick, 20u);  // the latest ticks are kept
+  EXPECT_EQ(queue->dropped(), 21u - 2u);
+  EXPECT_FALSE(queue->pop(std::chrono::milliseconds(1)));
+}
+
 TEST(TaskService, TasksWithoutATreeAreSpecifiedOrFail) {
   Rig rig;
   rig.service->submitJson(R"({"id": "open", "context": "apple to bowl"})");
