@@ -3,11 +3,13 @@
 #include "executor/control/scenario.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "drivers/sim/sim_world.h"
 
@@ -134,8 +136,9 @@ std::string resolveScene(const Scenario& s, const std::string& scenesDir) {
 /// Runs one node to completion; appends records; returns its status.
 class ScriptRunner {
  public:
-  ScriptRunner(ActionContext ctx, const ControllerOptions& options, ScenarioResult& result)
-      : ctx_(ctx), options_(options), result_(result) {}
+  ScriptRunner(ActionContext ctx, const ControllerOptions& options, ScenarioResult& result,
+               std::string recordDir)
+      : ctx_(ctx), options_(options), result_(result), recordDir_(std::move(recordDir)) {}
 
   StepStatus run(const TaskNode& n) {
     switch (n.kind) {
@@ -179,17 +182,32 @@ class ScriptRunner {
     const double t0 = ctx_.clock.now();
     a.start();
     StepStatus s;
-    while ((s = a.step()) == StepStatus::Running)
+    while ((s = a.step()) == StepStatus::Running) {
+      record();
       ctx_.clock.sleepFor(options_.mode == ControlMode::Velocity ? 1.0 / options_.rate : 0.01);
+    }
+    record();
     result_.steps.push_back({a.name(), s, a.reason(), ctx_.clock.now() - t0, error()});
     if (s != StepStatus::Success && result_.reason.empty())
       result_.reason = a.name() + ": " + a.reason();
     return s;
   }
 
+  void record() {
+    if (recordDir_.empty()) return;
+    const drivers::Frame f = ctx_.camera.grab();
+    if (f.sequence == lastRecorded_ || f.color.empty()) return;
+    lastRecorded_ = f.sequence;
+    char name[32];
+    std::snprintf(name, sizeof name, "%05ld.png", f.sequence);
+    cv::imwrite((std::filesystem::path(recordDir_) / name).string(), f.color);
+  }
+
   ActionContext ctx_;
   const ControllerOptions& options_;
   ScenarioResult& result_;
+  std::string recordDir_;
+  long lastRecorded_ = -1;
 };
 }  // namespace
 
@@ -303,7 +321,8 @@ ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options) 
 
   ScenarioResult r;
   const long ticks0 = world.clock().ticks();
-  ScriptRunner runner(ctx, controller, r);
+  if (!options.recordDir.empty()) std::filesystem::create_directories(options.recordDir);
+  ScriptRunner runner(ctx, controller, r, options.recordDir);
   r.scriptSucceeded = runner.run(scenario.task) == StepStatus::Success;
   r.virtualSeconds = world.clock().now();
   r.ticks = world.clock().ticks() - ticks0;

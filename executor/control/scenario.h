@@ -53,6 +53,7 @@ struct RunOptions {
   std::optional<ControlMode> mode;  ///< overrides the scenario's
   unsigned seed = 0;                ///< 0: the scene as written; else randomised poses and noise
   std::string scenesDir;            ///< where scene names resolve when not beside the scenario
+  std::string recordDir;  ///< when set, every new camera frame is saved there as NNNNN.png
 };
 
 struct StepRecord {

@@ -387,7 +387,9 @@ std::optional<std::array<double, 3>> Perception::nearestSurfacePoint(const std::
   const Impl::Track* t = impl_->find(object);
   if (!t || t->depths.size() < 5) return std::nullopt;
   std::vector<float> d = t->depths;
-  const double cut = quantile(d, std::clamp(fraction, 0.01, 1.0));
+  // Everything within 4 mm of the nearest quantile: a flat top is taken whole, not a biased
+  // sliver of it.
+  const double cut = quantile(d, std::clamp(fraction, 0.01, 1.0)) + 0.004;
   std::array<double, 3> sum{0, 0, 0};
   int n = 0;
   for (size_t i = 0; i < t->depths.size(); ++i) {

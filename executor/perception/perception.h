@@ -64,8 +64,8 @@ class Perception {
   /// Depth (m) over the object's pixels in the last frame with depth, when known: the given
   /// quantile (0.5 the median, 0.1 the nearest tenth, e.g. a container's rim).
   std::optional<double> depth(const std::string& object, double quantile = 0.5) const;
-  /// The mean camera-frame point (x, y, z in m) of the object's nearest `fraction` of pixels
-  /// by depth: for an object seen from above, the middle of its top surface.
+  /// The mean camera-frame point (x, y, z in m) of the object's pixels up to 4 mm behind its
+  /// nearest `fraction` by depth: for an object seen from above, the middle of its top surface.
   std::optional<std::array<double, 3>> nearestSurfacePoint(const std::string& object,
                                                            const drivers::Intrinsics& k,
                                                            double fraction = 0.2) const;

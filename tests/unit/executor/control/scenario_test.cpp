@@ -93,6 +93,21 @@ TEST(Scenario, PickAndPlaceAppleIntoBasket) {
   EXPECT_EQ(r.containerOfExpected, "basket");
 }
 
+TEST(Scenario, PickAndPlaceTeabagIntoMug) {
+  const auto r = run("teabag_to_mug");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "mug");
+}
+
+TEST(Scenario, RandomisedPosesAndNoise) {
+  // Seeded runs move the objects within their scene's jitter ranges and change the noise.
+  for (const auto& [name, seed] : std::vector<std::pair<std::string, unsigned>>{
+           {"grasp_pen_parallel", 3}, {"grasp_can_parallel", 1}, {"lemon_to_bowl", 2}}) {
+    const auto r = run(name, std::nullopt, seed);
+    EXPECT_TRUE(r.success) << name << " seed " << seed << ": " << r.reason;
+  }
+}
+
 TEST(Scenario, ExpectationIsCheckedAgainstTheScene) {
   // The same grasp, but expecting the pen in a container it was never put in: a real outcome
   // check, not the script's own verdict.
