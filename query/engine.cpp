@@ -168,7 +168,8 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
   t0 = Clock::now();
   std::vector<std::string> resultVars;
   if (q.form == ast::QueryForm::Select) resultVars = projection(op);
-  eval::PhysicalPlan plan = eval::buildPlan(std::move(op), ctx, stats, templateVariables(q));
+  eval::PhysicalPlan plan =
+      eval::buildPlan(std::move(op), ctx, stats, templateVariables(q), &estimator);
   st.planMicros = microsSince(t0);
 
   // 5. Evaluate into the sink.
@@ -289,7 +290,8 @@ std::string QueryEngine::explain(const storage::Snapshot& snapshot, std::string_
   std::vector<opt::PassTiming> passes;
   algebra::Op op = opt::optimize(std::move(q.op), options.optimizer, &estimator, &passes);
   out += "optimized:\n" + algebra::toSse(op) + "\n";
-  eval::PhysicalPlan plan = eval::buildPlan(std::move(op), ctx, stats, templateVariables(q));
+  eval::PhysicalPlan plan =
+      eval::buildPlan(std::move(op), ctx, stats, templateVariables(q), &estimator);
   out += "plan:\n" + plan.explain();
   return out;
 }

@@ -58,8 +58,10 @@ struct PhysicalPlan {
 
 /// Builds the physical plan of `op` (already optimized) for the dataset of `ctx`.
 /// `extraVars` get slots even if `op` never binds them (e.g. DESCRIBE and CONSTRUCT names).
+/// `estimator` (optional) shares the counts already taken by the optimizer.
 PhysicalPlan buildPlan(algebra::Op op, ExecContext& ctx, const storage::StoreStats* stats,
-                       const std::vector<std::string>& extraVars = {});
+                       const std::vector<std::string>& extraVars = {},
+                       const StoreEstimator* estimator = nullptr);
 
 /// Runs a plan from the root with no bindings, calling `f(row)` for every solution.
 template <class F>

@@ -243,8 +243,12 @@ constexpr storage::TermId kDictionaryIdLimit = storage::TermId{1} << 44;
 
 class Planner : public std::enable_shared_from_this<Planner> {
  public:
-  Planner(ExecContext& ctx, VariableTable& vars, const storage::StoreStats* stats)
-      : ctx_(ctx), vars_(vars), est_(ctx, stats) {}
+  Planner(ExecContext& ctx, VariableTable& vars, const storage::StoreStats* stats,
+          const StoreEstimator* shared)
+      : ctx_(ctx),
+        vars_(vars),
+        own_(shared ? nullptr : std::make_unique<StoreEstimator>(ctx, stats)),
+        est_(shared ? *shared : *own_) {}
 
   GraphSpec defaultGraph() const {
     const Dataset& ds = ctx_.dataset();
@@ -800,7 +804,8 @@ class Planner : public std::enable_shared_from_this<Planner> {
 
   ExecContext& ctx_;
   VariableTable& vars_;
-  StoreEstimator est_;
+  std::unique_ptr<StoreEstimator> own_;
+  const StoreEstimator& est_;
   double outerRows_ = 1;  // how often the BGP being planned will be opened (bind joins)
 };
 
@@ -813,13 +818,13 @@ std::string PhysicalPlan::explain() const {
 }
 
 PhysicalPlan buildPlan(algebra::Op op, ExecContext& ctx, const storage::StoreStats* stats,
-                       const std::vector<std::string>& extraVars) {
+                       const std::vector<std::string>& extraVars, const StoreEstimator* estimator) {
   PhysicalPlan p;
   p.vars.slot(" ");  // slot 0 is never bound: rows are never empty
   varsOf(op, p.vars);
   for (const auto& v : extraVars) p.vars.slot(v);
   p.algebra = std::make_shared<const algebra::Op>(std::move(op));
-  auto planner = std::make_shared<Planner>(ctx, p.vars, stats);
+  auto planner = std::make_shared<Planner>(ctx, p.vars, stats, estimator);
   p.root = planner->plan(*p.algebra, planner->defaultGraph(), {});
   p.keepAlive = planner;
   return p;
