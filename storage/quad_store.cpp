@@ -435,6 +435,8 @@ WriteTxn::WriteTxn(std::shared_ptr<detail::ConnectionPool> pool)
   try {
     conn_->beginImmediate.run();
     open_ = true;
+    // Another process may have written since: trust the graph cache within one transaction.
+    conn_->knownGraphs.clear();
     conn_->maxTermId.step();
     conn_->nextSeq = (conn_->maxTermId.int64(0) >> 3) + 1;
     conn_->maxTermId.reset();
@@ -487,9 +489,10 @@ bool WriteTxn::insert(const Quad& q) {
   st.bind(4, toSql(q.g));
   st.run();
   if (sqlite3_changes(conn_->db.get()) == 0) return false;
-  if (q.g != kDefaultGraph) {
+  if (q.g != kDefaultGraph && !conn_->knownGraphs.count(q.g)) {
     conn_->insertGraph.bind(1, toSql(q.g));
     conn_->insertGraph.run();
+    conn_->knownGraphs.insert(q.g);
   }
   return true;
 }
@@ -519,6 +522,7 @@ std::uint64_t WriteTxn::clearGraph(TermId g, bool drop) {
   if (drop && g != kDefaultGraph) {
     conn_->deleteGraph.bind(1, toSql(g));
     conn_->deleteGraph.run();
+    conn_->knownGraphs.erase(g);
   }
   return removed;
 }

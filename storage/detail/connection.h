@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "storage/detail/sqlite.h"
@@ -41,7 +42,10 @@ class Connection {
   void clearCaches() {
     decodeCache_.clear();
     lookupCache_.clear();
+    knownGraphs.clear();
   }
+  /// Named graphs known to exist (writer): saves an INSERT OR IGNORE per inserted quad.
+  std::unordered_set<TermId> knownGraphs;
   bool writer() const { return writer_; }
   /// Next dictionary sequence number (writer, valid inside a write transaction).
   std::int64_t nextSeq = 1;
