@@ -273,7 +273,9 @@ Reply Endpoint::query(const QueryRequest& request) {
 
 Reply Endpoint::update(const HttpRequest& http, const UpdateRequest& request) {
   authorizeWrite(http);
-  auto parsed = query::parse::parseUpdate(request.text);
+  query::parse::Options po;
+  po.baseIri = request.baseIri;
+  auto parsed = query::parse::parseUpdate(request.text, po);
   update::UpdateOptions options;
   options.loadDir = config_.loadDir;
   options.usingGraphs = request.usingGraphs;

@@ -13,6 +13,7 @@ class EnginePreparedQuery final : public PreparedQuery {
   EnginePreparedQuery(const query::QueryEngine& engine, const QueryRequest& request,
                       AnswerKind kind)
       : engine_(engine), text_(request.text), kind_(kind) {
+    options_.baseIri = request.baseIri;
     options_.unionDefaultGraph = request.unionDefaultGraph;
     options_.defaultGraphUris = request.defaultGraphs;
     options_.namedGraphUris = request.namedGraphs;
@@ -48,7 +49,9 @@ class EnginePreparedQuery final : public PreparedQuery {
 class EngineQueryService final : public QueryService {
  public:
   std::unique_ptr<PreparedQuery> prepare(const QueryRequest& request) override {
-    auto form = query::parse::parseQuery(request.text).form;
+    query::parse::Options po;
+    po.baseIri = request.baseIri;
+    auto form = query::parse::parseQuery(request.text, po).form;
     AnswerKind kind = form == query::ast::QueryForm::Select ? AnswerKind::Solutions
                       : form == query::ast::QueryForm::Ask  ? AnswerKind::Boolean
                                                             : AnswerKind::Graph;

@@ -8,6 +8,12 @@
 namespace rkg::server {
 namespace {
 
+/// http://Host/path, or "" without a Host header.
+std::string requestIri(const HttpRequest& r) {
+  std::string host = r.header("host");
+  return host.empty() ? std::string() : "http://" + host + r.path;
+}
+
 int hexValue(char c) {
   if (c >= '0' && c <= '9') return c - '0';
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
@@ -95,9 +101,10 @@ QueryRequest queryFrom(std::string text, const Params& ps, const HttpRequest& r,
   return q;
 }
 
-UpdateRequest updateFrom(std::string text, const Params& ps) {
+UpdateRequest updateFrom(std::string text, const Params& ps, const HttpRequest& r) {
   UpdateRequest u;
   u.text = std::move(text);
+  u.baseIri = requestIri(r);
   u.usingGraphs = all(ps, "using-graph-uri");
   u.usingNamedGraphs = all(ps, "using-named-graph-uri");
   checkIris(u.usingGraphs, "using-graph-uri");
@@ -152,6 +159,16 @@ SparqlRequest parseSparqlRequest(const HttpRequest& r, bool unionDefault) {
   if (r.method != "POST")
     throw ProtocolError(405, "the SPARQL endpoint takes GET and POST", kAllowSparql);
   std::string type = mediaTypeOf(r.header("content-type"));
+  std::string full = r.header("content-type");
+  std::transform(full.begin(), full.end(), full.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (auto cs = full.find("charset="); cs != std::string::npos) {
+    std::string charset = full.substr(cs + 8, full.find(';', cs) - cs - 8);
+    std::erase(charset, '"');
+    std::erase(charset, ' ');
+    if (charset != "utf-8" && charset != "utf8")
+      throw ProtocolError(415, "SPARQL requests must be UTF-8, not " + charset);
+  }
   if (type == "application/x-www-form-urlencoded") {
     Params ps = parseForm(r.body);
     ps.insert(ps.end(), url.begin(), url.end());
@@ -159,7 +176,7 @@ SparqlRequest parseSparqlRequest(const HttpRequest& r, bool unionDefault) {
     auto u = single(ps, "update");
     if (q && u) throw ProtocolError(400, "a request has either a query or an update, not both");
     if (q) return queryFrom(std::move(*q), ps, r, unionDefault);
-    if (u) return updateFrom(std::move(*u), ps);
+    if (u) return updateFrom(std::move(*u), ps, r);
     throw ProtocolError(400, "the form has neither a 'query' nor an 'update' parameter");
   }
   if (type == "application/sparql-query") {
@@ -169,7 +186,7 @@ SparqlRequest parseSparqlRequest(const HttpRequest& r, bool unionDefault) {
   if (type == "application/sparql-update") {
     if (single(url, "update"))
       throw ProtocolError(400, "update given both in the URL and the body");
-    return updateFrom(r.body, url);
+    return updateFrom(r.body, url, r);
   }
   throw ProtocolError(415, type.empty() ? "a POST needs a Content-Type"
                                         : "unsupported Content-Type '" + type +

@@ -47,6 +47,8 @@ std::string mediaTypeOf(std::string_view contentType);
 /// A SPARQL query with its protocol dataset.
 struct QueryRequest {
   std::string text;
+  /// The request's own URL (http://Host/path): relative IRIs in the text resolve against it.
+  std::string baseIri;
   std::vector<std::string> defaultGraphs;  ///< default-graph-uri
   std::vector<std::string> namedGraphs;    ///< named-graph-uri
   /// The default graph is the union of all graphs (flag or `union-default-graph=true`).
@@ -61,6 +63,7 @@ struct QueryRequest {
 /// A SPARQL update request with its protocol dataset.
 struct UpdateRequest {
   std::string text;
+  std::string baseIri;                        ///< as in QueryRequest
   std::vector<std::string> usingGraphs;       ///< using-graph-uri
   std::vector<std::string> usingNamedGraphs;  ///< using-named-graph-uri
 };
@@ -75,7 +78,8 @@ using SparqlRequest = std::variant<QueryRequest, UpdateRequest, ServiceDescripti
 /// Parses a request to the SPARQL endpoint (SPARQL 1.1 Protocol §2): GET with ?query=, POST
 /// form-encoded with query= or update=, POST application/sparql-query or
 /// application/sparql-update. Throws ProtocolError: 405 for other methods, 415 for other
-/// POST bodies, 400 for missing, repeated or conflicting parameters.
+/// POST bodies or a charset other than UTF-8, 400 for missing, repeated or conflicting
+/// parameters.
 SparqlRequest parseSparqlRequest(const HttpRequest& request, bool unionDefaultGraph);
 
 /// A Graph Store Protocol operation on /data.

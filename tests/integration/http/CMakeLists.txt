@@ -19,7 +19,12 @@ if(RKG_SYSTEM_PYTHON)
   set_tests_properties(integration.http.real_clients PROPERTIES
     ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
     SKIP_RETURN_CODE 77 TIMEOUT 120)
-  # The W3C Graph Store Protocol manifest replayed against /data.
+  # The W3C SPARQL Protocol and Graph Store Protocol manifests replayed against rkgd.
+  add_test(NAME integration.http.w3c_protocol
+           COMMAND ${RKG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/w3c_protocol_test.py)
+  set_tests_properties(integration.http.w3c_protocol PROPERTIES
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG_W3C_DIR=${RKG_W3C_DIR};PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+    SKIP_RETURN_CODE 77 TIMEOUT 180)
   add_test(NAME integration.http.w3c_graph_store
            COMMAND ${RKG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/w3c_graph_store_test.py)
   set_tests_properties(integration.http.w3c_graph_store PROPERTIES
