@@ -225,3 +225,41 @@ TEST_F(OperatorsTest, RowLimitTruncates) {
 
 }  // namespace
 }  // namespace rkg::query::testing
+
+namespace rkg::query::testing {
+namespace {
+
+// Enough data for the planner's cost rules to pick hash joins and the scan replay cache.
+class LargerStoreTest : public EngineFixture {
+ protected:
+  void SetUp() override {
+    std::string trig =
+        "@prefix : <http://ex/> .\n:Sub :subClassOf :Top . :Top :subClassOf :Top .\n";
+    for (int i = 0; i < 6000; ++i) {
+      std::string e = ":e" + std::to_string(i);
+      trig += e + " :type " + (i % 2 ? ":Sub" : ":Top") + " ; :status " +
+              (i % 3 == 0 ? ":Failure" : ":Success") + " .\n";
+      if (i % 100 == 0) trig += ":obj :mentions " + e + " . :other :mentions " + e + " .\n";
+    }
+    load(trig);
+  }
+};
+
+TEST_F(LargerStoreTest, HashJoinedTriplesGiveTheSameCounts) {
+  const std::string query =
+      "PREFIX : <http://ex/>\nSELECT ?status (COUNT(?ev) AS ?n) WHERE { ?cls :subClassOf* :Top . "
+      "?ev :type ?cls ; :status ?status } GROUP BY ?status";
+  expectRows(query, "?status\t?n\n<http://ex/Failure>\t2000\n<http://ex/Success>\t4000\n");
+  EXPECT_NE(explain(query).find("HashJoin"), std::string::npos) << explain(query);
+}
+
+TEST_F(LargerStoreTest, RepeatedProbesReplayFromMemory) {
+  // A cross product: the :mentions scan is asked again for every ?x.
+  expectRows(
+      "PREFIX : <http://ex/>\nSELECT (COUNT(*) AS ?n) WHERE { ?x :mentions ?e . "
+      "?y :mentions ?f . ?f :status :Failure }",
+      "?n\n4800\n");  // 120 x 40
+}
+
+}  // namespace
+}  // namespace rkg::query::testing
