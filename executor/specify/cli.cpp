@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// The specify command line: argument parsing, store opening, printing.
+#include "executor/specify/cli.h"
+
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "executor/specify/specifier.h"
+
+namespace rkg::specify {
+
+namespace {
+
+int usage() {
+  std::cerr << "usage: rkg specify --db PATH \"CONTEXT\" [--image FILE] "
+               "[--method symbolic|canonical|image|combined] [--load-kb DIR] [--scenes DIR] "
+               "[--json]\n";
+  return 2;
+}
+
+}  // namespace
+
+int specifyMain(int argc, char** argv) {
+  std::string db, context, image, kbDir, scenes;
+#ifdef RKG_SPECIFY_SCENES_DIR
+  scenes = RKG_SPECIFY_SCENES_DIR;
+#endif
+  Method method = Method::Combined;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
+    if (a == "--db")
+      db = value();
+    else if (a == "--image")
+      image = value();
+    else if (a == "--load-kb")
+      kbDir = value();
+    else if (a == "--scenes")
+      scenes = value();
+    else if (a == "--json")
+      json = true;
+    else if (a == "--method") {
+      const auto m = parseMethod(value());
+      if (!m) return usage();
+      method = *m;
+    } else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage();
+    } else if (context.empty()) {
+      context = a;
+    } else {
+      return usage();
+    }
+  }
+  if (db.empty() || context.empty()) return usage();
+  try {
+    storage::QuadStore store(db);
+    SpecifierConfig config;
+    config.scenesDir = scenes;
+    if (!kbDir.empty())
+      std::cerr << "loaded " << loadKnowledgeBase(store, kbDir, config) << " quads\n";
+    const Specifier specifier(config);
+    SpecifyRequest request;
+    request.context = context;
+    request.method = method;
+    if (!image.empty()) {
+      request.image = cv::imread(image, cv::IMREAD_COLOR);
+      if (request.image.empty()) {
+        std::cerr << "cannot read image " << image << "\n";
+        return 1;
+      }
+    }
+    const auto txn = store.read();
+    const Specification spec = specifier.specify(txn, request);
+    const nlohmann::json j = toJson(spec);
+    if (json) {
+      std::cout << j.dump(2) << "\n";
+      return spec.found ? 0 : 1;
+    }
+    if (!spec.found) {
+      std::cout << "no specification for \"" << context << "\"\n"
+                << j["explanation"].dump(2) << "\n";
+      return 1;
+    }
+    std::cout << "constraints (" << spec.signature << ", " << spec.controlMode << "):\n";
+    for (const Constraint& c : spec.constraints) {
+      std::cout << "  " << c.type << "  node=" << c.node << "  points=\"" << c.points
+                << "\"  targets=";
+      for (const std::string& t : c.targets) std::cout << t << " ";
+      std::cout << "\n";
+    }
+    std::cout << "tree: " << j["tree"].get<std::string>() << "\n";
+    std::cout << "explanation (" << spec.path << ", from " << spec.chosen << "):\n"
+              << j["explanation"].dump(2) << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "specify: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace rkg::specify

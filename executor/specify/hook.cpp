@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+// The specify hook: context -> Specification -> task description fields.
+#include "executor/specify/hook.h"
+
+namespace rkg::specify {
+
+bool applySpecification(const Specification& spec, task::TaskDescription& task) {
+  if (!spec.found || !spec.tree) return false;
+  task.tree = spec.tree;
+  if (task.combination.empty()) task.combination = spec.combination;
+  if (task.controlMode.empty()) task.controlMode = spec.controlMode;
+  if (task.objects.empty()) task.objects = spec.objects;
+  return true;
+}
+
+TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier, HookOptions options) {
+  return [specifier = std::move(specifier), options = std::move(options)](
+             task::TaskDescription& task, const storage::Snapshot& snapshot) {
+    if (task.tree || task.contextLabel.empty()) return;
+    SpecifyRequest request;
+    request.context = task.contextLabel;
+    request.method = options.method;
+    request.taskIri = task.iri;
+    if (options.firstFrame) request.image = options.firstFrame(task);
+    const Specification spec = specifier->specify(snapshot, request);
+    if (!applySpecification(spec, task)) return;
+    if (options.onSpecified)
+      options.onSpecified(task, spec, specifier->explanationTriples(spec, task.iri));
+  };
+}
+
+}  // namespace rkg::specify

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// Adapter from the Specifier to the executor's specify hook (Executor::setSpecifier).
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "executor/specify/specifier.h"
+#include "executor/task/task_graph.h"
+#include "storage/quad_store.h"
+
+namespace rkg::specify {
+
+/// The executor's hook type (executor::SpecifyHook, executor/executor.h).
+using TaskSpecifyHook = std::function<void(task::TaskDescription&, const storage::Snapshot&)>;
+
+/// What the hook does besides filling in the task.
+struct HookOptions {
+  Method method = Method::Combined;
+  /// The first camera frame for a task (empty Mat: none).
+  std::function<cv::Mat(const task::TaskDescription&)> firstFrame;
+  /// Receives the result and its explanation triples. The hook cannot write them itself: the
+  /// executor hands it a read snapshot and writes only codec_.toRdf(task).
+  std::function<void(const task::TaskDescription&, const Specification&, const task::TripleSet&)>
+      onSpecified;
+};
+
+/// A hook that, for a task with a context and no tree, sets the tree, the combination, the
+/// control mode and (when the task names none) the objects from the knowledge base.
+TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier,
+                                HookOptions options = {});
+
+/// Applies `spec` to `task` (what the hook does); false when nothing was found.
+bool applySpecification(const Specification& spec, task::TaskDescription& task);
+
+}  // namespace rkg::specify
