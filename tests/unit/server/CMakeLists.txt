@@ -24,3 +24,17 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tests/conformance/sparql/manifest.h)
              COMMAND rkg_update_conformance ${RKG_W3C_DIR}/sparql11/manifest-sparql11-update.ttl)
   endif()
 endif()
+
+# Each public header compiles on its own (no hidden include-order dependencies).
+file(GLOB server_headers RELATIVE ${CMAKE_SOURCE_DIR}
+     ${CMAKE_SOURCE_DIR}/server/*.h ${CMAKE_SOURCE_DIR}/server/update/*.h)
+set(server_header_sources)
+foreach(h ${server_headers})
+  string(MAKE_C_IDENTIFIER ${h} id)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_${id}.cpp)
+  file(WRITE ${src} "#include \"${h}\"\n#include \"${h}\"\nint header_${id}();\n")
+  list(APPEND server_header_sources ${src})
+endforeach()
+add_library(rkg_server_header_check OBJECT ${server_header_sources})
+target_link_libraries(rkg_server_header_check PRIVATE rkg_server)
+add_dependencies(rkg_server_tests rkg_server_header_check)
