@@ -137,14 +137,20 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   }
   for (size_t i = 0; i < tracks.size(); ++i) segment(tracks[i], hsv, grey, flows[i], hasFlow[i]);
 
-  // Outline-fitted centres need every blob's mask as occluders of the others.
+  // Outline-fitted centres need every other blob's mask (and the gripper's) as occluders;
+  // only the region around the blob matters.
   for (auto& t : tracks) {
     t.center.reset();
     if (!t.seenThisFrame) continue;
-    cv::Mat occluders = gripper ? gripper->mask.clone() : cv::Mat::zeros(grey.size(), CV_8U);
+    const cv::Rect roi = cv::Rect(t.blob.bbox.x - 4, t.blob.bbox.y - 4, t.blob.bbox.width + 8,
+                                  t.blob.bbox.height + 8) &
+                         cv::Rect(0, 0, grey.cols, grey.rows);
+    cv::Mat occluders = cv::Mat::zeros(grey.size(), CV_8U);
+    cv::Mat local = occluders(roi);
+    if (gripper) local |= gripper->mask(roi);
     for (const auto& o : tracks)
-      if (&o != &t && o.seenThisFrame && !o.mask.empty()) occluders |= o.mask;
-    cv::dilate(occluders, occluders, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+      if (&o != &t && o.seenThisFrame && !o.mask.empty()) local |= o.mask(roi);
+    cv::dilate(local, local, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
     t.center = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
   }
   if (!frame.depth.empty() && frame.depth.type() == CV_32F)

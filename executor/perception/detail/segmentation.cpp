@@ -111,11 +111,12 @@ std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
 
 std::optional<GripperFeatures> findGripper(const cv::Mat& hsv) {
   GripperFeatures g;
-  cv::inRange(hsv, cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), g.mask);
   const int top = hsv.rows * 11 / 20;  // the fingers show in the lower part of the image
-  g.mask.rowRange(0, top).setTo(0);
+  g.mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  cv::Mat lower = g.mask.rowRange(top, hsv.rows);
+  cv::inRange(hsv.rowRange(top, hsv.rows), cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), lower);
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
-  cv::morphologyEx(g.mask, g.mask, cv::MORPH_OPEN, kernel);
+  cv::morphologyEx(lower, lower, cv::MORPH_OPEN, kernel);
   const cv::Moments m = cv::moments(g.mask, true);
   if (m.m00 < 400) return std::nullopt;
   const int mid = static_cast<int>(m.m10 / m.m00);
@@ -139,7 +140,7 @@ std::optional<GripperFeatures> findGripper(const cv::Mat& hsv) {
   if (!left || !right || right->u - left->u < 20) return std::nullopt;
   g.left = *left;
   g.right = *right;
-  cv::dilate(g.mask, g.mask, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  cv::dilate(lower, lower, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
   return g;
 }
 

@@ -99,6 +99,14 @@ TEST(Scenario, PickAndPlaceTeabagIntoMug) {
   EXPECT_EQ(r.containerOfExpected, "mug");
 }
 
+TEST(Scenario, EveryPassingTaskAlsoInWaypointMode) {
+  for (const char* name : {"grasp_pen_sequence", "grasp_can_parallel", "grasp_can_sequence",
+                           "lemon_to_bowl", "apple_to_basket", "teabag_to_mug"}) {
+    const auto r = run(name, ControlMode::Waypoint);
+    EXPECT_TRUE(r.success) << name << ": " << r.reason;
+  }
+}
+
 TEST(Scenario, RandomisedPosesAndNoise) {
   // Seeded runs move the objects within their scene's jitter ranges and change the noise.
   for (const auto& [name, seed] : std::vector<std::pair<std::string, unsigned>>{
