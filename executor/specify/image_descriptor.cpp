@@ -33,7 +33,7 @@ double cosine(const std::vector<float>& a, const std::vector<float>& b) {
 cv::Mat orbDescriptors(const cv::Mat& bgr) {
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  auto orb = cv::ORB::create(500);
+  auto orb = cv::ORB::create(300);
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
   orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
@@ -58,6 +58,14 @@ cv::Mat packBits(const cv::Mat& bits) {
         if (bits.at<float>(r, c * 8 + b) >= 0.5f) v = static_cast<std::uint8_t>(v | (1 << b));
       out.at<std::uint8_t>(r, c) = v;
     }
+  return out;
+}
+
+/// Every frame is described at 320x240, whatever camera took it.
+cv::Mat workingSize(const cv::Mat& bgr) {
+  if (bgr.cols == 320 && bgr.rows == 240) return bgr;
+  cv::Mat out;
+  cv::resize(bgr, out, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
   return out;
 }
 
@@ -102,7 +110,7 @@ ImageIndex::ImageIndex(const std::vector<cv::Mat>& frames, std::vector<std::stri
   if (frames.size() != keys_.size()) throw std::invalid_argument("one key per frame");
   cv::Mat all;
   for (const cv::Mat& f : frames) {
-    const cv::Mat d = orbDescriptors(f);
+    const cv::Mat d = orbDescriptors(workingSize(f));
     if (!d.empty()) all.push_back(d);
   }
   if (all.rows >= words && words > 0) {
@@ -116,7 +124,8 @@ ImageIndex::ImageIndex(const std::vector<cv::Mat>& frames, std::vector<std::stri
   for (const cv::Mat& f : frames) descriptors_.push_back(describe(f));
 }
 
-ImageDescriptor ImageIndex::describe(const cv::Mat& bgr) const {
+ImageDescriptor ImageIndex::describe(const cv::Mat& input) const {
+  const cv::Mat bgr = workingSize(input);
   ImageDescriptor out;
   out.colour = colourHistogram(bgr);
   if (vocabulary_.empty()) return out;

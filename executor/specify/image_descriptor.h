@@ -26,7 +26,7 @@ class ImageIndex {
   /// Clusters the ORB descriptors of `frames` into `words` visual words and describes each.
   ImageIndex(const std::vector<cv::Mat>& frames, std::vector<std::string> keys, int words = 48);
 
-  /// The descriptor of a BGR frame under this vocabulary.
+  /// The descriptor of a BGR frame under this vocabulary (computed at 320x240).
   ImageDescriptor describe(const cv::Mat& bgr) const;
   /// (key, similarity) of every reference frame, most similar first.
   std::vector<std::pair<std::string, double>> rank(const cv::Mat& bgr) const;

@@ -130,6 +130,8 @@ cv::Mat Specifier::renderFrame(const std::string& sceneFile, unsigned seed) cons
   drivers::sim::WorldOptions options;
   options.seed = seed;
   options.camera.render.noiseSigma = 0;
+  // Half the D405's resolution: the descriptor works at 320x240 anyway (ImageIndex::describe).
+  options.camera.intrinsics = {320, 240, 196.5, 196.5, 156.5, 120.5};
   auto world = drivers::sim::SimWorld::fromFile(config_.scenesDir + "/" + sceneFile, options);
   return world->camera().renderNow().color.clone();
 #else
@@ -189,13 +191,13 @@ std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot
                                                const ParsedContext& parsed,
                                                const std::vector<ConceptMatch>* concepts) const {
   // One VALUES row per mention: its index and what it is matched by.
-  std::string values, match;
+  std::string values, match, filter;
   if (concepts == nullptr) {
     values = "VALUES (?i ?term) {";
     for (std::size_t i = 0; i < parsed.mentions.size(); ++i)
       values += " (" + std::to_string(i) + " " + detail::stringLiteral(parsed.mentions[i]) + ")";
     values += " }";
-    match = "FILTER(LCASE(STR(?olabel)) = ?term)";
+    filter = "FILTER(LCASE(STR(?olabel)) = ?term)";
   } else {
     values = "VALUES (?i ?term) {";
     for (std::size_t i = 0; i < concepts->size(); ++i)
@@ -212,7 +214,7 @@ std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot
                     match +
                     " OPTIONAL { ?task sem:eventType ?action } "
                     "FILTER NOT EXISTS { ?task kgs:hasTaskState kgs:Failed } } " +
-                    detail::kbFilter(config_) + " } ORDER BY ?task");
+                    detail::kbFilter(config_) + " " + filter + " } ORDER BY ?task");
   std::map<std::string, Candidate> byTask;
   for (const auto& r : table.rows) {
     Candidate& c = byTask[*cell(table, r, "task")];
