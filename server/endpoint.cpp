@@ -382,8 +382,15 @@ Reply Endpoint::graphRead(const GraphStoreRequest& req) {
   return r;
 }
 
-Reply Endpoint::graphWrite(const GraphStoreRequest& req) {
+Reply Endpoint::graphWrite(const GraphStoreRequest& request) {
   using M = GraphStoreRequest::Method;
+  GraphStoreRequest req = request;
+  if (req.createGraph) {  // POST to the graph store itself: a graph with a fresh name
+    std::string base = req.requestIri.empty() ? "http://localhost/data" : req.requestIri;
+    std::string id = freshBlankPrefix();
+    id.pop_back();
+    req.graph = base + (base.back() == '/' ? "" : "/") + id;
+  }
   std::vector<ParsedQuad> quads;
   if (req.method != M::Delete) {
     if (req.contentType.empty()) throw ProtocolError(415, "the body needs a Content-Type");
@@ -434,6 +441,7 @@ Reply Endpoint::graphWrite(const GraphStoreRequest& req) {
   if (missing) throw ProtocolError(404, "no graph <" + *req.graph + ">");
   Reply r;
   r.status = created ? 201 : 204;
+  if (req.createGraph) r.headers.emplace_back("Location", *req.graph);
   return r;
 }
 

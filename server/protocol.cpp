@@ -215,7 +215,10 @@ GraphStoreRequest parseGraphStoreRequest(const HttpRequest& r) {
   bool dflt =
       std::any_of(url.begin(), url.end(), [](const auto& p) { return p.first == "default"; });
   if (graph && dflt) throw ProtocolError(400, "give either ?graph=IRI or ?default, not both");
-  if (!graph && !dflt) throw ProtocolError(400, "name the graph: ?graph=IRI or ?default");
+  if (!graph && !dflt && g.method != GraphStoreRequest::Method::Post)
+    throw ProtocolError(400, "name the graph: ?graph=IRI or ?default");
+  g.createGraph = !graph && !dflt;
+  g.requestIri = requestIri(r);
   if (graph && !isAbsoluteIri(*graph))
     throw ProtocolError(400, "graph: '" + *graph + "' is not an absolute IRI");
   g.graph = graph;

@@ -88,6 +88,10 @@ struct GraphStoreRequest {
   Method method = Method::Get;
   /// The target graph IRI; nullopt is the default graph (?default).
   std::optional<std::string> graph;
+  /// POST to /data itself: the server names a new graph (returned in Location).
+  bool createGraph = false;
+  /// The request's own URL (http://Host/path); new graphs are named below it.
+  std::string requestIri;
   std::string contentType;  ///< media type of the body (PUT/POST)
   std::string accept;
   std::string body;
@@ -96,7 +100,8 @@ struct GraphStoreRequest {
   }
 };
 
-/// Parses a request to /data: exactly one of ?graph=IRI (absolute) or ?default. Throws
+/// Parses a request to /data: exactly one of ?graph=IRI (absolute) or ?default, or neither
+/// for a POST that creates a new graph. Throws
 /// ProtocolError: 405 with Allow for other methods, 400 for a bad target.
 GraphStoreRequest parseGraphStoreRequest(const HttpRequest& request);
 

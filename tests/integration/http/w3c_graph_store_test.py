@@ -25,8 +25,7 @@ CNT = rdflib.Namespace("http://www.w3.org/2011/content#")
 STATUS = {"OK": 200, "Created": 201, "NoContent": 204, "NotFound": 404, "BadRequest": 400,
           "MethodNotAllowed": 405, "NotAcceptable": 406, "UnsupportedMediaType": 415}
 # Features rkgd leaves out, with the reason.
-UNSUPPORTED = {MF.POSTGraphCreation: "POST to the service itself creating a graph is not supported",
-               MF.DirectGraphIdentification: "graphs are named with ?graph= only"}
+UNSUPPORTED = {MF.DirectGraphIdentification: "graphs are named with ?graph= only"}
 
 
 def rdf_list(g, head):
@@ -45,9 +44,12 @@ def body_of(g, node):
 
 def run_test(server, g, test):
     reqs = rdf_list(g, g.value(g.value(test, MF.action), HT.requests))
+    location = None
     for i, req in enumerate(reqs):
         method = str(g.value(req, HT.methodName))
         path = str(g.value(req, HT.absolutePath)).replace("/gsp", "/data", 1)
+        if location is not None:
+            path = path.replace("$LOCATION$", urllib.parse.quote(location, safe=""))
         hdrs = headers_of(g, req)
         body = body_of(g, req)
         if body is not None and "content-type" not in hdrs:
@@ -60,6 +62,10 @@ def run_test(server, g, test):
             want = r.status
         if want and r.status != want:
             return f"request {i + 1} {method} {path}: status {r.status}, expected {want}: {r.text[:200]}"
+        if g.value(resp, MF.expectedLocation) is not None:
+            location = r.header("Location")
+            if not location:
+                return f"request {i + 1}: no Location header"
         want_type = headers_of(g, resp).get("content-type")
         got_type = (r.header("Content-Type") or "").split(";")[0].strip()
         if want_type and got_type != want_type.split(";")[0].strip():

@@ -120,6 +120,19 @@ TEST_F(EndpointTest, GraphStoreRoundTripAndStatusCodes) {
             std::string::npos);
   EXPECT_EQ(data("PATCH", "default").status, 405);
   EXPECT_EQ(data("GET", "").status, 400);
+  // POST to the store itself makes a new graph and says where.
+  Reply made = data("POST", "", "text/turtle", "<http://n> <http://p> 1 .");
+  EXPECT_EQ(made.status, 201);
+  ASSERT_EQ(made.headers.size(), 1u);
+  EXPECT_EQ(made.headers[0].first, "Location");
+  std::string iri = made.headers[0].second;
+  EXPECT_EQ(iri.rfind("http://localhost/data/", 0), 0u) << iri;
+  std::string encoded;
+  for (char c : iri)
+    encoded += (c == ':' || c == '/') ? (c == ':' ? "%3A" : "%2F") : std::string(1, c);
+  EXPECT_NE(
+      body(data("GET", "graph=" + encoded, "", "", "application/n-triples")).find("<http://n>"),
+      std::string::npos);
 }
 
 TEST_F(EndpointTest, WritesNeedATokenWhenConfigured) {
