@@ -13,6 +13,19 @@ bool applySpecification(const Specification& spec, task::TaskDescription& task) 
   return true;
 }
 
+std::function<void(const task::TaskDescription&, const Specification&, const task::TripleSet&)>
+explanationWriter(storage::QuadStore& store, task::Vocabulary vocabulary) {
+  return
+      [&store, vocabulary = std::move(vocabulary)](
+          const task::TaskDescription& task, const Specification&, const task::TripleSet& triples) {
+        auto txn = store.write();
+        const storage::TermId g = txn.intern(storage::Term::iri(vocabulary.taskGraph(task.id())));
+        for (const task::Triple& t : triples.triples())
+          txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
+        txn.commit();
+      };
+}
+
 TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier, HookOptions options) {
   return [specifier = std::move(specifier), options = std::move(options)](
              task::TaskDescription& task, const storage::Snapshot& snapshot) {

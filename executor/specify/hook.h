@@ -32,6 +32,12 @@ struct HookOptions {
 TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier,
                                 HookOptions options = {});
 
+/// An `onSpecified` that writes the explanation triples into the task's graph
+/// (`vocabulary.taskGraph(id)`) in its own write transaction. The executor calls the hook
+/// holding only a read snapshot, so the write does not wait on it.
+std::function<void(const task::TaskDescription&, const Specification&, const task::TripleSet&)>
+explanationWriter(storage::QuadStore& store, task::Vocabulary vocabulary = {});
+
 /// Applies `spec` to `task` (what the hook does); false when nothing was found.
 bool applySpecification(const Specification& spec, task::TaskDescription& task);
 

@@ -302,5 +302,25 @@ TEST_F(SpecifyTest, HookFillsATaskGivenOnlyAContext) {
   EXPECT_NO_THROW(codec.toRdf(d));
 }
 
+TEST_F(SpecifyTest, ExplanationWriterPutsTheExplanationIntoTheTaskGraph) {
+  auto shared = std::shared_ptr<const Specifier>(specifier_, [](const Specifier*) {});
+  HookOptions options;
+  options.onSpecified = explanationWriter(*store_);
+  const TaskSpecifyHook hook = makeSpecifyHook(shared, options);
+  task::TaskDescription d;
+  d.iri = "https://w3id.org/rkg/kgr#task_42";
+  d.contextLabel = "grasp the lemon";
+  {
+    const auto snap = store_->read();
+    hook(d, snap);
+  }
+  ASSERT_TRUE(d.tree.has_value());
+  const std::string q =
+      "SELECT (COUNT(*) AS ?n) WHERE { GRAPH <https://w3id.org/rkg/graph/task/task_42> { <" +
+      d.iri + "> <" + kKbNs + "specifiedBy> ?s . ?s <" + kKbNs + "hasConceptMatch> ?c . ?c <" +
+      kKbNs + "matchedConcept> <" + kDbr + "Apple> } }";
+  EXPECT_EQ(count(q), 1u);
+}
+
 }  // namespace
 }  // namespace rkg::specify
