@@ -99,9 +99,15 @@ TEST(Scenario, PickAndPlaceTeabagIntoMug) {
   EXPECT_EQ(r.containerOfExpected, "mug");
 }
 
+TEST(Scenario, PickAndPlacePenIntoBox) {
+  const auto r = run("pen_to_box");
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "box");
+}
+
 TEST(Scenario, EveryPassingTaskAlsoInWaypointMode) {
   for (const char* name : {"grasp_pen_sequence", "grasp_can_parallel", "grasp_can_sequence",
-                           "lemon_to_bowl", "apple_to_basket", "teabag_to_mug"}) {
+                           "lemon_to_bowl", "apple_to_basket", "teabag_to_mug", "pen_to_box"}) {
     const auto r = run(name, ControlMode::Waypoint);
     EXPECT_TRUE(r.success) << name << ": " << r.reason;
   }
