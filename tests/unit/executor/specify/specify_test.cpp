@@ -12,6 +12,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "executor/specify/cli.h"
 #include "executor/specify/context_parser.h"
 #include "executor/specify/hook.h"
 #include "executor/specify/image_descriptor.h"
@@ -320,6 +321,29 @@ TEST_F(SpecifyTest, ExplanationWriterPutsTheExplanationIntoTheTaskGraph) {
       d.iri + "> <" + kKbNs + "specifiedBy> ?s . ?s <" + kKbNs + "hasConceptMatch> ?c . ?c <" +
       kKbNs + "matchedConcept> <" + kDbr + "Apple> } }";
   EXPECT_EQ(count(q), 1u);
+}
+
+TEST(SpecifyCli, PrintsConstraintsAndExplanation) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rkg_specify_cli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "cli.db").string();
+  std::vector<std::string> args{"specify", "--db",     db,          "--load-kb",
+                                kKb,       "--method", "canonical", "grasp the lemon"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStdout();
+  const int rc = specifyMain(static_cast<int>(argv.size()), argv.data());
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("p2p"), std::string::npos) << out;
+  EXPECT_NE(out.find("Category:"), std::string::npos) << out;
+  EXPECT_NE(out.find("taxonomy"), std::string::npos) << out;
+  std::vector<std::string> bad{"specify", "--method", "telepathy", "x"};
+  std::vector<char*> badv;
+  for (std::string& a : bad) badv.push_back(a.data());
+  EXPECT_EQ(specifyMain(static_cast<int>(badv.size()), badv.data()), 2);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
