@@ -17,14 +17,16 @@ namespace {
 int usage() {
   std::cerr << "usage: rkg specify --db PATH \"CONTEXT\" [--image FILE] "
                "[--method symbolic|canonical|image|combined] [--load-kb DIR] [--scenes DIR] "
-               "[--json]\n";
+               "[--json] [--scene FILE --seed N [--save-frame PNG]]\n"
+               "  --scene/--seed render the first camera frame of a simulator scene as the image\n";
   return 2;
 }
 
 }  // namespace
 
 int specifyMain(int argc, char** argv) {
-  std::string db, context, image, kbDir, scenes;
+  std::string db, context, image, kbDir, scenes, scene, saveFrame;
+  unsigned seed = 0;
 #ifdef RKG_SPECIFY_SCENES_DIR
   scenes = RKG_SPECIFY_SCENES_DIR;
 #endif
@@ -43,6 +45,12 @@ int specifyMain(int argc, char** argv) {
       scenes = value();
     else if (a == "--json")
       json = true;
+    else if (a == "--scene")
+      scene = value();
+    else if (a == "--save-frame")
+      saveFrame = value();
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(std::stoul(value()));
     else if (a == "--method") {
       const auto m = parseMethod(value());
       if (!m) return usage();
@@ -75,6 +83,10 @@ int specifyMain(int argc, char** argv) {
         std::cerr << "cannot read image " << image << "\n";
         return 1;
       }
+    }
+    if (!scene.empty()) {
+      request.image = specifier.renderFrame(scene, seed);
+      if (!saveFrame.empty()) cv::imwrite(saveFrame, request.image);
     }
     const auto txn = store.read();
     const Specification spec = specifier.specify(txn, request);

@@ -433,7 +433,8 @@ void Specifier::finish(const storage::Snapshot& snapshot, Specification& spec) c
     const auto s = sameAsOf.find(oldTargets[k]);
     const bool same = s != sameAsOf.end() && !spec.objects[k].sameAs.empty() &&
                       spec.objects[k].sameAs.front() == s->second;
-    if (!same && k < oldNames.size()) newName[oldNames[k]] = slug(spec.objects[k].label);
+    if (!same && !spec.objects[k].sameAs.empty() && k < oldNames.size())
+      newName[oldNames[k]] = slug(spec.objects[k].label);
   }
   spec.tree = exp.tree;
   std::function<void(bt::NodeSpec&)> walk = [&](bt::NodeSpec& n) {
