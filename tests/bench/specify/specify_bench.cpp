@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ std::string readFile(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+constexpr const char* kSymbolicThenImage = "Symb.->image";
 
 struct Item {
   std::string task, graph, context, category, scene, truth;
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::map<std::string, std::pair<int, int>>> recall;
     for (const Item& it : items) {
       const cv::Mat frame = specifier.renderFrame(it.scene, it.seed);
+      std::optional<bool> symbolicHit, imageHit;
       for (const auto& [m, name] : methods) {
         rkg::specify::SpecifyRequest req;
         req.context = it.context;
@@ -106,12 +110,18 @@ int main(int argc, char** argv) {
         auto& cell = recall[it.category][name];
         cell.first += hit ? 1 : 0;
         cell.second += 1;
+        if (m == Method::Symbolic && spec.found) symbolicHit = hit;
+        if (m == Method::Image) imageHit = hit;
         if (verbose || !hit)
           std::cout << "  " << (hit ? "ok  " : "MISS") << " " << name << " \"" << it.context
                     << "\" (" << it.scene << " seed " << it.seed << "): truth " << it.truth
                     << ", got " << (spec.found ? spec.signature : "nothing") << " via " << spec.path
                     << (spec.chosen.empty() ? "" : " from " + spec.chosen) << "\n";
       }
+      // The paper's suggestion without a taxonomy: symbolic, the image when symbolic finds nothing.
+      auto& composed = recall[it.category][kSymbolicThenImage];
+      composed.first += symbolicHit.value_or(imageHit.value_or(false)) ? 1 : 0;
+      composed.second += 1;
     }
 
     const std::map<std::string, std::pair<std::string, std::string>> paper{
@@ -121,6 +131,7 @@ int main(int argc, char** argv) {
     std::cout << "\nTable I: recall of the constraint set (measured | paper)\n";
     std::printf("%-24s %4s", "Task context", "n");
     for (const auto& [m, name] : methods) std::printf(" %18s", name.c_str());
+    std::printf(" %18s", kSymbolicThenImage);
     std::printf(" %12s %10s\n", "paper Symb.", "paper CLIP");
     for (const auto& [cat, row] : recall) {
       std::printf("%-24s %4d", cat.c_str(), row.begin()->second.second);
@@ -129,6 +140,8 @@ int main(int argc, char** argv) {
         std::printf(" %17.1f%%", 100.0 * hits / total);
         if ((m == Method::Canonical || m == Method::Combined) && hits != total) status = 1;
       }
+      const auto [sh, st] = row.at(kSymbolicThenImage);
+      std::printf(" %17.1f%%", 100.0 * sh / st);
       const auto p = paper.find(cat);
       std::printf(" %12s %10s\n", p == paper.end() ? "-" : p->second.first.c_str(),
                   p == paper.end() ? "-" : p->second.second.c_str());
