@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "executor/control/scenario.h"
 #include "query/engine.h"
 #include "query/results/writer.h"
 #include "storage/bulk_loader.h"
@@ -33,6 +34,7 @@ Commands:
   dump    write a store's quads as N-Quads, TriG, N-Triples or Turtle
   stats   print counts of a store
   query   run a SPARQL query against a store
+  simulate  run a manipulation scenario in the Kinova Gen3 simulator
 
 Run `rkg COMMAND --help` for a command's options.
 )";
@@ -353,6 +355,42 @@ int cmdQuery(const Args& a) {
   return 0;
 }
 
+constexpr const char* kSimulateUsage =
+    R"(usage: rkg simulate SCENARIO.json [--mode waypoint|velocity] [--seed N] [--record DIR]
+
+Runs a scenario (executor/control/scenarios/*.json) headless in the simulator on the virtual
+clock and prints its outcome as one JSON object (success, virtual seconds, ticks, steps with
+their final errors). --seed N > 0 randomises object poses and image noise; --record DIR saves
+every camera frame as DIR/NNNNN.png. Exit status 0 when the scenario succeeded.
+For now the scenario's script runs on the control layer directly, not yet through the
+executor and a store.
+)";
+
+int cmdSimulate(const Args& a) {
+  if (a.help) return std::fputs(kSimulateUsage, stdout), 0;
+  if (a.positional.size() != 1) throw std::runtime_error("one SCENARIO.json is needed");
+  rkg::control::Scenario scenario = rkg::control::Scenario::load(a.positional[0]);
+  rkg::control::RunOptions ro;
+  if (auto it = a.opts.find("mode"); it != a.opts.end()) {
+    if (it->second == "waypoint")
+      ro.mode = rkg::control::ControlMode::Waypoint;
+    else if (it->second == "velocity")
+      ro.mode = rkg::control::ControlMode::Velocity;
+    else
+      throw std::runtime_error("--mode is waypoint or velocity");
+  }
+  if (auto it = a.opts.find("seed"); it != a.opts.end())
+    ro.seed = static_cast<unsigned>(std::stoul(it->second));
+  if (auto it = a.opts.find("record"); it != a.opts.end()) {
+    std::filesystem::create_directories(it->second);
+    ro.recordDir = it->second;
+  }
+  ro.scenesDir = rkg::control::defaultScenesDir();
+  rkg::control::ScenarioResult r = rkg::control::runScenario(scenario, ro);
+  std::printf("%s\n", r.toJson().c_str());
+  return r.success ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -367,6 +405,7 @@ int main(int argc, char** argv) {
     if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {"check"}));
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
+    if (cmd == "simulate") return cmdSimulate(parseArgs(argc, argv, 2, {}));
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
