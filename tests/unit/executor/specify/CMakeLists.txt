@@ -5,3 +5,8 @@ if(TARGET rkg_specify)
   target_link_libraries(rkg_specify_tests PRIVATE rkg_specify GTest::gtest_main)
   gtest_discover_tests(rkg_specify_tests)
 endif()
+if(TARGET rkg_specify AND TARGET rkg_executor)
+  # The adapter's hook type is the executor's: checked at compile time.
+  target_link_libraries(rkg_specify_tests PRIVATE rkg_executor)
+  target_compile_definitions(rkg_specify_tests PRIVATE RKG_SPECIFY_TEST_EXECUTOR=1)
+endif()

@@ -19,6 +19,14 @@
 #include "executor/specify/specifier.h"
 #include "storage/bulk_loader.h"
 
+#ifdef RKG_SPECIFY_TEST_EXECUTOR
+#include <type_traits>
+
+#include "executor/executor.h"
+static_assert(std::is_same_v<rkg::executor::SpecifyHook, rkg::specify::TaskSpecifyHook>,
+              "makeSpecifyHook plugs into Executor::setSpecifier");
+#endif
+
 namespace rkg::specify {
 namespace {
 
