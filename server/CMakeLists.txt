@@ -26,7 +26,7 @@ target_link_libraries(rkg_server
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 add_executable(rkg rkg_cli.cpp)
-target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control)
+target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control rkg_specify)
 
 add_executable(rkgd rkgd_main.cpp)
 target_link_libraries(rkgd PRIVATE rkg_server PkgConfig::SYSTEMD)

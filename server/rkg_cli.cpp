@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "executor/control/scenario.h"
+#include "executor/specify/cli.h"
 #include "query/engine.h"
 #include "query/results/writer.h"
 #include "storage/bulk_loader.h"
@@ -35,6 +36,7 @@ Commands:
   stats   print counts of a store
   query   run a SPARQL query against a store
   simulate  run a manipulation scenario in the Kinova Gen3 simulator
+  specify   choose constraints for a task context from the knowledge base
 
 Run `rkg COMMAND --help` for a command's options.
 )";
@@ -406,6 +408,7 @@ int main(int argc, char** argv) {
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
     if (cmd == "simulate") return cmdSimulate(parseArgs(argc, argv, 2, {}));
+    if (cmd == "specify") return rkg::specify::specifyMain(argc - 1, argv + 1);
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
