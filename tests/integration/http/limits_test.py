@@ -7,8 +7,10 @@ import unittest
 
 from rkgd_harness import RkgdTest
 
-# A three-way cross product over 300 subjects: 27 million solutions, far beyond any deadline.
-SLOW = "SELECT (COUNT(*) AS ?n) WHERE { ?a <http://p> ?x . ?b <http://p> ?y . ?c <http://p> ?z }"
+# A four-way cross product over 300 subjects with a filter on every solution: 8.1 billion
+# solutions, far beyond any deadline however fast the machine (three ways finished in time).
+SLOW = ("SELECT (COUNT(*) AS ?n) WHERE { ?a <http://p> ?x . ?b <http://p> ?y . ?c <http://p> ?z ."
+        " ?d <http://p> ?w FILTER(?x + ?y + ?z + ?w > -1) }")
 
 
 def fill(server, n=300):
