@@ -20,9 +20,10 @@ add_library(rkg_server
   parse_only_query_service.cpp
   engine_query_service.cpp
   http_server.cpp
+  task_routes.cpp
 )
 target_link_libraries(rkg_server
-  PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query
+  PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query rkg_executor
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 add_executable(rkg rkg_cli.cpp)

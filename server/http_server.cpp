@@ -2,6 +2,8 @@
 // Route registration and the translation between httplib's request/response and ours.
 #include "server/http_server.h"
 
+#include "server/task_routes.h"
+
 #include <httplib.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -142,6 +144,24 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
 }
 
 HttpServer::~HttpServer() = default;
+
+void HttpServer::mountTasks(TaskRoutes& tasks) {
+  auto& s = *http_;
+  s.Post("/tasks", [&tasks](const httplib::Request& req, httplib::Response& res) {
+    apply(tasks.submit(toRequest(req)), res);
+  });
+  s.Get("/tasks",
+        [&tasks](const httplib::Request&, httplib::Response& res) { apply(tasks.list(), res); });
+  s.Get(R"(/tasks/([^/]+))", [&tasks](const httplib::Request& req, httplib::Response& res) {
+    apply(tasks.get(req.matches[1].str()), res);
+  });
+  s.Post(R"(/tasks/([^/]+)/cancel)", [&tasks](const httplib::Request& req, httplib::Response& res) {
+    apply(tasks.cancel(toRequest(req), req.matches[1].str()), res);
+  });
+  s.Get(R"(/tasks/([^/]+)/events)", [&tasks](const httplib::Request& req, httplib::Response& res) {
+    apply(tasks.events(req.matches[1].str()), res);
+  });
+}
 
 bool HttpServer::bind() {
   bool ok;

@@ -14,6 +14,8 @@ class Server;
 
 namespace rkg::server {
 
+class TaskRoutes;
+
 /// Listens on config.bind:config.port and answers every request through `endpoint`. Sets
 /// TCP_NODELAY on every connection and always installs an exception handler, so a throwing
 /// handler answers 500 and never takes the process down.
@@ -28,6 +30,8 @@ class HttpServer {
   void listen();
   /// Stops accepting and returns from listen() once running requests are answered.
   void stop();
+  /// Adds the /tasks routes (call before listen()).
+  void mountTasks(TaskRoutes& tasks);
 
  private:
   const ServerConfig& config_;

@@ -15,11 +15,15 @@
 #include <thread>
 #include <vector>
 
+#include "executor/conceptualizer.h"
+#include "executor/executor.h"
+#include "executor/task_service.h"
 #include "server/config.h"
 #include "server/endpoint.h"
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
+#include "server/task_routes.h"
 #include "server/update/engine_evaluator.h"
 #include "server/writer_queue.h"
 #include "storage/quad_store.h"
@@ -103,6 +107,20 @@ int main(int argc, char** argv) {
     auto evaluator = update::makeEngineEvaluator();
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
+    // The executor ticks submitted tasks and writes their events into the same store.
+    std::unique_ptr<rkg::executor::StoreEventWriter> events;
+    std::unique_ptr<rkg::executor::Executor> executor;
+    std::unique_ptr<rkg::executor::TaskService> tasks;
+    std::unique_ptr<TaskRoutes> taskRoutes;
+    if (!config.readOnly) {
+      events = std::make_unique<rkg::executor::StoreEventWriter>(store);
+      executor = std::make_unique<rkg::executor::Executor>(
+          store, rkg::bt::NodeRegistry::withBuiltins(), *events);
+      tasks = std::make_unique<rkg::executor::TaskService>(store, *executor);
+      taskRoutes = std::make_unique<TaskRoutes>(*tasks, endpoint);
+      server.mountTasks(*taskRoutes);
+      executor->start();
+    }
     if (!server.bind()) {
       log(LogLevel::Error, "cannot listen on " + config.bind + ":" + std::to_string(config.port));
       return 1;
@@ -127,7 +145,8 @@ int main(int argc, char** argv) {
       pthread_kill(stopper.native_handle(), SIGTERM);  // if listen ended for another reason
       stopper.join();
     }
-    writer.stop();  // commits the writes in flight before the store closes
+    if (executor) executor->stop();  // halts a running task and flushes its events
+    writer.stop();                   // commits the writes in flight before the store closes
     log(LogLevel::Info, "stopped");
   } catch (const std::exception& e) {
     log(LogLevel::Error, e.what());
