@@ -2,6 +2,8 @@
 // RDF term construction and N-Triples formatting.
 #include "storage/term.h"
 
+#include <array>
+
 namespace rkg::storage {
 
 Term Term::iri(std::string_view iri) { return Term{TermKind::Iri, std::string(iri), {}, {}}; }
@@ -29,9 +31,47 @@ Term Term::fromView(TermView v) {
   return t;
 }
 
+namespace {
+
+// Bytes that need an escape: in strings " \ and the controls (DEL too); in IRIREF every byte
+// <= 0x20 and <>"{}|^`\. Everything else, UTF-8 included, is copied in runs.
+constexpr std::array<bool, 256> makeTable(std::string_view specials, int controlsUpTo) {
+  std::array<bool, 256> t{};
+  for (int c = 0; c <= controlsUpTo; ++c) t[c] = true;
+  for (char c : specials) t[static_cast<unsigned char>(c)] = true;
+  return t;
+}
+constexpr auto kStringSpecial = makeTable("\"\\\x7f", 0x1f);
+constexpr auto kIriSpecial = makeTable("<>\"{}|^`\\", 0x20);
+
+void appendHexEscape(std::string& out, unsigned char c) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  const char buf[6] = {'\\', 'u', '0', '0', kHex[c >> 4], kHex[c & 0xf]};
+  out.append(buf, 6);
+}
+
+/// Appends s[i..] up to the next special byte; returns that byte's index (or s.size()).
+size_t copyRun(std::string& out, std::string_view s, size_t i, const std::array<bool, 256>& t) {
+  size_t j = i;
+  while (j < s.size() && !t[static_cast<unsigned char>(s[j])]) ++j;
+  out.append(s.data() + i, j - i);
+  return j;
+}
+
+void appendIri(std::string& out, std::string_view iri) {
+  out += '<';
+  for (size_t i = copyRun(out, iri, 0, kIriSpecial); i < iri.size();
+       i = copyRun(out, iri, i + 1, kIriSpecial))
+    appendHexEscape(out, static_cast<unsigned char>(iri[i]));
+  out += '>';
+}
+
+}  // namespace
+
 void appendEscapedString(std::string& out, std::string_view s) {
-  for (char c : s) {
-    switch (c) {
+  for (size_t i = copyRun(out, s, 0, kStringSpecial); i < s.size();
+       i = copyRun(out, s, i + 1, kStringSpecial)) {
+    switch (s[i]) {
       case '"':
         out += "\\\"";
         break;
@@ -54,34 +94,9 @@ void appendEscapedString(std::string& out, std::string_view s) {
         out += "\\f";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-          static const char* hex = "0123456789ABCDEF";
-          out += "\\u00";
-          out += hex[(c >> 4) & 0xf];
-          out += hex[c & 0xf];
-        } else {
-          out += c;
-        }
+        appendHexEscape(out, static_cast<unsigned char>(s[i]));
     }
   }
-}
-
-static void appendIri(std::string& out, std::string_view iri) {
-  out += '<';
-  for (char c : iri) {
-    unsigned char u = static_cast<unsigned char>(c);
-    // Characters N-Triples forbids raw inside IRIREF are written as \u escapes.
-    if (u <= 0x20 || c == '<' || c == '>' || c == '"' || c == '{' || c == '}' || c == '|' ||
-        c == '^' || c == '`' || c == '\\') {
-      static const char* hex = "0123456789ABCDEF";
-      out += "\\u00";
-      out += hex[(u >> 4) & 0xf];
-      out += hex[u & 0xf];
-    } else {
-      out += c;
-    }
-  }
-  out += '>';
 }
 
 void appendNTriples(std::string& out, TermView t) {

@@ -35,20 +35,6 @@ constexpr auto kCsvTable = [] {
   for (char c : std::string_view(",\"\r\n")) t[static_cast<unsigned char>(c)] = kSpecial;
   return t;
 }();
-// N-Triples: in strings " \ and controls (and DEL) are escaped; in IRIREF every byte <= 0x20
-// and <>"{}|^`\ is.
-constexpr auto kNtStringTable = [] {
-  auto t = makeTable("\"\\", true);
-  t[0x7f] = kSpecial;
-  for (int c = 0x80; c < 256; ++c) t[c] = kPlain;
-  return t;
-}();
-constexpr auto kNtIriTable = [] {
-  auto t = makeTable("<>\"{}|^`\\ ", true);
-  for (int c = 0x80; c < 256; ++c) t[c] = kPlain;
-  return t;
-}();
-
 /// Copies the run of plain bytes starting at i; returns the index of the first other byte.
 template <const std::array<std::uint8_t, 256>& Table>
 inline std::size_t copyPlain(std::string& out, std::string_view s, std::size_t i) {
@@ -73,57 +59,6 @@ char32_t decode(std::string_view s, std::size_t i, std::size_t n) {
     default:
       return b(0);
   }
-}
-
-inline void appendUnicodeEscape(std::string& out, unsigned char c) {
-  static constexpr char kUpper[] = "0123456789ABCDEF";
-  char buf[6] = {'\\', 'u', '0', '0', kUpper[c >> 4], kUpper[c & 0xF]};
-  out.append(buf, 6);
-}
-
-void appendNtString(std::string& out, std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    i = copyPlain<kNtStringTable>(out, s, i);
-    if (i >= s.size()) break;
-    unsigned char c = static_cast<unsigned char>(s[i++]);
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      default:
-        appendUnicodeEscape(out, c);
-    }
-  }
-}
-
-void appendNtIri(std::string& out, std::string_view s) {
-  out += '<';
-  std::size_t i = 0;
-  while (i < s.size()) {
-    i = copyPlain<kNtIriTable>(out, s, i);
-    if (i >= s.size()) break;
-    appendUnicodeEscape(out, static_cast<unsigned char>(s[i++]));
-  }
-  out += '>';
 }
 
 void appendXml(std::string& out, std::string_view s, bool attribute) {
@@ -348,31 +283,11 @@ std::string_view turtleNumberDatatype(std::string_view s) {
 }
 
 void appendTsvTerm(std::string& out, storage::TermView t) {
-  switch (t.kind) {
-    case storage::TermKind::Iri:
-      appendNtIri(out, t.value);
-      return;
-    case storage::TermKind::Blank:
-      out += "_:";
-      out += t.value;
-      return;
-    case storage::TermKind::Literal:
-      if (isAbbreviableNumber(t)) {
-        out += t.value;
-        return;
-      }
-      out += '"';
-      appendNtString(out, t.value);
-      out += '"';
-      if (!t.lang.empty()) {
-        out += '@';
-        out += t.lang;
-      } else if (!t.datatype.empty() && t.datatype != storage::vocab::kXsdString) {
-        out += "^^";
-        appendNtIri(out, t.datatype);
-      }
-      return;
-  }
+  // TSV is N-Triples term syntax, with numbers abbreviated where Turtle allows it.
+  if (t.kind == storage::TermKind::Literal && isAbbreviableNumber(t))
+    out += t.value;
+  else
+    storage::appendNTriples(out, t);
 }
 
 }  // namespace rkg::query::results::escape
