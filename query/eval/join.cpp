@@ -5,14 +5,6 @@
 namespace rkg::query::eval::detail {
 namespace {
 
-void line(std::string& out, int depth, const std::string& text, double estimate) {
-  indent(out, depth);
-  out += text;
-  out += "  [est ";
-  out += std::to_string(static_cast<long long>(estimate));
-  out += "]\n";
-}
-
 std::string slots(const std::vector<int>& keys) {
   std::string s = "(";
   for (std::size_t i = 0; i < keys.size(); ++i) s += (i ? " #" : "#") + std::to_string(keys[i]);

@@ -8,18 +8,6 @@
 #include "query/expr/aggregate.h"
 
 namespace rkg::query::eval::detail {
-namespace {
-
-void line(std::string& out, int depth, const std::string& text, double estimate) {
-  indent(out, depth);
-  out += text;
-  out += "  [est ";
-  out += std::to_string(static_cast<long long>(estimate));
-  out += "]\n";
-}
-
-}  // namespace
-
 // ---- Filter ----
 
 FilterOp::FilterOp(OperatorPtr input, std::vector<CompiledExpr> exprs, std::string text)

@@ -8,7 +8,6 @@ namespace rkg::query::eval::detail {
 
 void indent(std::string& out, int depth) { out.append(static_cast<std::size_t>(depth) * 2, ' '); }
 
-namespace {
 void line(std::string& out, int depth, const std::string& text, double estimate) {
   indent(out, depth);
   out += text;
@@ -16,7 +15,6 @@ void line(std::string& out, int depth, const std::string& text, double estimate)
   out += std::to_string(static_cast<long long>(estimate));
   out += "]\n";
 }
-}  // namespace
 
 bool GraphSpec::inSet(TermId g) const {
   return !set || std::binary_search(set->begin(), set->end(), g);

@@ -458,5 +458,7 @@ class GraphIterOp final : public Operator {
 
 /// Indentation helper for explain().
 void indent(std::string& out, int depth);
+/// One EXPLAIN line: indented text followed by the operator's row estimate.
+void line(std::string& out, int depth, const std::string& text, double estimate);
 
 }  // namespace rkg::query::eval::detail
