@@ -64,15 +64,7 @@ struct BulkLoader::Impl {
     if (auto id = inlineId(t)) return *id;
     IdTag tag = dictionaryTag(t);
     key.clear();
-    key += static_cast<char>('0' + static_cast<int>(tag));
-    key += t.value;
-    if (t.kind == TermKind::Literal) {
-      key += '\x01';
-      if (!t.lang.empty())
-        key += t.lang;
-      else if (tag == IdTag::TypedLiteral)
-        key += t.datatype;
-    }
+    detail::appendTermKey(key, t, tag);
     if (auto it = cache.find(std::string_view(key)); it != cache.end()) return it->second;
     std::string k = key;  // intern may reuse `key` recursively for the datatype
     TermId id = storeHadTerms ? txn.intern(t) : fresh(t, tag, k);
@@ -103,15 +95,7 @@ struct BulkLoader::Impl {
   }
 
   void insertTerms(std::vector<NewTerm>& terms) {
-    auto& st = conn->insertTerm;
-    for (const NewTerm& t : terms) {
-      st.bind(1, toSql(t.id));
-      st.bind(2, t.hash);
-      st.bind(3, t.lex);
-      st.bind(4, toSql(t.dt));
-      st.bind(5, t.lang);
-      st.run();
-    }
+    for (const NewTerm& t : terms) conn->insertTermRow(t.id, t.hash, t.lex, t.dt, t.lang);
     terms.clear();
   }
 
@@ -151,19 +135,13 @@ struct BulkLoader::Impl {
       return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
     });
     auto& st = conn->insertQuad;
-    sqlite3_stmt* h = st.get();
     sqlite3* db = conn->db.get();
     const Quad* prev = nullptr;
     for (const Quad& q : batch) {
       if (prev && *prev == q) continue;
       prev = &q;
-      sqlite3_bind_int64(h, 1, toSql(q.s));
-      sqlite3_bind_int64(h, 2, toSql(q.p));
-      sqlite3_bind_int64(h, 3, toSql(q.o));
-      sqlite3_bind_int64(h, 4, toSql(q.g));
-      int rc = sqlite3_step(h);
-      sqlite3_reset(h);
-      if (rc != SQLITE_DONE) detail::check(db, rc, "bulk insert");
+      detail::Connection::bindQuad(st, q);
+      st.run();
       result.added += static_cast<std::uint64_t>(sqlite3_changes(db));
     }
     batch.clear();

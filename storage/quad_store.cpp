@@ -88,9 +88,7 @@ void bindPattern(Stmt& st, const QuadPattern& q) {
 
 }  // namespace
 
-std::string termKey(const TermView& t, IdTag tag) {
-  std::string k;
-  k.reserve(t.value.size() + t.datatype.size() + 2);
+void appendTermKey(std::string& k, const TermView& t, IdTag tag) {
   k += static_cast<char>('0' + static_cast<int>(tag));
   k += t.value;
   if (t.kind == TermKind::Literal) {
@@ -100,6 +98,12 @@ std::string termKey(const TermView& t, IdTag tag) {
     else if (tag == IdTag::TypedLiteral)
       k += t.datatype;
   }
+}
+
+std::string termKey(const TermView& t, IdTag tag) {
+  std::string k;
+  k.reserve(t.value.size() + t.datatype.size() + 2);
+  appendTermKey(k, t, tag);
   return k;
 }
 
@@ -470,24 +474,13 @@ TermId WriteTxn::intern(const TermView& t) {
   TermId dt = 0;
   if (tag == IdTag::TypedLiteral) dt = intern(TermView{TermKind::Iri, t.datatype, {}, {}});
   TermId id = (static_cast<TermId>(conn_->nextSeq++) << 3) | static_cast<TermId>(tag);
-  std::string key = detail::termKey(t, tag);
-  auto& st = conn_->insertTerm;
-  st.bind(1, toSql(id));
-  st.bind(2, detail::termHash(key));
-  st.bind(3, t.value);
-  st.bind(4, toSql(dt));
-  st.bind(5, t.lang);
-  st.run();
+  conn_->insertTermRow(id, detail::termHash(detail::termKey(t, tag)), t.value, dt, t.lang);
   return id;
 }
 
 bool WriteTxn::insert(const Quad& q) {
-  auto& st = conn_->insertQuad;
-  st.bind(1, toSql(q.s));
-  st.bind(2, toSql(q.p));
-  st.bind(3, toSql(q.o));
-  st.bind(4, toSql(q.g));
-  st.run();
+  detail::Connection::bindQuad(conn_->insertQuad, q);
+  conn_->insertQuad.run();
   if (sqlite3_changes(conn_->db.get()) == 0) return false;
   if (q.g != kDefaultGraph && !conn_->knownGraphs.count(q.g)) {
     conn_->insertGraph.bind(1, toSql(q.g));
@@ -498,12 +491,8 @@ bool WriteTxn::insert(const Quad& q) {
 }
 
 bool WriteTxn::erase(const Quad& q) {
-  auto& st = conn_->deleteQuad;
-  st.bind(1, toSql(q.s));
-  st.bind(2, toSql(q.p));
-  st.bind(3, toSql(q.o));
-  st.bind(4, toSql(q.g));
-  st.run();
+  detail::Connection::bindQuad(conn_->deleteQuad, q);
+  conn_->deleteQuad.run();
   return sqlite3_changes(conn_->db.get()) > 0;
 }
 

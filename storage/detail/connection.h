@@ -23,6 +23,8 @@ struct StatementSlot {
 
 /// The dictionary key of a term: tag byte, value, separator, datatype or language.
 std::string termKey(const TermView& t, IdTag tag);
+/// Appends the same key to `out` (reusing its buffer on hot paths).
+void appendTermKey(std::string& out, const TermView& t, IdTag tag);
 std::int64_t termHash(std::string_view key);
 
 class Connection {
@@ -37,6 +39,23 @@ class Connection {
   Stmt insertQuad, deleteQuad, quadExists;
 
   StatementSlot& scanStatement(unsigned mask, IndexOrder order, bool count);
+  /// Writer: adds one dictionary row (the caller assigned `id`).
+  void insertTermRow(TermId id, std::int64_t hash, std::string_view lex, TermId dt,
+                     std::string_view lang) {
+    insertTerm.bind(1, toSql(id));
+    insertTerm.bind(2, hash);
+    insertTerm.bind(3, lex);
+    insertTerm.bind(4, toSql(dt));
+    insertTerm.bind(5, lang);
+    insertTerm.run();
+  }
+  /// Binds a quad to parameters ?1..?4 (s, p, o, g) of `st`.
+  static void bindQuad(Stmt& st, const Quad& q) {
+    st.bind(1, toSql(q.s));
+    st.bind(2, toSql(q.p));
+    st.bind(3, toSql(q.o));
+    st.bind(4, toSql(q.g));
+  }
   const Term& decode(TermId id);
   std::optional<TermId> lookup(const TermView& t);
   void clearCaches() {
