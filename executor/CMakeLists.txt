@@ -19,3 +19,8 @@ if(TARGET rkg_task AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/executor.cpp)
   target_link_libraries(rkg_executor PUBLIC rkg_task rkg_bt rkg_storage Threads::Threads
                         PRIVATE nlohmann_json::nlohmann_json)
 endif()
+
+# Robot actions as behaviour-tree nodes (control layer + simulator behind the executor).
+if(TARGET rkg_executor AND TARGET rkg_control AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
+  add_subdirectory(robot)
+endif()

@@ -30,4 +30,10 @@ add_executable(rkg rkg_cli.cpp)
 target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control rkg_specify)
 
 add_executable(rkgd rkgd_main.cpp)
-target_link_libraries(rkgd PRIVATE rkg_server PkgConfig::SYSTEMD)
+target_link_libraries(rkgd PRIVATE rkg_server rkg_specify PkgConfig::SYSTEMD)
+
+# The simulated (or real) robot behind the executor's action nodes.
+if(TARGET rkg_robot)
+  target_link_libraries(rkg PRIVATE rkg_robot rkg_executor)
+  target_link_libraries(rkgd PRIVATE rkg_robot)
+endif()

@@ -12,3 +12,8 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/http/CMakeLists.txt)
   add_subdirectory(http)
 endif()
+
+# Robot tasks end to end (executor + simulator + store), when that folder exists.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
+  add_subdirectory(robot)
+endif()
