@@ -87,6 +87,10 @@ struct UibvsController::Impl {
   double bestNorm = 1e18;
   ControlReport report;
   std::string missingWhat;
+  std::string missingObject;  ///< object of the missing feature ("" for fixed pixels)
+  std::string searchTarget;   ///< an object of the constraints not in view
+  Eigen::Isometry3d searchOrigin = Eigen::Isometry3d::Identity();
+  int blocked = 0;
 
   Impl(drivers::RobotDriver& r, drivers::Camera& c, drivers::Clock& k, perception::Perception& p,
        ControllerOptions o)
@@ -98,7 +102,9 @@ struct UibvsController::Impl {
     for (const ConstraintSpec& c : constraints) {
       const auto a = resolve(c.first, perception), b = resolve(c.second, perception);
       if (a.empty() || b.empty()) {
-        missingWhat = (a.empty() ? c.first : c.second).describe();
+        const Operand& o = a.empty() ? c.first : c.second;
+        missingWhat = o.describe();
+        missingObject = o.feature ? o.feature->object : "";
         return std::nullopt;
       }
       switch (c.type) {
@@ -150,6 +156,35 @@ struct UibvsController::Impl {
     Eigen::VectorXd dq(options.axes.size());
     for (size_t i = 0; i < options.axes.size(); ++i) dq[i] = six[component(options.axes[i])];
     return dq;
+  }
+
+  /// True when every object the constraints refer to is segmented in this frame (not only
+  /// predicted) and mostly in view; otherwise `searchTarget` names one that is not.
+  bool allInView() {
+    searchTarget.clear();
+    for (const ConstraintSpec& c : constraints)
+      for (const Operand* o : {&c.first, &c.second})
+        if (o->feature && o->feature->object != perception::kGripper &&
+            (perception.state(o->feature->object) != perception::TrackState::Tracked ||
+             perception.mostlyOutOfView(o->feature->object))) {
+          searchTarget = o->feature->object;
+          return false;
+        }
+    return true;
+  }
+
+  /// The k-th search pose: sweeps about the tool axis at the origin's height, then further back.
+  Eigen::Isometry3d searchPose(int k) const {
+    // Level 0 (the origin's height): angle steps +1, -1, +2, -2, +3, -3; each further level
+    // backs off by searchStep and sweeps 0, +1, -1, ... again.
+    const int level = k < 6 ? 0 : 1 + (k - 6) / 7;
+    const int i = k < 6 ? k + 1 : (k - 6) % 7;
+    const int n = (i + 1) / 2;
+    const double angle = (i == 0 ? 0 : (i % 2 ? 1 : -1) * n) * options.searchAngle;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(0, 0, -options.searchStep * level);
+    t.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return searchOrigin * t;
   }
 
   drivers::Pose motorPose(const Eigen::VectorXd& dq) const {
@@ -210,7 +245,19 @@ struct UibvsController::Impl {
 StepStatus UibvsController::Impl::explore() {
   if (!perceiveFresh(true)) return StepStatus::Running;
   auto e = evaluate();
-  if (!e) return onMissing(false);
+  const bool inView = allInView();
+  if (exploreAxis == 0 && (!e || !inView)) {
+    // Nothing explored yet and an object (not the gripper) is out of sight: look for it.
+    if (!searchTarget.empty() && report.searchMoves < options.maxSearchMoves) {
+      if (report.searchMoves == 0) searchOrigin = toolPose();
+      robot.moveToPose(drivers::toPose(searchPose(report.searchMoves)));
+      ++report.searchMoves;
+      missing = 0;
+      return StepStatus::Running;
+    }
+    if (e) return onMissing(false);
+    return onMissing(false);
+  }
   missing = 0;
   const Eigen::Isometry3d pose = toolPose();
   if (exploreAxis > 0) {
@@ -287,7 +334,18 @@ StepStatus UibvsController::Impl::servo() {
     const Eigen::VectorXd d =
         capped(jacobian.step(*e, options.waypointGain, options.damping).cwiseProduct(scale()),
                options.maxLinearStep, options.maxAngularStep);
-    robot.moveRelative(motorPose(d), drivers::ReferenceFrame::Tool);
+    try {
+      robot.moveRelative(motorPose(d), drivers::ReferenceFrame::Tool);
+      blocked = 0;
+    } catch (const drivers::DriverError& err) {
+      // At the edge of the workspace the move ends short of its target: keep what was gained
+      // and servo on from the next image, unless the arm is stuck.
+      if (err.fault() != drivers::Fault::Unreachable && err.fault() != drivers::Fault::Timeout)
+        throw;
+      ++report.blockedMoves;
+      if (++blocked > options.maxBlockedMoves)
+        return finish(StepStatus::Failure, std::string("driver: ") + err.what());
+    }
   }
   return StepStatus::Running;
 }
@@ -322,7 +380,7 @@ void UibvsController::start(std::vector<ConstraintSpec> constraints) {
   m.startTime = m.clock.now();
   m.nextStepTime = m.startTime;
   m.exploreAxis = 0;
-  m.converged = m.diverging = m.missing = 0;
+  m.converged = m.diverging = m.missing = m.blocked = 0;
   m.bestNorm = 1e18;
   m.posePrev = m.toolPose();
   m.phase = keep ? Impl::Phase::Servo : Impl::Phase::Explore;

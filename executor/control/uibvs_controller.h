@@ -49,6 +49,18 @@ struct ControllerOptions {
   double exploreLinear = 0.008;   ///< m per exploratory motion
   double exploreAngular = 0.08;   ///< rad per exploratory motion
   double broydenAlpha = 0.5;
+  /// Re-acquisition: when an object of the constraints is not in view before servoing begins
+  /// (not segmented, or mostly outside the image: e.g. the container left the view while the
+  /// wrist turned for a grasp), the camera sweeps
+  /// about the tool axis by `searchAngle` steps (+1, -1, +2, -2, +3, -3 of them), then backs off
+  /// by `searchStep` m along the tool axis for a wider view and sweeps again, up to
+  /// `maxSearchMoves` blocking moves before the run fails.
+  double searchAngle = 0.5;
+  double searchStep = 0.06;
+  int maxSearchMoves = 13;
+  /// Waypoint mode: consecutive incremental moves the arm may fail to complete (reach limit)
+  /// before the run fails; a partial move is kept and servoing continues from where it ended.
+  int maxBlockedMoves = 12;
 };
 
 /// What a controller run did, for events and tests.
@@ -61,6 +73,8 @@ struct ControlReport {
   int steps = 0;
   int broydenUpdates = 0;
   int explorationMoves = 0;
+  int searchMoves = 0;   ///< back-off moves made to bring a missing object into view
+  int blockedMoves = 0;  ///< waypoint moves the arm could not complete
 };
 
 /// Drives a set of concurrent constraints to zero. The shape is a stateful action:

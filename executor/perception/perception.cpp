@@ -63,6 +63,8 @@ struct Perception::Impl {
     std::vector<float> depths;           ///< sampled depths of the blob
     std::vector<cv::Point> depthPixels;  ///< where each sample was taken
     std::optional<double> surround;
+    double peakArea = 0;  ///< largest segmented area so far
+    bool atBorder = false;
   };
 
   PerceptionOptions options;
@@ -235,6 +237,9 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
   }
   t.blob = std::move(blob);
   t.roi = t.blob.bbox;
+  t.peakArea = std::max(t.peakArea, t.blob.area);
+  t.atBorder = t.blob.bbox.x <= 1 || t.blob.bbox.y <= 1 || t.blob.bbox.br().x >= hsv.cols - 1 ||
+               t.blob.bbox.br().y >= hsv.rows - 1;
   t.state = TrackState::Tracked;
   t.missed = 0;
   t.seenThisFrame = true;
@@ -378,6 +383,11 @@ std::optional<Line2> Perception::line(const FeatureRef& ref) const {
 double Perception::area(const std::string& object) const {
   const Impl::Track* t = impl_->find(object);
   return t && t->seenThisFrame ? t->blob.area : 0.0;
+}
+
+bool Perception::mostlyOutOfView(const std::string& object) const {
+  const Impl::Track* t = impl_->find(object);
+  return t && t->seenThisFrame && t->atBorder && t->blob.area < t->peakArea / 3;
 }
 
 std::optional<double> Perception::depth(const std::string& object, double q) const {

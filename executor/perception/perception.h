@@ -61,6 +61,10 @@ class Perception {
   std::optional<Line2> line(const FeatureRef& ref) const;
   /// Segmented area of an object in pixels (0 when not seen in the last frame).
   double area(const std::string& object) const;
+  /// True when the object was segmented in the last frame, touches the image border and is
+  /// under a third of the largest area it has had: most of it is out of view, so its features
+  /// are unreliable (a search should bring it into view first).
+  bool mostlyOutOfView(const std::string& object) const;
   /// Depth (m) over the object's pixels in the last frame with depth, when known: the given
   /// quantile (0.5 the median, 0.1 the nearest tenth, e.g. a container's rim).
   std::optional<double> depth(const std::string& object, double quantile = 0.5) const;

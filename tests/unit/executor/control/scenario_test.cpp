@@ -105,6 +105,24 @@ TEST(Scenario, PickAndPlacePenIntoBox) {
   EXPECT_EQ(r.containerOfExpected, "box");
 }
 
+TEST(Scenario, PickAndPlacePenIntoBoxParallel) {
+  // The box's long axis and its centre servoed together while the held pen hides its middle.
+  for (const auto mode : {ControlMode::Velocity, ControlMode::Waypoint}) {
+    const auto r = run("pen_to_box_parallel", mode);
+    EXPECT_TRUE(r.success) << controlModeName(mode) << ": " << r.reason;
+    EXPECT_EQ(r.containerOfExpected, "box");
+  }
+}
+
+TEST(Scenario, TeabagIntoMugWhenTheMugLeftTheView) {
+  // With these seeds the wrist turns so far for the teabag that the mug is out of view after
+  // the grasp: the servo searches (sweeps about the tool axis) before it explores.
+  for (const unsigned seed : {1u, 3u}) {
+    const auto r = run("teabag_to_mug", std::nullopt, seed);
+    EXPECT_TRUE(r.success) << "seed " << seed << ": " << r.reason;
+  }
+}
+
 TEST(Scenario, EveryPassingTaskAlsoInWaypointMode) {
   for (const char* name : {"grasp_pen_sequence", "grasp_can_parallel", "grasp_can_sequence",
                            "lemon_to_bowl", "apple_to_basket", "teabag_to_mug", "pen_to_box"}) {
