@@ -13,6 +13,7 @@ if(TARGET rkg_task AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/executor.cpp)
     abstraction.cpp
     conceptualizer.cpp
     executor.cpp
+    ontology.cpp
     task_service.cpp
     detail/store_event_writer.cpp
   )

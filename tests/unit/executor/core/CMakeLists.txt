@@ -12,6 +12,16 @@ if(TARGET rkg_executor)
   gtest_discover_tests(rkg_executor_tests)
 endif()
 
+# The schema graph, checked with SPARQL through the query engine (tests only: the executor
+# itself does not depend on query/).
+if(TARGET rkg_executor AND TARGET rkg_query)
+  get_filename_component(rkg_source_root "${CMAKE_CURRENT_SOURCE_DIR}/../../../.." ABSOLUTE)
+  add_executable(rkg_executor_ontology_tests ontology_test.cpp)
+  target_link_libraries(rkg_executor_ontology_tests PRIVATE rkg_executor rkg_query GTest::gtest_main)
+  target_compile_definitions(rkg_executor_ontology_tests PRIVATE RKG_SOURCE_DIR="${rkg_source_root}")
+  gtest_discover_tests(rkg_executor_ontology_tests)
+endif()
+
 # Each public header of executor/ and executor/task/ compiles on its own.
 if(TARGET rkg_executor)
   get_filename_component(rkg_root "${CMAKE_CURRENT_SOURCE_DIR}/../../../.." ABSOLUTE)
