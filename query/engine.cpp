@@ -122,12 +122,15 @@ struct QueryEngine::Impl {
   std::mutex mutex;
   std::shared_ptr<const storage::StoreStats> stats;
   Clock::time_point statsTime;
+  // Capped counts of constant patterns (join-order estimates), kept as long as the stats.
+  eval::CountCache counts;
 
   std::shared_ptr<const storage::StoreStats> statistics(const storage::Snapshot& snap) {
     std::lock_guard lock(mutex);
     if (!stats || Clock::now() - statsTime > std::chrono::seconds(10)) {
       stats = std::make_shared<storage::StoreStats>(snap.stats());
       statsTime = Clock::now();
+      counts.clear();
     }
     return stats;
   }
@@ -139,6 +142,7 @@ QueryEngine::~QueryEngine() = default;
 void QueryEngine::invalidateStatistics() const {
   std::lock_guard lock(impl_->mutex);
   impl_->stats.reset();
+  impl_->counts.clear();
 }
 
 QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_view sparql,
@@ -160,7 +164,7 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
 
   // 3. Optimize with estimates from the store.
   t0 = Clock::now();
-  eval::StoreEstimator estimator(ctx, stats);
+  eval::StoreEstimator estimator(ctx, stats, options.statistics ? nullptr : &impl_->counts);
   algebra::Op op = opt::optimize(std::move(q.op), options.optimizer, &estimator, &st.passes);
   st.optimizeMicros = microsSince(t0);
 
@@ -286,7 +290,7 @@ std::string QueryEngine::explain(const storage::Snapshot& snapshot, std::string_
   const storage::StoreStats* stats = options.statistics;
   if (!stats) stats = (cached = impl_->statistics(snapshot)).get();
   std::string out = "algebra:\n" + algebra::toSse(q.op) + "\n";
-  eval::StoreEstimator estimator(ctx, stats);
+  eval::StoreEstimator estimator(ctx, stats, options.statistics ? nullptr : &impl_->counts);
   std::vector<opt::PassTiming> passes;
   algebra::Op op = opt::optimize(std::move(q.op), options.optimizer, &estimator, &passes);
   out += "optimized:\n" + algebra::toSse(op) + "\n";

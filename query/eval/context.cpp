@@ -13,7 +13,7 @@ ExecContext::ExecContext(const storage::Snapshot& snapshot, Dataset dataset, std
       functions_(std::move(baseIri)),
       deadline_(deadline),
       cancel_(cancel) {
-  decoded_.reserve(1024);
+  index_.assign(1024, {0, 0});
 }
 
 void ExecContext::checkNow() {
@@ -33,12 +33,25 @@ std::string ExecContext::key(const Term& t) {
   return k;
 }
 
-const Term& ExecContext::term(TermId id) {
-  if (isLocalId(id)) return locals_[id >> 3];
-  auto it = decoded_.find(id);
-  if (it != decoded_.end()) return it->second;
-  Term t = storage::isInlineId(id) ? storage::inlineTerm(id) : snap_.decode(id);
-  return decoded_.emplace(id, std::move(t)).first->second;
+const Term& ExecContext::decodeSlow(TermId id) {
+  terms_.push_back(storage::isInlineId(id) ? storage::inlineTerm(id) : snap_.decode(id));
+  if ((terms_.size() + 1) * 2 > index_.size()) {
+    // Grow to keep the load factor under one half; every stored id is re-inserted.
+    std::vector<std::pair<TermId, std::uint32_t>> old(index_.size() * 2, {0, 0});
+    old.swap(index_);
+    const std::size_t mask = index_.size() - 1;
+    for (const auto& e : old) {
+      if (e.first == 0) continue;
+      std::size_t i = hashId(e.first) & mask;
+      while (index_[i].first != 0) i = (i + 1) & mask;
+      index_[i] = e;
+    }
+  }
+  const std::size_t mask = index_.size() - 1;
+  std::size_t i = hashId(id) & mask;
+  while (index_[i].first != 0) i = (i + 1) & mask;
+  index_[i] = {id, static_cast<std::uint32_t>(terms_.size() - 1)};
+  return terms_.back();
 }
 
 std::optional<TermId> ExecContext::find(const Term& t) {

@@ -59,11 +59,24 @@ class ExecContext {
               const std::atomic<bool>* cancel = nullptr);
 
   const storage::Snapshot& snapshot() const { return snap_; }
+  static std::size_t hashId(TermId id) {
+    std::uint64_t h = id * 0x9e3779b97f4a7c15ull;
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
   const Dataset& dataset() const { return dataset_; }
   expr::FunctionContext& functions() { return functions_; }
 
   /// The term of an id (store, inline or query-local), decoded once per query.
-  const Term& term(TermId id);
+  const Term& term(TermId id) {
+    if (isLocalId(id)) return locals_[id >> 3];
+    if (id == 0) return decodeSlow(id);  // not a term: the store reports the error
+    const std::size_t mask = index_.size() - 1;
+    for (std::size_t i = hashId(id) & mask;; i = (i + 1) & mask) {
+      const auto& e = index_[i];
+      if (e.first == id) return terms_[e.second];
+      if (e.first == 0) return decodeSlow(id);
+    }
+  }
   /// The id of a term: inline, the store's, or a fresh query-local one. Equal terms always get
   /// the same id, so joins and DISTINCT stay comparisons of ids.
   TermId intern(const Term& t);
@@ -78,13 +91,17 @@ class ExecContext {
 
  private:
   static std::string key(const Term& t);
+  const Term& decodeSlow(TermId id);
   const storage::Snapshot& snap_;
   Dataset dataset_;
   expr::FunctionContext functions_;
   std::optional<Clock::time_point> deadline_;
   const std::atomic<bool>* cancel_;
   std::uint64_t ticks_ = 0;
-  std::unordered_map<TermId, Term> decoded_;
+  // Decoded terms: an open-addressing index (id -> position in `terms_`, 0 = empty slot)
+  // over stable deque storage, so a large answer costs no per-term map node.
+  std::vector<std::pair<TermId, std::uint32_t>> index_;
+  std::deque<Term> terms_;
   std::deque<Term> locals_;
   std::unordered_map<std::string, TermId> ids_;
 };

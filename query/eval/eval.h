@@ -2,7 +2,9 @@
 // Physical planning and evaluation of optimized algebra over term ids (rkg_query_eval).
 #pragma once
 
+#include <array>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -31,17 +33,40 @@ class VariableTable {
   std::vector<std::string> names_;
 };
 
+/// Capped pattern counts shared by the queries of one engine while its statistics are
+/// current (they only steer join order, so they may be as stale as the statistics).
+/// Thread-safe.
+class CountCache {
+ public:
+  /// The count of `pattern` up to `cap`, from the cache or from `snap`.
+  std::uint64_t count(const storage::Snapshot& snap, const storage::QuadPattern& pattern,
+                      std::uint64_t cap);
+  void clear();
+
+ private:
+  using Key = std::array<std::uint64_t, 8>;  // flags, s, p, o, g, range lo, range hi, cap
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+  std::mutex mutex_;
+  std::unordered_map<Key, std::uint64_t, KeyHash> counts_;
+};
+
 /// Cardinality estimates from the store: exact counts up to a cap for patterns with
-/// constant subjects or objects, per-predicate statistics otherwise, memoized per query.
+/// constant subjects or objects, per-predicate statistics otherwise, memoized per query
+/// (and across queries through `counts` when given).
 class StoreEstimator final : public opt::Estimator {
  public:
-  StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats);
+  StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats, CountCache* counts = nullptr);
   double triple(const algebra::Triple& t, const std::set<std::string>& bound) const override;
+  /// The number of quads matching `pattern`, counting at most `cap`.
+  std::uint64_t count(const storage::QuadPattern& pattern, std::uint64_t cap) const;
 
  private:
   const storage::StoreStats::Predicate* predicate(storage::TermId p) const;
   ExecContext& ctx_;
   const storage::StoreStats* stats_;
+  CountCache* counts_;
   std::unordered_map<storage::TermId, const storage::StoreStats::Predicate*> byPredicate_;
   mutable std::unordered_map<std::string, double> memo_;
 };

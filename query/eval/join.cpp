@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Binary operators: bind (index nested-loop) join, hash join, left join, minus, union.
+#include <algorithm>
+
 #include "query/eval/detail/operators.h"
 
 namespace rkg::query::eval::detail {
@@ -24,43 +26,89 @@ bool compatibleMerge(const TermId* a, const TermId* b, TermId* out, std::size_t 
 
 // ---- RowTable ----
 
-std::uint64_t RowTable::hash(const TermId* row) const {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull;
-  for (int k : keys_) {
-    h ^= row[k];
-    h *= 0xff51afd7ed558ccdull;
-    h ^= h >> 33;
-  }
-  return h;
+void RowTable::addColumns(const std::vector<int>& more) {
+  std::vector<int> cols = cols_;
+  cols.insert(cols.end(), more.begin(), more.end());
+  std::sort(cols.begin(), cols.end());
+  cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+  if (cols.size() == cols_.size()) return;
+  // Re-lay the rows stored so far (rare: the first batch usually shows every column).
+  std::vector<TermId> data(count_ * cols.size(), 0);
+  for (std::size_t i = 0; i < count_; ++i)
+    for (std::size_t c = 0, d = 0; c < cols_.size(); ++c) {
+      while (cols[d] != cols_[c]) ++d;
+      data[i * cols.size() + d] = data_[i * cols_.size() + c];
+    }
+  data_ = std::move(data);
+  cols_ = std::move(cols);
 }
 
 void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys) {
   keys_ = std::move(keys);
-  rows_ = Batch(op.width);
-  Batch b(op.width);
+  cols_.clear();
+  data_.clear();
+  count_ = 0;
+  const std::size_t width = op.width;
+  Batch b(width);
+  std::vector<int> more;
   op.open(ctx, seed);
   while (op.next(b)) {
-    for (std::size_t i = 0; i < b.rows(); ++i) rows_.push(b.row(i));
+    more.clear();
+    for (std::size_t k = 0; k < width; ++k) {
+      if (std::binary_search(cols_.begin(), cols_.end(), static_cast<int>(k))) continue;
+      for (std::size_t i = 0; i < b.rows(); ++i)
+        if (b.row(i)[k]) {
+          more.push_back(static_cast<int>(k));
+          break;
+        }
+    }
+    if (!more.empty()) {
+      addColumns(more);
+      if (data_.capacity() < count_ * cols_.size() + 1)
+        data_.reserve(static_cast<std::size_t>(std::clamp(op.estimate, 16.0, 1048576.0)) *
+                      cols_.size());
+    }
+    const std::size_t n = cols_.size();
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      const TermId* r = b.row(i);
+      for (std::size_t c = 0; c < n; ++c) data_.push_back(r[cols_[c]]);
+    }
+    count_ += b.rows();
     ctx.check();
   }
   op.close();
   // Keys must be bound in every stored row; otherwise every probe scans all rows.
-  for (std::size_t i = 0; i < rows_.rows() && !keys_.empty(); ++i)
-    for (int k : keys_)
-      if (rows_.row(i)[k] == 0) {
+  keyPos_.clear();
+  for (int k : keys_) {
+    auto it = std::lower_bound(cols_.begin(), cols_.end(), k);
+    if (it == cols_.end() || *it != k) {
+      keys_.clear();
+      break;
+    }
+    keyPos_.push_back(static_cast<std::size_t>(it - cols_.begin()));
+  }
+  const std::size_t n = cols_.size();
+  for (std::size_t i = 0; i < count_ && !keys_.empty(); ++i)
+    for (std::size_t p : keyPos_)
+      if (data_[i * n + p] == 0) {
         keys_.clear();
         break;
       }
   heads_.clear();
   next_.clear();
-  if (keys_.empty()) return;
+  if (keys_.empty()) {
+    keyPos_.clear();
+    return;
+  }
   std::size_t buckets = 16;
-  while (buckets < rows_.rows() * 2) buckets *= 2;
+  while (buckets < count_ * 2) buckets *= 2;
   mask_ = buckets - 1;
   heads_.assign(buckets, 0);
-  next_.assign(rows_.rows(), 0);
-  for (std::size_t i = 0; i < rows_.rows(); ++i) {
-    std::uint32_t& head = heads_[hash(rows_.row(i)) & mask_];
+  next_.assign(count_, 0);
+  for (std::size_t i = 0; i < count_; ++i) {
+    std::uint64_t h = kSeed;
+    for (std::size_t p : keyPos_) h = mix(h, data_[i * n + p]);
+    std::uint32_t& head = heads_[h & mask_];
     next_[i] = head;
     head = static_cast<std::uint32_t>(i + 1);
   }
@@ -157,7 +205,7 @@ bool HashJoinOp::next(Batch& out) {
     for (std::size_t i = 0; i < in_.rows(); ++i) {
       const TermId* l = in_.row(i);
       table_.probe(l, [&](const TermId* r) {
-        if (compatibleMerge(l, r, merged.data(), width)) out.push(merged.data());
+        if (table_.merge(l, r, merged.data(), width)) out.push(merged.data());
       });
     }
   }
@@ -218,7 +266,7 @@ bool LeftJoinOp::next(Batch& out) {
         right_->close();
       } else {
         table_.probe(l, [&](const TermId* r) {
-          if (!compatibleMerge(l, r, merged_.data(), width)) return;
+          if (!table_.merge(l, r, merged_.data(), width)) return;
           if (!pass(merged_.data())) return;
           out.push(merged_.data());
           matched = true;
@@ -261,15 +309,7 @@ bool MinusOp::next(Batch& out) {
       const TermId* l = in_.row(i);
       bool removed = false;
       table_.probe(l, [&](const TermId* r) {
-        if (removed) return;
-        bool shared = false, compatible = true;
-        for (std::size_t k = 0; k < width; ++k) {
-          if (l[k] && r[k]) {
-            shared = true;
-            if (l[k] != r[k]) compatible = false;
-          }
-        }
-        if (shared && compatible) removed = true;
+        if (!removed && table_.sharesAndAgrees(l, r)) removed = true;
       });
       if (!removed) out.push(l);
     }

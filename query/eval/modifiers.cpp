@@ -189,7 +189,7 @@ void OrderByOp::open(ExecContext& ctx, const TermId* seed) {
   Batch b(width);
   input_->open(ctx, seed);
   while (input_->next(b)) {
-    for (std::size_t i = 0; i < b.rows(); ++i) rows_.push(b.row(i));
+    rows_.append(b);
     ctx.check();
   }
   input_->close();
@@ -263,29 +263,47 @@ GroupOp::GroupOp(OperatorPtr input, std::vector<GroupKeyPlan> keys, std::vector<
     : input_(std::move(input)),
       keys_(std::move(keys)),
       aggs_(std::move(aggs)),
-      text_(std::move(text)) {}
+      text_(std::move(text)) {
+  using K = AggregatePlan::Kind;
+  for (auto& a : aggs_) {
+    a.kind = a.name == "SUM"            ? K::Sum
+             : a.name == "AVG"          ? K::Avg
+             : a.name == "MIN"          ? K::Min
+             : a.name == "MAX"          ? K::Max
+             : a.name == "SAMPLE"       ? K::Sample
+             : a.name == "GROUP_CONCAT" ? K::GroupConcat
+                                        : K::Count;
+  }
+}
 
 void GroupOp::open(ExecContext& ctx, const TermId* seed) {
+  using K = AggregatePlan::Kind;
   results_ = Batch(width);
   pos_ = 0;
   std::unordered_map<std::vector<TermId>, std::size_t, VecHash> index;
+  std::unordered_map<TermId, std::size_t> index1;  // the common case: one group key
   std::vector<std::vector<TermId>> groupKeys;
   std::vector<std::vector<AggState>> states;
   auto newState = [&] {
     std::vector<AggState> s(aggs_.size());
     for (std::size_t a = 0; a < aggs_.size(); ++a) {
       const auto& ag = aggs_[a];
-      if (ag.name == "SUM") s[a].sum.emplace();
-      if (ag.name == "AVG") s[a].avg.emplace();
-      if (ag.name == "GROUP_CONCAT") s[a].concat.emplace(ag.separator);
+      if (ag.kind == K::Sum) s[a].sum.emplace();
+      if (ag.kind == K::Avg) s[a].avg.emplace();
+      if (ag.kind == K::GroupConcat) s[a].concat.emplace(ag.separator);
     }
     return s;
   };
   if (keys_.empty()) {
-    index.emplace(std::vector<TermId>{}, 0);
     groupKeys.emplace_back();
     states.push_back(newState());
   }
+  // Plain variables (keys and aggregate arguments) are read from their slots.
+  auto value = [&](const CompiledExpr& e, const TermId* r) -> TermId {
+    if (e.kind == ExprKind::Variable) return r[e.slot];
+    auto v = evalId(e, r, ctx);
+    return v ? *v : 0;
+  };
   Batch b(width);
   std::vector<TermId> key(keys_.size());
   input_->open(ctx, seed);
@@ -293,16 +311,26 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
     for (std::size_t i = 0; i < b.rows(); ++i) {
       const TermId* r = b.row(i);
       ctx.check();
-      for (std::size_t k = 0; k < keys_.size(); ++k) {
-        auto v = evalId(keys_[k].expr, r, ctx);
-        key[k] = v ? *v : 0;
+      std::size_t group = 0;
+      if (keys_.size() == 1) {
+        TermId k = value(keys_[0].expr, r);
+        auto [it, fresh] = index1.try_emplace(k, groupKeys.size());
+        if (fresh) {
+          groupKeys.push_back({k});
+          states.push_back(newState());
+        }
+        group = it->second;
+      } else if (!keys_.empty()) {
+        for (std::size_t k = 0; k < keys_.size(); ++k) key[k] = value(keys_[k].expr, r);
+        auto it = index.find(key);
+        if (it == index.end()) {
+          it = index.emplace(key, groupKeys.size()).first;
+          groupKeys.push_back(key);
+          states.push_back(newState());
+        }
+        group = it->second;
       }
-      auto [it, fresh] = index.emplace(key, groupKeys.size());
-      if (fresh) {
-        groupKeys.push_back(key);
-        states.push_back(newState());
-      }
-      auto& st = states[it->second];
+      auto& st = states[group];
       for (std::size_t a = 0; a < aggs_.size(); ++a) {
         const auto& ag = aggs_[a];
         AggState& s = st[a];
@@ -315,35 +343,44 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
           }
           continue;
         }
-        auto v = evalId(*ag.arg, r, ctx);
+        const TermId v = value(*ag.arg, r);
         if (!v) {
-          if (ag.name != "COUNT" && ag.name != "SAMPLE") s.error = true;
+          if (ag.kind != K::Count && ag.kind != K::Sample) s.error = true;
           continue;
         }
-        if (ag.distinct && !s.seen.insert(*v).second) continue;
-        if (ag.name == "COUNT") {
-          ++s.count;
-        } else if (ag.name == "SAMPLE") {
-          if (!s.best) s.best = *v;
-        } else if (ag.name == "MIN" || ag.name == "MAX") {
-          if (!s.best) {
-            s.best = *v;
-          } else {
-            int c = compareIds(ctx, *v, s.best);
-            if (ag.name == "MIN" ? c < 0 : c > 0) s.best = *v;
-          }
-        } else if (ag.name == "SUM") {
-          s.sum->add(ctx.term(*v).view());
-        } else if (ag.name == "AVG") {
-          s.avg->add(ctx.term(*v).view());
-        } else if (ag.name == "GROUP_CONCAT") {
-          s.concat->add(ctx.term(*v).view());
+        if (ag.distinct && !s.seen.insert(v).second) continue;
+        switch (ag.kind) {
+          case K::Count:
+            ++s.count;
+            break;
+          case K::Sample:
+            if (!s.best) s.best = v;
+            break;
+          case K::Min:
+          case K::Max:
+            if (!s.best) {
+              s.best = v;
+            } else {
+              int c = compareIds(ctx, v, s.best);
+              if (ag.kind == K::Min ? c < 0 : c > 0) s.best = v;
+            }
+            break;
+          case K::Sum:
+            s.sum->add(ctx.term(v).view());
+            break;
+          case K::Avg:
+            s.avg->add(ctx.term(v).view());
+            break;
+          case K::GroupConcat:
+            s.concat->add(ctx.term(v).view());
+            break;
         }
       }
     }
   }
   input_->close();
   std::vector<TermId> out(width, 0);
+  results_.reserve(groupKeys.size());
   for (std::size_t g = 0; g < groupKeys.size(); ++g) {
     std::fill(out.begin(), out.end(), 0);
     for (std::size_t k = 0; k < keys_.size(); ++k)
@@ -353,17 +390,17 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
       AggState& s = states[g][a];
       std::optional<Term> t;
       TermId id = 0;
-      if (ag.name == "COUNT") {
+      if (ag.kind == K::Count) {
         id = *storage::inlineId(expr::integerTerm(s.count).view());
       } else if (s.error) {
         id = 0;
-      } else if (ag.name == "SAMPLE" || ag.name == "MIN" || ag.name == "MAX") {
+      } else if (ag.kind == K::Sample || ag.kind == K::Min || ag.kind == K::Max) {
         id = s.best;
-      } else if (ag.name == "SUM") {
+      } else if (ag.kind == K::Sum) {
         t = s.sum->result();
-      } else if (ag.name == "AVG") {
+      } else if (ag.kind == K::Avg) {
         t = s.avg->result();
-      } else if (ag.name == "GROUP_CONCAT") {
+      } else if (ag.kind == K::GroupConcat) {
         // §18.5.1.7: the result is a simple literal (the W3C tests expect no language tag
         // even when every element shares one), so drop the tag rkg_query_expr keeps.
         t = s.concat->result();

@@ -29,6 +29,16 @@ class Batch {
   }
   TermId* row(std::size_t i) { return data_.data() + i * width_; }
   const TermId* row(std::size_t i) const { return data_.data() + i * width_; }
+  /// Room for `n` rows without reallocating.
+  void reserve(std::size_t n) { data_.reserve(n * width_); }
+  /// Appends every row of `b` (same width).
+  void append(const Batch& b) {
+    if (width_ == 0) {
+      rows0_ += b.rows();
+      return;
+    }
+    data_.insert(data_.end(), b.data_.begin(), b.data_.end());
+  }
   /// Appends a copy of `r` (width ids) and returns the new row.
   TermId* push(const TermId* r) {
     if (width_ == 0) {

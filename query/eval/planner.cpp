@@ -34,10 +34,52 @@ int VariableTable::find(const std::string& name) const {
 
 // ---------------------------------------------------------------- estimator
 
-StoreEstimator::StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats)
-    : ctx_(ctx), stats_(stats) {
+std::size_t CountCache::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (std::uint64_t x : k) h = (h ^ x) * 0xff51afd7ed558ccdull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+std::uint64_t CountCache::count(const storage::Snapshot& snap, const storage::QuadPattern& pat,
+                                std::uint64_t cap) {
+  const std::uint64_t flags = (pat.s ? 1u : 0u) | (pat.p ? 2u : 0u) | (pat.o ? 4u : 0u) |
+                              (pat.g ? 8u : 0u) | (pat.namedGraphsOnly ? 16u : 0u) |
+                              (pat.objectRange ? 32u : 0u);
+  Key k{flags,
+        pat.s.value_or(0),
+        pat.p.value_or(0),
+        pat.o.value_or(0),
+        pat.g.value_or(0),
+        pat.objectRange ? pat.objectRange->first : 0,
+        pat.objectRange ? pat.objectRange->second : 0,
+        cap};
+  {
+    std::lock_guard lock(mutex_);
+    auto it = counts_.find(k);
+    if (it != counts_.end()) return it->second;
+  }
+  std::uint64_t n = snap.count(pat, cap);
+  std::lock_guard lock(mutex_);
+  if (counts_.size() > 100000) counts_.clear();
+  counts_.emplace(k, n);
+  return n;
+}
+
+void CountCache::clear() {
+  std::lock_guard lock(mutex_);
+  counts_.clear();
+}
+
+StoreEstimator::StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats,
+                               CountCache* counts)
+    : ctx_(ctx), stats_(stats), counts_(counts) {
   if (stats_)
     for (const auto& p : stats_->predicates) byPredicate_[p.p] = &p;
+}
+
+std::uint64_t StoreEstimator::count(const storage::QuadPattern& pattern, std::uint64_t cap) const {
+  return counts_ ? counts_->count(ctx_.snapshot(), pattern, cap)
+                 : ctx_.snapshot().count(pattern, cap);
 }
 
 const storage::StoreStats::Predicate* StoreEstimator::predicate(storage::TermId p) const {
@@ -67,7 +109,7 @@ double StoreEstimator::triple(const Triple& t, const std::set<std::string>& boun
   double c;
   constexpr std::uint64_t kCap = 2000;
   if (pat.s || pat.o) {
-    std::uint64_t n = ctx_.snapshot().count(pat, kCap);
+    std::uint64_t n = count(pat, kCap);
     if (n < kCap) {
       c = static_cast<double>(n);
     } else if (ps) {
@@ -78,8 +120,7 @@ double StoreEstimator::triple(const Triple& t, const std::set<std::string>& boun
       c = std::max(total / 100, static_cast<double>(kCap));
     }
   } else if (pat.p) {
-    c = ps ? static_cast<double>(ps->quads)
-           : static_cast<double>(ctx_.snapshot().count(pat, 100000));
+    c = ps ? static_cast<double>(ps->quads) : static_cast<double>(count(pat, 100000));
   } else {
     c = total;
   }
@@ -414,7 +455,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
       storage::QuadPattern pat;
       pat.p = *p;
       pat.objectRange = r.range;
-      e = std::min(e, static_cast<double>(ctx_.snapshot().count(pat, 1000)));
+      e = std::min(e, static_cast<double>(est_.count(pat, 1000)));
     }
     return e;
   }

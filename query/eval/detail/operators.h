@@ -2,6 +2,7 @@
 // The physical operators of rkg_query_eval (internal: the planner builds them).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <memory>
@@ -165,32 +166,70 @@ class BindJoinOp final : public Operator {
 };
 
 /// Hash table over materialized rows keyed on the given slots (chained through flat arrays:
-/// no allocation per bucket).
+/// no allocation per bucket). Rows are stored compactly: only the slots that some stored row
+/// binds (a build side typically binds two or three of a plan's many slots).
 class RowTable {
  public:
   void build(Operator& op, ExecContext& ctx, const TermId* seed, std::vector<int> keys);
-  /// Calls f(rowPtr) for each stored row that may be compatible with `row`.
+  /// Calls f(storedRow) for each stored row that may be compatible with `row` (a full row);
+  /// stored rows are read with merge() / compatible().
   template <class F>
   void probe(const TermId* row, F&& f) const {
     bool allBound = !keys_.empty();
     for (int k : keys_) allBound &= row[k] != 0;
+    const std::size_t n = cols_.size();
     if (!allBound) {
-      for (std::size_t i = 0; i < rows_.rows(); ++i) f(rows_.row(i));
+      for (std::size_t i = 0; i < count_; ++i) f(data_.data() + i * n);
       return;
     }
-    for (std::uint32_t i = heads_[hash(row) & mask_]; i != 0; i = next_[i - 1]) {
-      const TermId* r = rows_.row(i - 1);
+    std::uint64_t h = kSeed;
+    for (int k : keys_) h = mix(h, row[k]);
+    for (std::uint32_t i = heads_[h & mask_]; i != 0; i = next_[i - 1]) {
+      const TermId* r = data_.data() + (i - 1) * n;
       bool same = true;
-      for (int k : keys_) same &= r[k] == row[k];
+      for (std::size_t k = 0; k < keys_.size(); ++k) same &= r[keyPos_[k]] == row[keys_[k]];
       if (same) f(r);
     }
   }
-  std::size_t size() const { return rows_.rows(); }
+  /// `out` = the full row `l` merged with stored row `r`; false when they disagree.
+  bool merge(const TermId* l, const TermId* r, TermId* out, std::size_t width) const {
+    std::copy(l, l + width, out);
+    for (std::size_t c = 0; c < cols_.size(); ++c) {
+      const TermId v = r[c];
+      if (!v) continue;
+      TermId& cell = out[cols_[c]];
+      if (cell && cell != v) return false;
+      cell = v;
+    }
+    return true;
+  }
+  /// For MINUS: whether `l` and stored row `r` share a bound variable and agree on all shared.
+  bool sharesAndAgrees(const TermId* l, const TermId* r) const {
+    bool shared = false;
+    for (std::size_t c = 0; c < cols_.size(); ++c) {
+      const TermId a = l[cols_[c]], b = r[c];
+      if (a && b) {
+        if (a != b) return false;
+        shared = true;
+      }
+    }
+    return shared;
+  }
+  std::size_t size() const { return count_; }
 
  private:
-  std::uint64_t hash(const TermId* row) const;
+  static constexpr std::uint64_t kSeed = 0x9e3779b97f4a7c15ull;
+  static std::uint64_t mix(std::uint64_t h, TermId v) {
+    h ^= v;
+    h *= 0xff51afd7ed558ccdull;
+    return h ^ (h >> 33);
+  }
+  void addColumns(const std::vector<int>& more);
   std::vector<int> keys_;
-  Batch rows_;
+  std::vector<std::size_t> keyPos_;  // position of each key in cols_
+  std::vector<int> cols_;            // the stored slots, ascending
+  std::vector<TermId> data_;         // count_ rows of cols_.size() ids
+  std::size_t count_ = 0;
   std::vector<std::uint32_t> heads_, next_;  // 1-based row indexes, 0 ends a chain
   std::uint64_t mask_ = 0;
 };
@@ -389,6 +428,7 @@ class OrderByOp final : public Operator {
 
 struct AggregatePlan {
   std::string name;  // COUNT SUM MIN MAX AVG SAMPLE GROUP_CONCAT
+  enum class Kind { Count, Sum, Avg, Min, Max, Sample, GroupConcat } kind = Kind::Count;
   bool distinct = false, star = false;
   std::string separator = " ";
   std::optional<CompiledExpr> arg;

@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
   double logSum = 0;
   int n = 0;
   double cpuLogSum = 0;
-  std::printf("%-40s %10s %10s %10s\n", "query", "median ms", "cpu ms", "rows");
+  double minLogSum = 0;
+  std::printf("%-40s %10s %10s %10s %10s\n", "query", "median ms", "cpu ms", "min cpu", "rows");
   for (const auto& f : files) {
     std::ifstream in(f);
     std::stringstream ss;
@@ -198,16 +199,17 @@ int main(int argc, char** argv) {
     std::sort(cpu.begin(), cpu.end());
     double med = times[times.size() / 2];
     double cpuMed = cpu[cpu.size() / 2];
+    minLogSum += std::log(std::max(cpu.front(), 1e-3));
     logSum += std::log(std::max(med, 1e-3));
     cpuLogSum += std::log(std::max(cpuMed, 1e-3));
     ++n;
     std::string name = f.substr(f.find_last_of('/') + 1);
-    std::printf("%-40s %10.3f %10.3f %10llu%s\n", name.c_str(), med, cpuMed,
+    std::printf("%-40s %10.3f %10.3f %10.3f %10llu%s\n", name.c_str(), med, cpuMed, cpu.front(),
                 static_cast<unsigned long long>(rows),
                 answer ? (*answer ? " (true)" : " (false)") : "");
   }
   if (n)
-    std::printf("%-40s %10.3f %10.3f\n", "geometric mean", std::exp(logSum / n),
-                std::exp(cpuLogSum / n));
+    std::printf("%-40s %10.3f %10.3f %10.3f\n", "geometric mean", std::exp(logSum / n),
+                std::exp(cpuLogSum / n), std::exp(minLogSum / n));
   return 0;
 }
