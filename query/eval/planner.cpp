@@ -107,7 +107,7 @@ double StoreEstimator::triple(const Triple& t, const std::set<std::string>& boun
   const double total = stats_ && stats_->quads ? static_cast<double>(stats_->quads) : 1e6;
   const storage::StoreStats::Predicate* ps = pat.p ? predicate(*pat.p) : nullptr;
   double c;
-  constexpr std::uint64_t kCap = 2000;
+  constexpr std::uint64_t kCap = 10000;  // cached across queries with the statistics
   if (pat.s || pat.o) {
     std::uint64_t n = count(pat, kCap);
     if (n < kCap) {
@@ -279,6 +279,10 @@ std::optional<RangeBound> rangeOf(const Expr& e) {
   return std::nullopt;
 }
 
+// Index probes cost about this many sequentially scanned quads (measured on the benchmark
+// history: a seek is a few thousand instructions, a scanned quad several hundred).
+constexpr double kProbeCost = 3.0;
+
 // Dictionary ids (sequence << 3 | tag) lie in (0, 2^44); inline values there are skipped.
 constexpr storage::TermId kDictionaryIdLimit = storage::TermId{1} << 44;
 
@@ -416,8 +420,10 @@ class Planner : public std::enable_shared_from_this<Planner> {
       const double standalone = est_.triple(t, bound);
       bool ranged = false;
       for (const auto& r : ranges) ranged |= t.o.isVar() && r.var == t.o.value;
+      // An index probe (a B-tree descent plus a statement reset) costs several sequential
+      // steps, so reading the triple once wins well before it is smaller than the probes.
       if ((!pending.empty() || chain) && shares && !ranged && rows * opens >= 5000 &&
-          standalone < 0.5 * rows * opens) {
+          standalone < kProbeCost * rows * opens) {
         if (!flush()) return std::make_unique<detail::EmptyOp>("unknown term");
         OperatorPtr build = scanOf({t}, op, g, bound, ranges);
         if (!build) return std::make_unique<detail::EmptyOp>("unknown term");

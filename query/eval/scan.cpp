@@ -173,7 +173,7 @@ bool BgpScanOp::openLevel(std::size_t i) {
       return true;
     }
     // Record only patterns asked for a second time: most probes are never repeated.
-    l.recording = cachedQuads_ < kCacheLimit && !seen_.insert(KeyHash{}(l.key)).second;
+    l.recording = cachedQuads_ < kCacheLimit && !seen_.insert(KeyHash{}(l.key));
     l.recorded.clear();
   }
   l.cursor = ctx_->snapshot().scan(pat);

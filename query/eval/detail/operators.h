@@ -57,6 +57,40 @@ struct TriplePlan {
   std::string text;             // SSE of the pattern
 };
 
+/// A set of 64-bit hashes (open addressing, no allocation per element).
+class HashSet64 {
+ public:
+  /// True when `v` was not in the set (0 is folded onto 1).
+  bool insert(std::uint64_t v) {
+    if (v == 0) v = 1;
+    if ((size_ + 1) * 2 > slots_.size()) grow();
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = (v ^ (v >> 29)) & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == v) return false;
+      if (slots_[i] == 0) {
+        slots_[i] = v;
+        ++size_;
+        return true;
+      }
+    }
+  }
+  void clear() {
+    slots_.clear();
+    size_ = 0;
+  }
+
+ private:
+  void grow() {
+    std::vector<std::uint64_t> old(std::max<std::size_t>(64, slots_.size() * 2), 0);
+    old.swap(slots_);
+    size_ = 0;
+    for (std::uint64_t v : old)
+      if (v) insert(v);
+  }
+  std::vector<std::uint64_t> slots_;
+  std::size_t size_ = 0;
+};
+
 /// Emits the seed once (the empty BGP).
 class SingletonOp final : public Operator {
  public:
@@ -124,7 +158,7 @@ class BgpScanOp final : public Operator {
   std::vector<Level> levels_;
   std::unordered_map<Key, std::vector<storage::Quad>, KeyHash> cache_;
   std::size_t cachedQuads_ = 0;
-  std::unordered_set<std::size_t> seen_;
+  HashSet64 seen_;  // hashes of the probe keys opened so far
   std::vector<TermId> result_;
   std::size_t depth_ = 0;
   std::size_t goal_ = 1;  // rows per batch: grows from 1 so ASK and LIMIT stop early
