@@ -125,9 +125,14 @@ struct QueryEngine::Impl {
   // Capped counts of constant patterns (join-order estimates), kept as long as the stats.
   eval::CountCache counts;
 
+  // Snapshot::stats() counts every quad and term (tens of milliseconds on a million quads)
+  // while the per-predicate table it reads only changes when a bulk load analyzes, so the
+  // copy is refreshed rarely; invalidateStatistics() forces it after large writes.
+  static constexpr std::chrono::seconds kStatsLifetime{300};
+
   std::shared_ptr<const storage::StoreStats> statistics(const storage::Snapshot& snap) {
     std::lock_guard lock(mutex);
-    if (!stats || Clock::now() - statsTime > std::chrono::seconds(10)) {
+    if (!stats || Clock::now() - statsTime > kStatsLifetime) {
       stats = std::make_shared<storage::StoreStats>(snap.stats());
       statsTime = Clock::now();
       counts.clear();

@@ -120,7 +120,7 @@ class CountingSink final : public query::ResultSink {
 
 int main(int argc, char** argv) {
   std::string db, loadFile, dumpDir;
-  bool unionDefault = false, explain = false;
+  bool unionDefault = false, explain = false, markdown = false;
   int repeat = 15;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
       unionDefault = true;
     else if (a == "--explain")
       explain = true;
+    else if (a == "--markdown")
+      markdown = true;
     else if (a == "--dump" && i + 1 < argc)
       dumpDir = argv[++i];
     else if (a == "--repeat" && i + 1 < argc)
@@ -142,7 +144,7 @@ int main(int argc, char** argv) {
   }
   if (db.empty()) {
     std::cerr << "usage: rkg_query_bench --db PATH [--load FILE] [--union] [--repeat N] "
-                 "[--explain] [--dump DIR] QUERY.rq...\n";
+                 "[--explain] [--markdown] [--dump DIR] QUERY.rq...\n";
     return 2;
   }
   storage::QuadStore store(db);
@@ -164,7 +166,15 @@ int main(int argc, char** argv) {
   int n = 0;
   double cpuLogSum = 0;
   double minLogSum = 0;
-  std::printf("%-40s %10s %10s %10s %10s\n", "query", "median ms", "cpu ms", "min cpu", "rows");
+  // Plain columns, or a markdown table (--markdown) for reports.
+  const char* rowFormat =
+      markdown ? "| %s | %.3f | %.3f | %.3f | %llu%s |\n" : "%-40s %10.3f %10.3f %10.3f %10llu%s\n";
+  if (markdown)
+    std::printf(
+        "| query | median ms | CPU ms (median) | CPU ms (min) | rows "
+        "|\n|---|---:|---:|---:|---:|\n");
+  else
+    std::printf("%-40s %10s %10s %10s %10s\n", "query", "median ms", "cpu ms", "min cpu", "rows");
   for (const auto& f : files) {
     std::ifstream in(f);
     std::stringstream ss;
@@ -204,12 +214,13 @@ int main(int argc, char** argv) {
     cpuLogSum += std::log(std::max(cpuMed, 1e-3));
     ++n;
     std::string name = f.substr(f.find_last_of('/') + 1);
-    std::printf("%-40s %10.3f %10.3f %10.3f %10llu%s\n", name.c_str(), med, cpuMed, cpu.front(),
+    std::printf(rowFormat, name.c_str(), med, cpuMed, cpu.front(),
                 static_cast<unsigned long long>(rows),
                 answer ? (*answer ? " (true)" : " (false)") : "");
   }
   if (n)
-    std::printf("%-40s %10.3f %10.3f %10.3f\n", "geometric mean", std::exp(logSum / n),
-                std::exp(cpuLogSum / n), std::exp(minLogSum / n));
+    std::printf(markdown ? "| %s | %.3f | %.3f | %.3f | |\n" : "%-40s %10.3f %10.3f %10.3f\n",
+                "geometric mean", std::exp(logSum / n), std::exp(cpuLogSum / n),
+                std::exp(minLogSum / n));
   return 0;
 }
