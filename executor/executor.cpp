@@ -67,6 +67,13 @@ void Executor::execute(Pulled& task) {
   } catch (const bt::BtError& e) {
     return finish(task, Outcome::Failed, std::string("invalid tree: ") + e.what(), nullptr);
   }
+  if (environment_ != nullptr) {
+    try {
+      environment_->beginTask(task.description);
+    } catch (const std::exception& e) {
+      return finish(task, Outcome::Failed, std::string("environment: ") + e.what(), nullptr);
+    }
+  }
   TreeNodes nodes;
   for (const bt::Node* n : tree->nodes()) {
     nodes.iris.push_back(codec_.nodeIri(task.description, n->name()));
@@ -84,7 +91,15 @@ void Executor::execute(Pulled& task) {
   Conceptualizer conceptualizer(std::move(setup), writer_);
   TickLog log;
   std::string message;
-  const Outcome outcome = tick(task, *tree, conceptualizer, log, message);
+  Outcome outcome;
+  try {
+    outcome = tick(task, *tree, conceptualizer, log, message);
+  } catch (...) {
+    if (environment_ != nullptr) environment_->endTask(task.description, false);
+    throw;
+  }
+  if (environment_ != nullptr)
+    environment_->endTask(task.description, outcome == Outcome::Succeeded);
   writer_.flush();
 
   // Abstract and union: only a success becomes experience in the knowledge base.
@@ -188,6 +203,15 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
   tree.setObserver(&recorder);
   for (std::uint64_t k = 0;; ++k) {
     const bt::Clock::TimePoint due = start + k * period;
+    if (k > 0 && environment_ != nullptr) {
+      try {
+        environment_->advance(period);
+      } catch (const std::exception& e) {
+        tree.halt();
+        message = std::string("environment: ") + e.what();
+        return Outcome::Failed;
+      }
+    }
     if (options_.virtualClock != nullptr) {
       if (options_.virtualClock->now() < due) options_.virtualClock->set(due);
     } else {

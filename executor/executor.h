@@ -70,6 +70,23 @@ struct LiveTask {
 /// Receives the task and a read snapshot of the store. The default does nothing.
 using SpecifyHook = std::function<void(task::TaskDescription&, const storage::Snapshot&)>;
 
+/// The world a task's action nodes act on (a robot, the simulator), seen by the executor at
+/// three points of a run, so that the world advances in one place and never inside a tick.
+/// The engine knows only this interface; executor/robot implements it.
+class TaskEnvironment {
+ public:
+  virtual ~TaskEnvironment() = default;
+  /// After specification, before the tree is built: prepare the world for `task` (its scene,
+  /// perception). An exception fails the task with its message, before any tick.
+  virtual void beginTask(const task::TaskDescription& task) = 0;
+  /// Between two root ticks: let the world run for one tick period (running actions perform
+  /// their control steps meanwhile). With a virtual clock this is what moves time forward; in
+  /// real time it runs before the executor waits for the next tick's due time.
+  virtual void advance(std::chrono::nanoseconds period) = 0;
+  /// After the last tick, whatever the outcome (the tree is halted or finished): stop motion.
+  virtual void endTask(const task::TaskDescription& task, bool succeeded) = 0;
+};
+
 class Executor {
  public:
   /// `registry` holds every node type a task may use; add robot actions (constraint servoing)
@@ -94,6 +111,9 @@ class Executor {
   bool requestCancel(std::string_view taskId);
 
   void setSpecifier(SpecifyHook hook) { specify_ = std::move(hook); }
+  /// The world the action nodes act on (must outlive the executor; null: none). Set before
+  /// start().
+  void setEnvironment(TaskEnvironment* environment) { environment_ = environment; }
   /// Called on the executor thread for every state change and tick. Keep it short.
   void setListener(std::function<void(const TaskEvent&)> listener) {
     listener_ = std::move(listener);
@@ -127,6 +147,7 @@ class Executor {
   task::Vocabulary vocab_;
   task::TaskGraphCodec codec_;
   SpecifyHook specify_;
+  TaskEnvironment* environment_ = nullptr;
   std::function<void(const TaskEvent&)> listener_;
 
   mutable std::mutex mutex_;

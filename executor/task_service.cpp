@@ -149,12 +149,41 @@ TaskSummary TaskService::submitJson(std::string_view body) {
   try {
     description = task::parseJsonTask(body, codec_.vocabulary(), id);
     description.state = codec_.vocabulary().kgs("Queued");
+  } catch (const TaskGraphError& e) {
+    throw TaskServiceError(Kind::InvalidInput, e.what());
+  }
+  SubmitSpecification spec = specifyIfNeeded(description, "$.context");
+  try {
     validate(description);
     triples = codec_.toRdf(description);
   } catch (const TaskGraphError& e) {
     throw TaskServiceError(Kind::InvalidInput, e.what());
   }
-  return store(std::move(triples), description);
+  for (const task::Triple& t : spec.triples.triples()) triples.add(t);
+  TaskSummary summary = store(std::move(triples), description);
+  summary.specification = std::move(spec.json);
+  return summary;
+}
+
+SubmitSpecification TaskService::specifyIfNeeded(task::TaskDescription& description,
+                                                 const std::string& contextPath) const {
+  if (description.tree || !specifier_) return {};
+  if (description.contextLabel.empty())
+    throw TaskServiceError(Kind::InvalidInput, contextPath +
+                                                   ": the task has neither a tree nor a context to "
+                                                   "specify one from");
+  SubmitSpecification spec;
+  try {
+    spec = specifier_(description, store_.read());
+  } catch (const std::exception& e) {
+    throw TaskServiceError(Kind::InvalidInput, contextPath + ": cannot specify \"" +
+                                                   description.contextLabel + "\": " + e.what());
+  }
+  if (!spec.found || !description.tree)
+    throw TaskServiceError(Kind::InvalidInput,
+                           contextPath + ": cannot specify \"" + description.contextLabel +
+                               "\": " + (spec.reason.empty() ? "nothing found" : spec.reason));
+  return spec;
 }
 
 TaskSummary TaskService::submitRdf(std::string_view text, storage::RdfSyntax syntax) {
@@ -181,8 +210,20 @@ TaskSummary TaskService::submitRdf(std::string_view text, storage::RdfSyntax syn
   } catch (const TaskGraphError& e) {
     throw TaskServiceError(Kind::InvalidInput, e.what());
   }
+  const bool hadTree = description.tree.has_value();
+  SubmitSpecification spec = specifyIfNeeded(description, description.iri);
   validate(description);
-  return store(std::move(triples), description);
+  if (!hadTree && description.tree) {
+    // The specified tree and the explanation join the submitted statements.
+    task::TaskDescription written = description;
+    written.state.clear();
+    const task::TripleSet tree = codec_.toRdf(written);
+    for (const task::Triple& t : tree.triples()) triples.add(t);
+    for (const task::Triple& t : spec.triples.triples()) triples.add(t);
+  }
+  TaskSummary summary = store(std::move(triples), description);
+  summary.specification = std::move(spec.json);
+  return summary;
 }
 
 TaskSummary TaskService::submit(std::string_view body, std::string_view mediaType) {
@@ -425,6 +466,10 @@ std::string TaskSummary::toJson() const {
   if (!end.empty()) j["end"] = end;
   if (!message.empty()) j["message"] = message;
   j["location"] = TaskService::location(id);
+  if (!specification.empty()) {
+    const nlohmann::json spec = nlohmann::json::parse(specification, nullptr, false);
+    j["specification"] = spec.is_discarded() ? nlohmann::json(specification) : spec;
+  }
   return j.dump();
 }
 

@@ -52,9 +52,25 @@ struct TaskSummary {
   std::string rootStatus;      ///< while Executing: the root's status after the last tick
   std::string begin, end;      ///< xsd:dateTime lexical forms, empty if not yet
   std::string message;         ///< why it failed or was cancelled
+  /// Only in the reply to a submission the service specified: the explanation, a JSON
+  /// document (SubmitSpecification::json).
+  std::string specification;
   /// The JSON body of GET /tasks/{id} (one element of GET /tasks).
   std::string toJson() const;
 };
+
+/// What specifying a submitted task from the knowledge base gave (issue 7).
+struct SubmitSpecification {
+  bool found = false;
+  std::string reason;       ///< why nothing was found (the 400 reply names it)
+  std::string json;         ///< the explanation as a JSON document, for the reply
+  task::TripleSet triples;  ///< the explanation as RDF, stored with the task graph
+};
+
+/// Fills in the tree (and the combination, control mode, objects) of a task that has a context
+/// but no tree, on the submitting thread, from a snapshot of the store.
+using SubmitSpecifier =
+    std::function<SubmitSpecification(task::TaskDescription&, const storage::Snapshot&)>;
 
 /// Keeps a subscription alive; unsubscribes when destroyed.
 class Subscription {
@@ -127,8 +143,18 @@ class TaskService {
 
   static std::string location(std::string_view id) { return "/tasks/" + std::string(id); }
 
+  /// Specify tasks submitted without a tree at submission: the reply then carries the
+  /// explanation, a context that cannot be specified is InvalidInput naming why, and the task
+  /// graph is stored with its tree and explanation in one transaction. Without a specifier a
+  /// tree-less task is stored as it is (the executor's SpecifyHook may fill it in). Set it
+  /// before serving requests.
+  void setSpecifier(SubmitSpecifier specifier) { specifier_ = std::move(specifier); }
+
  private:
   TaskSummary store(task::TripleSet triples, const task::TaskDescription& description);
+  /// Specifies `description` when it has no tree and a specifier is set; "" or the JSON.
+  SubmitSpecification specifyIfNeeded(task::TaskDescription& description,
+                                      const std::string& contextPath) const;
   void validate(const task::TaskDescription& description) const;
   std::string nextId();
   void dispatch(const TaskEvent& event);
@@ -140,6 +166,7 @@ class TaskService {
   task::TaskGraphCodec codec_;
   std::mutex submitMutex_;
   std::uint64_t counter_ = 0;
+  SubmitSpecifier specifier_;
 
   struct Subscribers;
   std::shared_ptr<Subscribers> subscribers_;

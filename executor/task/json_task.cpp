@@ -118,8 +118,9 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
     throw TaskGraphError("$", std::string("not JSON: ") + e.what());
   }
   if (!j.is_object()) throw TaskGraphError("$", "a task must be a JSON object");
-  static const char* const kKeys[] = {"id",          "context",     "objects",  "actor", "place",
-                                      "controlMode", "combination", "tickRate", "tree"};
+  static const char* const kKeys[] = {"id",    "context",     "objects",     "actor",
+                                      "place", "controlMode", "combination", "tickRate",
+                                      "scene", "seed",        "tree"};
   for (const auto& [key, value] : j.items()) {
     (void)value;
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
@@ -194,6 +195,17 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
     if (!rate.is_number() || !(rate.get<double>() > 0) || rate.get<double>() > 100000)
       throw TaskGraphError("$.tickRate", "must be a rate in (0, 1e5] Hz");
     task.tickRate = rate.get<double>();
+  }
+  if (j.contains("scene")) {
+    if (!j["scene"].is_string() || j["scene"].get<std::string>().empty())
+      throw TaskGraphError("$.scene", "must be a scene file name");
+    task.scene = j["scene"].get<std::string>();
+  }
+  if (j.contains("seed")) {
+    const json& seed = j["seed"];
+    if (!seed.is_number_unsigned() || seed.get<std::uint64_t>() > 0xffffffffu)
+      throw TaskGraphError("$.seed", "must be a non-negative integer");
+    task.sceneSeed = seed.get<unsigned>();
   }
   if (j.contains("tree")) {
     bt::NodeSpec tree = r.node(j["tree"], "$.tree");

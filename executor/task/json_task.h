@@ -17,6 +17,7 @@ namespace rkg::task {
 ///   "actor": "robot_1", "place": "kitchen_table",
 ///   "controlMode": "velocity" | "waypoint", "combination": "parallel" | "sequential",
 ///   "tickRate": 1.0,
+///   "scene": "marker_pen.json", "seed": 3, // the simulator world (drivers/scenes), optional
 ///   "tree": { "type": "Sequence", "name": "root", "params": {"k": 1},
 ///             "children": [ ... ] } }     // optional: else specified from the knowledge base
 /// ```

@@ -171,6 +171,14 @@ TripleSet TaskGraphCodec::toRdf(const TaskDescription& task) const {
   if (!task.combination.empty()) out.addIri(t, vocab_.kgs("hasCombination"), task.combination);
   out.addLiteral(t, vocab_.kgs("tickRate"), formatDouble(task.tickRate), Vocabulary::xsd("double"));
   if (!task.state.empty()) out.addIri(t, vocab_.kgs("hasTaskState"), task.state);
+  if (!task.scene.empty()) {
+    const std::string frame = t + "_frame0";
+    out.addIri(t, vocab_.kb("initialFrame"), frame);
+    out.addIri(frame, type, vocab_.kb("CameraFrame"));
+    out.addLiteral(frame, vocab_.kb("sceneFile"), task.scene);
+    out.addLiteral(frame, vocab_.kb("sceneSeed"), std::to_string(task.sceneSeed),
+                   Vocabulary::xsd("integer"));
+  }
   if (!task.tree) return out;
 
   std::set<std::string> seen;
@@ -297,6 +305,20 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
     if (ec != std::errc{} || end != lex.data() + lex.size() || !(v > 0) || v > 100000)
       throw TaskGraphError(t.value, "kgs:tickRate \"" + lex + "\" is not a rate in (0, 1e5] Hz");
     task.tickRate = v;
+  }
+
+  if (const Term* frame = graph.object(t, vocab_.kb("initialFrame"));
+      frame && !frame->isLiteral()) {
+    if (const Term* file = graph.object(*frame, vocab_.kb("sceneFile")))
+      task.scene = literalOf(file, *frame, "kb:sceneFile");
+    if (const Term* seed = graph.object(*frame, vocab_.kb("sceneSeed"))) {
+      const std::string lex = literalOf(seed, *frame, "kb:sceneSeed");
+      unsigned v = 0;
+      auto [end, ec] = std::from_chars(lex.data(), lex.data() + lex.size(), v);
+      if (ec != std::errc{} || end != lex.data() + lex.size())
+        throw TaskGraphError(frame->value, "kb:sceneSeed \"" + lex + "\" is not a seed");
+      task.sceneSeed = v;
+    }
   }
 
   const Term* root = graph.object(t, vocab_.kgs("hasRootNode"));

@@ -60,7 +60,12 @@ struct TaskDescription {
   std::string controlMode;  ///< kgs:WaypointControl | kgs:VelocityControl IRI
   std::string combination;  ///< kgs:SequentialCombination | kgs:ParallelCombination IRI
   double tickRate = 1.0;    ///< Hz
-  std::string state;        ///< kgs:hasTaskState IRI (kgs:Queued when submitted)
+  /// The simulator scene the task runs in (a file name of drivers/scenes or a path) and its
+  /// jitter seed: `kb:initialFrame [a kb:CameraFrame; kb:sceneFile; kb:sceneSeed]`, as the
+  /// knowledge base's experiences record it. Empty: the robot's default world.
+  std::string scene;
+  unsigned sceneSeed = 0;
+  std::string state;  ///< kgs:hasTaskState IRI (kgs:Queued when submitted)
   std::optional<bt::NodeSpec> tree;
   /// Node name -> the node's IRI (its abstract node event). Names without an entry get
   /// `revt:<task id>_<name>` when written.

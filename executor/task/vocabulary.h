@@ -22,6 +22,8 @@ struct Namespaces {
   std::string kgs = "https://w3id.org/rkg/kgs#";
   std::string kgr = "https://w3id.org/rkg/kgr#";
   std::string revt = "https://w3id.org/rkg/revt#";
+  /// Terms of the demonstration knowledge base (ontology/kb/README.md): kb:initialFrame, ...
+  std::string kb = "https://w3id.org/rkg/kb#";
   /// Graph names: `<graphs>task/<id>` (the task graph), `<graphs>history/<id>` (its tick
   /// events), `<graphs>kb/<id>` (its abstracted experience, once it succeeded).
   std::string graphs = "https://w3id.org/rkg/graph/";
@@ -37,6 +39,7 @@ class Vocabulary {
   std::string kgs(std::string_view local) const { return ns_.kgs + std::string(local); }
   std::string kgr(std::string_view local) const { return ns_.kgr + std::string(local); }
   std::string revt(std::string_view local) const { return ns_.revt + std::string(local); }
+  std::string kb(std::string_view local) const { return ns_.kb + std::string(local); }
   static std::string sem(std::string_view local) { return std::string(kSem) + std::string(local); }
   static std::string rdf(std::string_view local) { return std::string(kRdf) + std::string(local); }
   static std::string rdfs(std::string_view local) {

@@ -263,6 +263,28 @@ TEST(JsonTask, ErrorsNameTheJsonPath) {
   EXPECT_EQ(err(R"({"tree": {"type": "A", "params": {"x": [1]}}})"),
             "$.tree.params.x: must be a string, number or boolean");
   EXPECT_EQ(requestedJsonId(R"({"id": "task_42"})"), "task_42");
+  EXPECT_EQ(err(R"({"scene": 3})"), "$.scene: must be a scene file name");
+  EXPECT_EQ(err(R"({"seed": -2})"), "$.seed: must be a non-negative integer");
+}
+
+TEST(JsonTask, SceneTravelsAsTheInitialFrame) {
+  TaskDescription t = parseJsonTask(
+      R"({"context": "grasp the pen", "scene": "marker_pen.json", "seed": 7})", kVocab, "t9");
+  EXPECT_EQ(t.scene, "marker_pen.json");
+  EXPECT_EQ(t.sceneSeed, 7u);
+  TaskGraphCodec codec;
+  const TripleSet rdf = codec.toRdf(t);
+  // As the knowledge base's experiences record it: kb:initialFrame [kb:sceneFile; kb:sceneSeed].
+  const storage::Term* frame = rdf.object(storage::Term::iri(t.iri), kVocab.kb("initialFrame"));
+  ASSERT_NE(frame, nullptr);
+  ASSERT_NE(rdf.object(*frame, kVocab.kb("sceneFile")), nullptr);
+  EXPECT_EQ(rdf.object(*frame, kVocab.kb("sceneFile"))->value, "marker_pen.json");
+  const TaskDescription back = codec.fromRdf(rdf);
+  EXPECT_EQ(back.scene, "marker_pen.json");
+  EXPECT_EQ(back.sceneSeed, 7u);
+  // A task without a scene writes no frame.
+  t.scene.clear();
+  EXPECT_EQ(codec.toRdf(t).object(storage::Term::iri(t.iri), kVocab.kb("initialFrame")), nullptr);
 }
 
 }  // namespace

@@ -1,0 +1,540 @@
+// SPDX-License-Identifier: MIT
+// The simulated workcell behind the action nodes: world lifecycle, the servo group, primitives,
+// and the one loop that advances the world between ticks.
+#include "executor/robot/robot_session.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "drivers/sim/sim_world.h"
+#include "executor/control/scenario.h"
+
+namespace rkg::robot {
+
+namespace fs = std::filesystem;
+using control::StepStatus;
+
+namespace {
+
+void stopQuietly(drivers::RobotDriver& robot) {
+  try {
+    robot.stop();
+  } catch (const std::exception&) {
+    // A faulted arm is already stopped.
+  }
+}
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+}  // namespace
+
+struct RobotSession::Impl {
+  struct Entry {
+    ActionId id = 0;
+    bool servo = false;
+    std::string node;
+    std::vector<control::ConstraintSpec> constraints;
+    ServoSettings settings;
+    std::unique_ptr<control::Action> primitive;
+    StepStatus status = StepStatus::Running;
+    std::string reason;
+    std::size_t record = 0;
+  };
+
+  SessionOptions options;
+  std::string scenesDir;
+  std::string scenePath;
+  std::unique_ptr<drivers::sim::SimWorld> world;
+  std::unique_ptr<perception::Perception> perception;
+  control::ControllerOptions controller;
+  double target = 0;  ///< world time the current period runs to
+  ActionId nextId = 1;
+  std::map<ActionId, Entry> entries;
+  std::vector<ActionRecord> records;
+  double heldExtent = 0.02;
+  long lastRecorded = -1;
+  // Gripper features last perceived while the gripper held nothing (image pixels).
+  std::map<std::string, std::vector<perception::Point2>> gripperPixels;
+  std::optional<std::array<double, 2>> gripperAxis;  ///< camera-frame x, y of the tips' midpoint
+  // The servo group: members (ids, in start order) and its controller.
+  std::vector<ActionId> members;
+  std::unique_ptr<control::ServoAction> servo;
+
+  control::ActionContext context() {
+    if (!world) throw std::runtime_error("no robot world is open");
+    return {world->arm(), world->camera(), world->clock(), *perception};
+  }
+
+  std::string resolve(const std::string& scene) const {
+    const fs::path p(scene);
+    if (p.is_absolute() || fs::exists(p)) return p.string();
+    if (fs::exists(fs::path(scenesDir) / p)) return (fs::path(scenesDir) / p).string();
+    throw std::runtime_error("scene " + scene + " not found (scenes: " + scenesDir + ")");
+  }
+
+  void addModel(const std::string& name) {
+    if (name == perception::kGripper || perception->knows(name)) return;
+    for (const perception::ObjectModel& m : options.objects)
+      if (m.name == name) return perception->addObject(m);
+    const drivers::sim::SceneObject* o = world->scene().find(name);
+    if (o == nullptr) throw std::runtime_error("object " + name + " is not in the scene");
+    perception::ObjectModel m;
+    m.name = name;
+    m.color = perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1], o->mainColor[0]);
+    perception->addObject(m);
+  }
+
+  void perceive() {
+    const drivers::Frame f = world->camera().grab();
+    perception->update(f);
+  }
+
+  /// Depth (m) of a finger tip: the farthest finger pixel just below its top edge in the image.
+  static std::optional<double> tipDepth(const cv::Mat& depth, const perception::Point2& tip) {
+    std::optional<double> best;
+    int n = 0;
+    for (int dv = 1; dv <= 4; ++dv)
+      for (int du = -2; du <= 2; ++du) {
+        const int u = static_cast<int>(std::lround(tip.u)) + du;
+        const int v = static_cast<int>(std::lround(tip.v)) + dv;
+        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+        const float z = depth.at<float>(v, u);
+        if (z <= 0 || z >= 0.3f) continue;  // the finger, not the scene behind it
+        ++n;
+        if (!best || z > *best) best = z;
+      }
+    return n >= 3 ? best : std::nullopt;
+  }
+
+  /// Remembers where the gripper's features are in the image, and the finger tips' midpoint in
+  /// the camera frame (its x, y are the gripper axis: the camera looks along the tool axis).
+  void captureGripper() {
+    const drivers::Frame f = world->camera().grab();
+    perception->update(f);
+    for (const char* p : {"grasp_point", "left_tip", "right_tip"})
+      if (auto pt = perception->point({perception::kGripper, p})) gripperPixels[p] = {*pt};
+    for (const char* l : {"finger_line", "slot"})
+      if (auto ln = perception->line({perception::kGripper, l})) gripperPixels[l] = {ln->a, ln->b};
+    const auto grasp = perception->point({perception::kGripper, "grasp_point"});
+    const auto left = perception->point({perception::kGripper, "left_tip"});
+    const auto right = perception->point({perception::kGripper, "right_tip"});
+    if (!grasp || !left || !right || f.depth.empty()) return;
+    const auto zl = tipDepth(f.depth, *left), zr = tipDepth(f.depth, *right);
+    if (!zl || !zr) return;
+    const drivers::Intrinsics k = world->camera().intrinsics();
+    const double z = (*zl + *zr) / 2;
+    gripperAxis = {(grasp->u - k.cx) / k.fx * z, (grasp->v - k.cy) / k.fy * z};
+  }
+
+  /// The pixel where the gripper axis meets depth `z` (the held object hides the fingers).
+  std::optional<perception::Point2> graspPointAt(double z) const {
+    if (!gripperAxis || !(z > 0)) return std::nullopt;
+    const drivers::Intrinsics k = world->camera().intrinsics();
+    return perception::Point2{k.cx + k.fx * (*gripperAxis)[0] / z,
+                              k.cy + k.fy * (*gripperAxis)[1] / z};
+  }
+
+  bool holding() {
+    const double g = world->arm().gripperPosition();
+    return g > 0.05 && g < 0.97;
+  }
+
+  void finish(Entry& e, StepStatus s, std::string reason, std::vector<double> error = {}) {
+    e.status = s;
+    e.reason = std::move(reason);
+    ActionRecord& r = records[e.record];
+    r.status = s;
+    r.reason = e.reason;
+    r.seconds = world ? world->clock().now() - r.begin : 0;
+    r.finalError = std::move(error);
+  }
+
+  std::vector<ActionId> runningServos() const {
+    std::vector<ActionId> ids;
+    for (const auto& [id, e] : entries)
+      if (e.servo && e.status == StepStatus::Running) ids.push_back(id);
+    return ids;
+  }
+
+  void stopGroup() {
+    if (servo) servo->halt();
+    servo.reset();
+    members.clear();
+  }
+
+  /// (Re)starts the servo group when its membership changed.
+  void regroup() {
+    const std::vector<ActionId> now = runningServos();
+    if (now == members && servo) return;
+    stopGroup();
+    if (now.empty()) return;
+    std::vector<control::ConstraintSpec> stacked;
+    control::ControllerOptions o = controller;
+    std::vector<control::MotorAxis> axes;
+    double timeout = 0;
+    for (ActionId id : now) {
+      const Entry& e = entries.at(id);
+      stacked.insert(stacked.end(), e.constraints.begin(), e.constraints.end());
+      for (control::MotorAxis a : e.settings.axes)
+        if (std::find(axes.begin(), axes.end(), a) == axes.end()) axes.push_back(a);
+      if (e.settings.timeout) timeout = std::max(timeout, *e.settings.timeout);
+    }
+    if (!axes.empty()) o.axes = axes;
+    if (timeout > 0) o.timeout = timeout;
+    servo = std::make_unique<control::ServoAction>(context(), std::move(stacked), o);
+    members = now;
+    servo->start();
+  }
+
+  /// The rows of each member in the stacked error.
+  void finishGroup(StepStatus s, const std::string& reason) {
+    const std::vector<double> error = servo->report().error;
+    std::size_t row = 0;
+    for (ActionId id : members) {
+      Entry& e = entries.at(id);
+      std::vector<double> mine;
+      for (const control::ConstraintSpec& c : e.constraints) {
+        const std::size_t n = static_cast<std::size_t>(control::constraintRows(c.type));
+        for (std::size_t k = 0; k < n && row + k < error.size(); ++k)
+          mine.push_back(error[row + k]);
+        row += n;
+      }
+      finish(e, s, reason, std::move(mine));
+    }
+    servo.reset();
+    members.clear();
+    stopQuietly(world->arm());
+  }
+
+  /// One control step of everything running; false when nothing runs.
+  bool stepOnce() {
+    bool busy = false;
+    try {
+      regroup();
+      if (servo) {
+        busy = true;
+        const StepStatus s = servo->step();
+        if (s != StepStatus::Running) finishGroup(s, servo->reason());
+      }
+    } catch (const std::exception& e) {
+      if (servo || !members.empty()) {
+        for (ActionId id : members) finish(entries.at(id), StepStatus::Failure, e.what());
+        servo.reset();
+        members.clear();
+      }
+      for (ActionId id : runningServos()) finish(entries.at(id), StepStatus::Failure, e.what());
+      stopQuietly(world->arm());
+    }
+    for (auto& [id, e] : entries) {
+      if (e.servo || e.status != StepStatus::Running) continue;
+      busy = true;
+      try {
+        const StepStatus s = e.primitive->step();
+        if (s != StepStatus::Running) finish(e, s, e.primitive->reason());
+      } catch (const std::exception& ex) {
+        stopQuietly(world->arm());
+        finish(e, StepStatus::Failure, ex.what());
+      }
+    }
+    return busy;
+  }
+
+  void record() {
+    if (options.recordDir.empty() || !world) return;
+    const drivers::Frame f = world->camera().grab();
+    if (f.sequence == lastRecorded || f.color.empty()) return;
+    lastRecorded = f.sequence;
+    char name[32];
+    std::snprintf(name, sizeof name, "%05ld.png", f.sequence);
+    cv::imwrite((fs::path(options.recordDir) / name).string(), f.color);
+  }
+
+  void haltAll() {
+    stopGroup();
+    for (auto& [id, e] : entries) {
+      if (e.status != StepStatus::Running) continue;
+      if (e.primitive) e.primitive->halt();
+      finish(e, StepStatus::Failure, "halted");
+    }
+    if (world) stopQuietly(world->arm());
+  }
+};
+
+RobotSession::RobotSession(SessionOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->scenesDir = options.scenesDir.empty() ? control::defaultScenesDir() : options.scenesDir;
+  impl_->controller = options.controller;
+  impl_->options = std::move(options);
+}
+
+RobotSession::~RobotSession() = default;
+
+void RobotSession::openScene(const std::string& scene, unsigned seed) {
+  Impl& m = *impl_;
+  m.haltAll();
+  m.entries.clear();
+  m.records.clear();
+  m.members.clear();
+  m.servo.reset();
+  m.perception.reset();
+  m.world.reset();
+  const std::string path = m.resolve(scene);
+  drivers::sim::WorldOptions wo;
+  wo.seed = seed;
+  try {
+    m.world = std::make_unique<drivers::sim::SimWorld>(drivers::sim::Scene::load(path), wo);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("scene " + scene + ": " + e.what());
+  }
+  m.scenePath = path;
+  m.perception = std::make_unique<perception::Perception>(std::vector<perception::ObjectModel>{});
+  m.target = m.world->clock().now();
+  m.lastRecorded = -1;
+  m.gripperPixels.clear();
+  m.heldExtent = 0.02;
+  if (!m.options.recordDir.empty()) fs::create_directories(m.options.recordDir);
+  m.captureGripper();
+}
+
+bool RobotSession::isOpen() const { return impl_->world != nullptr; }
+const std::string& RobotSession::scenePath() const { return impl_->scenePath; }
+
+std::vector<std::string> RobotSession::objectNames(const bt::NodeSpec& tree) {
+  std::vector<std::string> names;
+  auto note = [&](const std::string& n) {
+    if (!n.empty() && n != perception::kGripper &&
+        std::find(names.begin(), names.end(), n) == names.end())
+      names.push_back(n);
+  };
+  auto walk = [&](auto& self, const bt::NodeSpec& n) -> void {
+    if (const std::string* p = n.params.find("points"))
+      for (const std::string& w : words(*p))
+        if (const auto dot = w.find('.'); dot != std::string::npos && dot > 0)
+          note(w.substr(0, dot));
+    if (const std::string* o = n.params.find("object")) note(*o);
+    for (const bt::NodeSpec& c : n.children) self(self, c);
+  };
+  walk(walk, tree);
+  return names;
+}
+
+std::string RobotSession::chooseScene(const task::TaskDescription& task) const {
+  const Impl& m = *impl_;
+  if (!task.scene.empty()) return task.scene;
+  const std::vector<std::string> names =
+      task.tree ? objectNames(*task.tree) : std::vector<std::string>{};
+  auto fits = [&](const std::string& path) {
+    try {
+      const drivers::sim::Scene s = drivers::sim::Scene::load(path);
+      for (const std::string& n : names)
+        if (s.find(n) == nullptr) return false;
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  std::string fallback;
+  try {
+    fallback = m.resolve(m.options.defaultScene);
+    if (fits(fallback)) return fallback;
+  } catch (const std::exception&) {
+    fallback.clear();
+  }
+  std::vector<fs::path> files;
+  if (fs::is_directory(m.scenesDir))
+    for (const auto& e : fs::directory_iterator(m.scenesDir))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files)
+    if (fits(f.string())) return f.string();
+  if (!fallback.empty()) return fallback;
+  throw std::runtime_error("no scene has every object of the task");
+}
+
+drivers::sim::SimWorld& RobotSession::world() {
+  if (!impl_->world) throw std::runtime_error("no robot world is open");
+  return *impl_->world;
+}
+
+double RobotSession::now() const { return impl_->world ? impl_->world->clock().now() : 0; }
+long RobotSession::simSteps() const {
+  return impl_->world ? static_cast<long>(impl_->world->clock().ticks()) : 0;
+}
+std::string RobotSession::heldObject() const {
+  return impl_->world ? impl_->world->arm().heldObject() : std::string();
+}
+bool RobotSession::isInside(const std::string& object, const std::string& container) const {
+  return impl_->world && impl_->world->scene().isInside(object, container) &&
+         impl_->world->arm().heldObject() != object;
+}
+void RobotSession::setControllerDefaults(const control::ControllerOptions& options) {
+  impl_->options.controller = options;
+  impl_->controller = options;
+}
+const control::ControllerOptions& RobotSession::controllerDefaults() const {
+  return impl_->options.controller;
+}
+void RobotSession::setObjectModels(std::vector<perception::ObjectModel> models) {
+  impl_->options.objects = std::move(models);
+}
+void RobotSession::setRecordDir(std::string dir) { impl_->options.recordDir = std::move(dir); }
+
+void RobotSession::beginTask(const task::TaskDescription& task) {
+  Impl& m = *impl_;
+  openScene(chooseScene(task), task.sceneSeed);
+  m.controller = m.options.controller;
+  const std::string& mode = task.controlMode;
+  if (mode.size() >= 15 && mode.ends_with("WaypointControl"))
+    m.controller.mode = control::ControlMode::Waypoint;
+  else if (mode.ends_with("VelocityControl"))
+    m.controller.mode = control::ControlMode::Velocity;
+  if (task.tree)
+    for (const std::string& n : objectNames(*task.tree)) m.addModel(n);
+}
+
+void RobotSession::advance(std::chrono::nanoseconds period) {
+  advanceSeconds(std::chrono::duration<double>(period).count());
+}
+
+void RobotSession::advanceSeconds(double seconds) {
+  Impl& m = *impl_;
+  if (!m.world) return;
+  drivers::SimClock& clock = m.world->clock();
+  m.target += seconds;
+  const double controlPeriod = m.controller.mode == control::ControlMode::Velocity
+                                   ? 1.0 / std::max(1.0, m.controller.rate)
+                                   : 0.01;
+  while (clock.now() + 1e-9 < m.target) {
+    const bool busy = m.stepOnce();
+    m.record();
+    const double left = m.target - clock.now();
+    if (left <= 1e-9) break;
+    clock.sleepFor(busy ? std::min(controlPeriod, left) : left);
+  }
+}
+
+void RobotSession::endTask(const task::TaskDescription&, bool) { impl_->haltAll(); }
+
+RobotSession::ActionId RobotSession::startServo(std::string node,
+                                                std::vector<control::ConstraintSpec> constraints,
+                                                ServoSettings settings) {
+  Impl& m = *impl_;
+  (void)m.context();
+  const bool held = m.holding();
+  if (!held) m.captureGripper();
+  std::string description;
+  for (control::ConstraintSpec& c : constraints) {
+    // The depth of the constraint's object, where a held object is to go.
+    std::optional<double> targetDepth;
+    for (control::Operand* op : {&c.first, &c.second})
+      if (op->feature && op->feature->object != perception::kGripper) {
+        m.addModel(op->feature->object);
+        if (held && !targetDepth) {
+          m.perceive();
+          targetDepth = m.perception->depth(op->feature->object, 0.5);
+        }
+      }
+    for (control::Operand* op : {&c.first, &c.second}) {
+      if (!held || !op->feature || op->feature->object != perception::kGripper) continue;
+      const auto it = m.gripperPixels.find(op->feature->feature);
+      if (it == m.gripperPixels.end() || it->second.size() != (op->isLine ? 2u : 1u)) continue;
+      // Fixed pixels: where the gripper axis meets the target's depth, and lines (slot,
+      // finger line) through that point in their remembered direction.
+      std::vector<perception::Point2> px = it->second;
+      const auto grasp = m.gripperPixels.find("grasp_point");
+      const auto at = targetDepth ? m.graspPointAt(*targetDepth) : std::nullopt;
+      if (at && grasp != m.gripperPixels.end()) {
+        const double du = at->u - grasp->second[0].u, dv = at->v - grasp->second[0].v;
+        for (perception::Point2& p : px) p = {p.u + du, p.v + dv};
+      }
+      op->pixels = std::move(px);
+      op->feature.reset();
+    }
+    description += (description.empty() ? "" : " || ") + c.describe();
+  }
+  Impl::Entry e;
+  e.id = m.nextId++;
+  e.servo = true;
+  e.node = std::move(node);
+  e.constraints = std::move(constraints);
+  e.settings = std::move(settings);
+  e.record = m.records.size();
+  m.records.push_back({e.node, description, StepStatus::Running, {}, now(), 0, {}});
+  const ActionId id = e.id;
+  m.entries.emplace(id, std::move(e));
+  return id;
+}
+
+RobotSession::ActionId RobotSession::startPrimitive(std::string node, std::string description,
+                                                    const PrimitiveFactory& make) {
+  Impl& m = *impl_;
+  Impl::Entry e;
+  e.id = m.nextId++;
+  e.node = std::move(node);
+  e.primitive = make(m.context());
+  e.primitive->start();
+  e.record = m.records.size();
+  m.records.push_back({e.node, std::move(description), StepStatus::Running, {}, now(), 0, {}});
+  const ActionId id = e.id;
+  m.entries.emplace(id, std::move(e));
+  return id;
+}
+
+RobotSession::ActionState RobotSession::state(ActionId id) const {
+  const auto it = impl_->entries.find(id);
+  if (it == impl_->entries.end()) return {StepStatus::Failure, "the robot world was reset"};
+  return {it->second.status, it->second.reason};
+}
+
+void RobotSession::halt(ActionId id) {
+  Impl& m = *impl_;
+  const auto it = m.entries.find(id);
+  if (it == m.entries.end()) return;
+  Impl::Entry& e = it->second;
+  if (e.status == StepStatus::Running) {
+    if (e.servo) {
+      // The group restarts without this node at the next control step; stop the arm now.
+      m.stopGroup();
+    } else {
+      e.primitive->halt();
+    }
+    if (m.world) stopQuietly(m.world->arm());
+    m.finish(e, StepStatus::Failure, "halted");
+  }
+  m.entries.erase(it);
+}
+
+const std::vector<ActionRecord>& RobotSession::records() const { return impl_->records; }
+
+bool RobotSession::holding() {
+  if (!impl_->world) return false;
+  return impl_->holding();
+}
+
+std::optional<double> RobotSession::objectHeight(const std::string& object) {
+  Impl& m = *impl_;
+  if (!m.world) return std::nullopt;
+  m.addModel(object);
+  m.perceive();
+  const auto top = m.perception->depth(object, 0.1);
+  const auto around = m.perception->surroundDepth(object);
+  if (!top || !around || *around <= *top) return std::nullopt;
+  return *around - *top;
+}
+
+double RobotSession::heldExtent() const { return impl_->heldExtent; }
+void RobotSession::setHeldExtent(double metres) { impl_->heldExtent = metres; }
+
+}  // namespace rkg::robot
