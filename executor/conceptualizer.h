@@ -63,8 +63,15 @@ struct WriterStats {
   std::uint64_t quads = 0;
   /// Microseconds from EventBatch::created to the commit that made it visible, per batch.
   std::vector<std::uint32_t> latencyMicros;
+  /// Wall-clock microseconds of each commit (write transaction opened to committed).
+  std::vector<std::uint32_t> commitMicros;
+  /// CPU time the committing thread spent in commits, split by phase (seconds): opening the
+  /// transaction, encoding terms (dictionary), inserting quads, and COMMIT (the WAL write).
+  double cpuBegin = 0, cpuEncode = 0, cpuInsert = 0, cpuCommit = 0;
   /// The q-quantile (0..1) of latencyMicros, 0 when empty.
   double latencyQuantile(double q) const;
+  /// The q-quantile (0..1) of commitMicros, 0 when empty.
+  double commitQuantile(double q) const;
 };
 
 /// Writes batches into a QuadStore. `PerTick`: each submit() commits one transaction on the

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // StoreEventWriter: tick batches into the quad store, per tick or group-committed by a
 // writer thread, with term ids of each task's shared terms cached between commits.
+#include <time.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <exception>
-#include <map>
 #include <mutex>
 #include <thread>
 #include <tuple>
@@ -15,10 +16,33 @@
 namespace rkg::executor {
 
 namespace {
+
+/// A backlog commits in steps of at most this many ticks instead of one ever-growing
+/// transaction (the latency of the ticks behind it is bounded by one step).
 constexpr std::size_t kMaxBatchesPerCommit = 256;
+/// Shared tables of this many tasks keep their ids (one runs at a time; a few may overlap).
+constexpr std::size_t kCachedTables = 8;
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+std::uint32_t micros(std::chrono::steady_clock::duration d) {
+  return static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(d).count());
+}
+
 }  // namespace
 
 struct StoreEventWriter::Impl {
+  /// The ids of one task's shared terms.
+  struct Table {
+    std::shared_ptr<const SharedTerms> terms;
+    std::vector<storage::TermId> ids;
+  };
+
   storage::QuadStore& store;
   Mode mode;
   mutable std::mutex mutex;
@@ -28,79 +52,100 @@ struct StoreEventWriter::Impl {
   bool stopping = false;
   std::exception_ptr failure;
   WriterStats stats;
-  // Ids of shared terms, per table (kept alive by the shared_ptr); only committed ids.
-  std::map<const SharedTerms*,
-           std::pair<std::shared_ptr<const SharedTerms>, std::vector<storage::TermId>>>
-      cache;
   std::thread thread;
+
+  // Touched only by the committing thread (the writer thread, or a PerTick submitter under
+  // the mutex). `cache` holds ids from committed transactions only; `fresh` the ids interned
+  // by the transaction in progress.
+  std::vector<Table> cache, fresh;
+  std::vector<storage::Quad> quads;
+  std::vector<storage::TermId> local;
 
   Impl(storage::QuadStore& s, Mode m) : store(s), mode(m) {}
 
-  /// Writes `batches` in one transaction. Called with the mutex released.
-  std::uint64_t commit(std::deque<EventBatch>& batches) {
+  const std::vector<storage::TermId>& sharedIds(const EventBatch& b, storage::WriteTxn& txn) {
+    for (const Table& t : cache)
+      if (t.terms == b.shared) return t.ids;
+    for (const Table& t : fresh)
+      if (t.terms == b.shared) return t.ids;
+    Table t{b.shared, {}};
+    t.ids.reserve(b.shared->terms.size());
+    for (const storage::Term& term : b.shared->terms) t.ids.push_back(txn.intern(term));
+    fresh.push_back(std::move(t));
+    return fresh.back().ids;
+  }
+
+  /// What one commit did, accounted into `stats` under the mutex.
+  struct Commit {
+    std::uint64_t quads = 0;
+    std::chrono::steady_clock::time_point start, end;
+    double cpu[4] = {};  // begin, encode, insert, commit
+  };
+
+  /// Writes `batches` in one transaction.
+  Commit commit(const std::deque<EventBatch>& batches) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuSeconds();
     auto txn = store.write();
-    std::vector<storage::Quad> quads;  // sorted before insertion, for B-tree locality
-    std::map<const SharedTerms*, std::vector<storage::TermId>> fresh;
+    const double c1 = threadCpuSeconds();
+    quads.clear();
+    fresh.clear();
     for (const EventBatch& b : batches) {
-      const SharedTerms* key = b.shared.get();
-      std::vector<storage::TermId>* ids = nullptr;
-      auto it = cache.find(key);
-      if (it != cache.end()) {
-        ids = &it->second.second;
-      } else {
-        auto f = fresh.find(key);
-        if (f == fresh.end()) {
-          std::vector<storage::TermId> v;
-          v.reserve(b.shared->terms.size());
-          for (const storage::Term& t : b.shared->terms) v.push_back(txn.intern(t));
-          f = fresh.emplace(key, std::move(v)).first;
-        }
-        ids = &f->second;
-      }
-      std::vector<storage::TermId> local;
-      local.reserve(b.local.size());
+      const std::vector<storage::TermId>& ids = sharedIds(b, txn);
+      local.clear();
       for (const storage::Term& t : b.local) local.push_back(txn.intern(t));
+      const storage::TermId g = ids[0];
       auto id = [&](EventBatch::Ref r) {
-        return (r & EventBatch::kLocal) ? local[r & ~EventBatch::kLocal] : (*ids)[r];
+        return (r & EventBatch::kLocal) ? local[r & ~EventBatch::kLocal] : ids[r];
       };
-      const storage::TermId g = (*ids)[0];
       for (const auto& t : b.triples) quads.push_back({id(t[0]), id(t[1]), id(t[2]), g});
     }
+    // SPOG order: neighbouring inserts touch the same B-tree pages.
     std::sort(quads.begin(), quads.end(), [](const storage::Quad& a, const storage::Quad& b) {
       return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
     });
+    const double c2 = threadCpuSeconds();
     for (const storage::Quad& q : quads) txn.insert(q);
+    const double c3 = threadCpuSeconds();
     txn.commit();
-    for (auto& [key, ids] : fresh) {
-      for (const EventBatch& b : batches) {
-        if (b.shared.get() == key) {
-          if (cache.size() > 8) cache.clear();
-          cache.emplace(key, std::make_pair(b.shared, std::move(ids)));
-          break;
-        }
-      }
+    const double c4 = threadCpuSeconds();
+    for (Table& t : fresh) {
+      if (cache.size() >= kCachedTables) cache.erase(cache.begin());
+      cache.push_back(std::move(t));
     }
-    return quads.size();
+    fresh.clear();
+    return {quads.size(),
+            wall0,
+            std::chrono::steady_clock::now(),
+            {c1 - c0, c2 - c1, c3 - c2, c4 - c3}};
   }
 
-  void account(const std::deque<EventBatch>& batches, std::uint64_t quads) {
-    const auto now = std::chrono::steady_clock::now();
+  void account(const std::deque<EventBatch>& batches, const Commit& c) {
+    stats.cpuBegin += c.cpu[0];
+    stats.cpuEncode += c.cpu[1];
+    stats.cpuInsert += c.cpu[2];
+    stats.cpuCommit += c.cpu[3];
+    stats.commitMicros.push_back(micros(c.end - c.start));
     stats.commits += 1;
     stats.batches += batches.size();
-    stats.quads += quads;
-    for (const EventBatch& b : batches)
-      stats.latencyMicros.push_back(static_cast<std::uint32_t>(
-          std::chrono::duration_cast<std::chrono::microseconds>(now - b.created).count()));
+    stats.quads += c.quads;
+    for (const EventBatch& b : batches) stats.latencyMicros.push_back(micros(c.end - b.created));
+  }
+
+  void forgetIds() {
+    cache.clear();
+    fresh.clear();
   }
 
   void run() {
     std::unique_lock lock(mutex);
+    std::deque<EventBatch> batches;
     for (;;) {
       wake.wait(lock, [&] { return stopping || !pending.empty(); });
       if (pending.empty()) return;
-      // At most kMaxBatchesPerCommit ticks per transaction, so a backlog commits in bounded
-      // steps instead of one ever-growing transaction.
-      std::deque<EventBatch> batches;
+      // Latency first: whatever is pending when the writer becomes free is committed at once,
+      // so a quiet writer commits every tick and a busy one groups the ticks that waited.
+      batches.clear();
       if (pending.size() <= kMaxBatchesPerCommit) {
         batches.swap(pending);
       } else {
@@ -111,20 +156,20 @@ struct StoreEventWriter::Impl {
       }
       busy = true;
       lock.unlock();
-      std::uint64_t quads = 0;
       std::exception_ptr error;
+      Commit done;
       try {
-        quads = commit(batches);
+        done = commit(batches);
       } catch (...) {
         error = std::current_exception();
-        cache.clear();
+        forgetIds();
       }
       lock.lock();
       busy = false;
       if (error) {
         if (!failure) failure = error;
       } else {
-        account(batches, quads);
+        account(batches, done);
       }
       idle.notify_all();
     }
@@ -155,7 +200,7 @@ void StoreEventWriter::submit(EventBatch batch) {
     try {
       impl_->account(one, impl_->commit(one));
     } catch (...) {
-      impl_->cache.clear();
+      impl_->forgetIds();
       throw;
     }
     return;

@@ -328,6 +328,8 @@ int main(int argc, char** argv) {
         "(%.1f quads/tick)\n"
         "  tick (with conceptualization) p50 %.1f us, p99 %.1f us, max %.1f us\n"
         "  tick-to-commit p50 %.2f ms, p99 %.2f ms, max %.2f ms\n"
+        "  commit (transaction open to committed) p50 %.2f ms, p99 %.2f ms; writer CPU %.3f s: "
+        "begin %.3f, encode %.3f, insert %.3f (%.2f us/quad), COMMIT %.3f (%.3f ms/commit)\n"
         "  readers: %zu queries (%.0f/s), %llu rows, %llu failures, latency p50 %.2f ms, p99 %.2f "
         "ms\n"
         "  process CPU %.2f s (%.0f%% of one core); load average %s\n",
@@ -341,7 +343,11 @@ int main(int argc, char** argv) {
         s.batches ? static_cast<double>(s.quads) / static_cast<double>(s.batches) : 0.0,
         quantile(tickNanos, 0.5) / 1000, quantile(tickNanos, 0.99) / 1000,
         quantile(tickNanos, 1.0) / 1000, s.latencyQuantile(0.5) / 1000,
-        s.latencyQuantile(0.99) / 1000, s.latencyQuantile(1.0) / 1000, queryMicros.size(),
+        s.latencyQuantile(0.99) / 1000, s.latencyQuantile(1.0) / 1000, s.commitQuantile(0.5) / 1000,
+        s.commitQuantile(0.99) / 1000, s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit,
+        s.cpuBegin, s.cpuEncode, s.cpuInsert,
+        s.quads ? 1e6 * s.cpuInsert / static_cast<double>(s.quads) : 0.0, s.cpuCommit,
+        s.commits ? 1e3 * s.cpuCommit / static_cast<double>(s.commits) : 0.0, queryMicros.size(),
         static_cast<double>(queryMicros.size()) / elapsed,
         static_cast<unsigned long long>(rows.load()),
         static_cast<unsigned long long>(failures.load()), quantile(queryMicros, 0.5) / 1000,
@@ -351,12 +357,13 @@ int main(int argc, char** argv) {
         "\"quads_per_s\": %.1f, \"tick_p50_us\": %.1f, \"tick_p99_us\": %.1f, "
         "\"commit_latency_p50_ms\": %.3f, \"commit_latency_p99_ms\": %.3f, "
         "\"commit_latency_max_ms\": %.3f, \"queries\": %zu, \"query_p99_ms\": %.3f, "
-        "\"cpu_s\": %.2f}\n",
+        "\"writer_cpu_s\": %.3f, \"cpu_s\": %.2f}\n",
         static_cast<unsigned long long>(s.batches), elapsed, ticksPerSecond,
         static_cast<double>(s.commits) / elapsed, static_cast<double>(s.quads) / elapsed,
         quantile(tickNanos, 0.5) / 1000, quantile(tickNanos, 0.99) / 1000,
         s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
-        s.latencyQuantile(1.0) / 1000, queryMicros.size(), quantile(queryMicros, 0.99) / 1000, cpu);
+        s.latencyQuantile(1.0) / 1000, queryMicros.size(), quantile(queryMicros, 0.99) / 1000,
+        s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, cpu);
     if (s.batches != ticks) {
       std::fprintf(stderr, "expected %llu ticks, the writer committed %llu\n",
                    static_cast<unsigned long long>(ticks),
