@@ -27,6 +27,45 @@ std::future<void> WriterQueue::submit(Write write) {
   return f;
 }
 
+void WriterQueue::run(Write write) {
+  std::future<void> f;
+  {
+    std::unique_lock lock(mu_);
+    if (stopping_) throw WriterStopped();
+    if (busy_ || !queue_.empty()) {
+      Item item{std::move(write), {}};
+      f = item.done.get_future();
+      queue_.push_back(std::move(item));
+      lock.unlock();
+      wake_.notify_one();
+      f.get();
+      return;
+    }
+    busy_ = true;
+  }
+  std::deque<Item> batch;
+  batch.push_back(Item{std::move(write), {}});
+  f = batch.front().done.get_future();
+  try {
+    runBatch(batch);
+  } catch (...) {
+    finishBatch();
+    throw;
+  }
+  finishBatch();
+  f.get();
+}
+
+void WriterQueue::finishBatch() {
+  bool more;
+  {
+    std::lock_guard lock(mu_);
+    busy_ = false;
+    more = !queue_.empty() || stopping_;
+  }
+  if (more) wake_.notify_all();
+}
+
 void WriterQueue::stop() {
   {
     std::lock_guard lock(mu_);
@@ -48,14 +87,17 @@ void WriterQueue::loop() {
     std::deque<Item> batch;
     {
       std::unique_lock lock(mu_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      wake_.wait(lock, [&] { return !busy_ && (stopping_ || !queue_.empty()); });
       if (queue_.empty()) return;  // stopping and drained
+      busy_ = true;
       while (!queue_.empty() && static_cast<int>(batch.size()) < maxBatch_) {
         batch.push_back(std::move(queue_.front()));
         queue_.pop_front();
       }
     }
     runBatch(batch);
+    std::lock_guard lock(mu_);
+    busy_ = false;
   }
 }
 

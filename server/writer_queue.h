@@ -49,8 +49,10 @@ class WriterQueue {
   /// Queues a write. The future becomes ready once it is durable (committed) or failed; it
   /// then holds the write's exception, or a StorageError if the commit failed.
   std::future<void> submit(Write write);
-  /// submit() and wait.
-  void run(Write write) { submit(std::move(write)).get(); }
+  /// Runs a write and waits until it is durable, rethrowing its exception. When the writer
+  /// is idle the write runs (and commits) on the calling thread: a lone client pays no
+  /// thread hand-off. Otherwise it queues and shares the next group commit.
+  void run(Write write);
   /// Refuses new writes (WriterStopped), commits what is queued and joins the thread.
   void stop();
   Stats stats() const;
@@ -62,6 +64,8 @@ class WriterQueue {
   };
   void loop();
   void runBatch(std::deque<Item>& batch);
+  /// After a batch: lets the writer thread take what queued meanwhile.
+  void finishBatch();
 
   storage::QuadStore& store_;
   const int maxBatch_;
@@ -69,6 +73,7 @@ class WriterQueue {
   std::condition_variable wake_;
   std::deque<Item> queue_;
   bool stopping_ = false;
+  bool busy_ = false;  ///< a batch runs (on the writer thread or a caller of run())
   Stats stats_;
   std::thread thread_;
 };

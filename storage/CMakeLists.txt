@@ -10,5 +10,6 @@ add_library(rkg_storage
   quad_store.cpp
   bulk_loader.cpp
   detail/sqlite.cpp
+  detail/wal_vfs.cpp
 )
 target_link_libraries(rkg_storage PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::SERD PkgConfig::XXHASH)

@@ -4,9 +4,12 @@
 
 #include <xxhash.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 
 #include "storage/detail/connection.h"
+#include "storage/detail/wal_vfs.h"
 
 namespace rkg::storage {
 
@@ -112,7 +115,8 @@ std::int64_t termHash(std::string_view key) {
 }
 
 Connection::Connection(const std::string& path, const StoreOptions& options, bool writer)
-    : db(path, options.readOnly), writer_(writer) {
+    : db(path, options.readOnly, writer && !options.readOnly ? walBufferVfsName() : nullptr),
+      writer_(writer) {
   db.exec("PRAGMA cache_size=-" + std::to_string(options.cacheMiB * 1024));
   if (writer && options.unjournaled) {
     db.exec("PRAGMA journal_mode=OFF");
@@ -120,6 +124,8 @@ Connection::Connection(const std::string& path, const StoreOptions& options, boo
   } else if (writer) {
     db.exec("PRAGMA journal_mode=WAL");
     db.exec(options.synchronousFull ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+    // A log that grew while readers pinned it shrinks back when it restarts.
+    db.exec("PRAGMA journal_size_limit=67108864");
   }
   if (writer) {
     db.exec("PRAGMA threads=2");  // lets CREATE INDEX sort on a second core
@@ -234,10 +240,114 @@ std::optional<TermId> Connection::lookup(const TermView& t) {
   return found;
 }
 
+Checkpointer::Checkpointer(ConnectionPool& pool, const StoreOptions& options)
+    : pool_(pool),
+      threshold_(options.backgroundCheckpointPages),
+      hardLimit_(std::max(options.checkpointHardLimitPages, options.backgroundCheckpointPages)),
+      synchronousFull_(options.synchronousFull),
+      thread_([this] { loop(); }) {}
+
+Checkpointer::~Checkpointer() {
+  {
+    std::lock_guard lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Checkpointer::attach(sqlite3* writer) {
+  sqlite3_wal_hook(writer, &Checkpointer::onCommit, this);
+}
+
+int Checkpointer::onCommit(void* arg, sqlite3* db, const char* schema, int logPages) {
+  auto* self = static_cast<Checkpointer*>(arg);
+  self->lastLogPages_.store(static_cast<std::uint64_t>(logPages), std::memory_order_relaxed);
+  self->commits_.fetch_add(1, std::memory_order_relaxed);
+  if (logPages >= self->hardLimit_) {
+    // The background thread falls behind (or readers pin the log): copy what we can here.
+    sqlite3_wal_checkpoint_v2(db, schema, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+    self->inlineRuns_.fetch_add(1, std::memory_order_relaxed);
+    return SQLITE_OK;
+  }
+  // One wake-up per request: commits between the request and the run cost an atomic load.
+  if (logPages >= self->threshold_ && !self->pending_.exchange(true)) {
+    {
+      std::lock_guard lock(self->mu_);
+      self->requested_ = true;
+    }
+    self->cv_.notify_one();
+  }
+  return SQLITE_OK;
+}
+
+void Checkpointer::loop() {
+  std::unique_ptr<Db> db;
+  for (;;) {
+    {
+      std::unique_lock lock(mu_);
+      cv_.wait(lock, [&] { return stop_ || requested_; });
+      if (stop_) return;
+      requested_ = false;
+    }
+    std::uint64_t commitsBefore = commits_.load();
+    try {
+      if (!db) {
+        db = std::make_unique<Db>(pool_.path_, false);
+        db->exec(synchronousFull_ ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+      }
+      int logPages = 0, copied = 0;
+      // The bulk of the copy, concurrent with commits and readers.
+      sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages, &copied);
+      {
+        // The tail: with the writer role held no commit lands meanwhile, so the log is copied
+        // to its end and the next commit restarts it (when no reader still reads old frames).
+        pool_.acquireWriterFirst();
+        struct Release {
+          ConnectionPool& p;
+          ~Release() { p.releaseWriter(); }
+        } release{pool_};
+        int copiedAll = 0;
+        sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages,
+                                  &copiedAll);
+        if (copiedAll > copied) copied = copiedAll;
+      }
+      runs_.fetch_add(1, std::memory_order_relaxed);
+      if (copied > 0) pagesCopied_.fetch_add(static_cast<std::uint64_t>(copied));
+    } catch (const StorageError&) {
+      db.reset();  // retried on the next request; the hard limit still bounds the log
+    }
+    // Readers may pin the log so that a run copies little: do not spin on every commit.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    pending_.store(false);
+    // Commits that came during the run or the pause asked for nothing: look at them now, or a
+    // burst that ended meanwhile would leave its tail in the log until the next commit.
+    if (commits_.load() != commitsBefore &&
+        lastLogPages_.load() >= static_cast<std::uint64_t>(threshold_) &&
+        !pending_.exchange(true)) {
+      std::lock_guard lock(mu_);
+      requested_ = true;
+    }
+  }
+}
+
+CheckpointStats Checkpointer::stats() const {
+  CheckpointStats s;
+  s.runs = runs_.load();
+  s.inlineRuns = inlineRuns_.load();
+  s.pagesCopied = pagesCopied_.load();
+  s.lastLogPages = lastLogPages_.load();
+  return s;
+}
+
 ConnectionPool::ConnectionPool(std::string path, StoreOptions options)
     : path_(std::move(path)), options_(options) {
   if (!options_.readOnly) {
     writer_ = std::make_unique<Connection>(path_, options_, true);
+    if (options_.backgroundCheckpointPages > 0) {
+      checkpointer_ = std::make_unique<Checkpointer>(*this, options_);
+      checkpointer_->attach(writer_->db.get());
+    }
   } else if (!std::filesystem::exists(path_)) {
     throw StorageError("cannot open " + path_ + " read-only: no such file");
   }
@@ -270,9 +380,17 @@ void ConnectionPool::releaseReader(Connection* c) {
 Connection* ConnectionPool::acquireWriter() {
   if (!writer_) throw StorageError("the store is open read-only");
   std::unique_lock lock(mutex_);
-  writerCv_.wait(lock, [&] { return !writerBusy_; });
+  writerCv_.wait(lock, [&] { return !writerBusy_ && firstWaiters_ == 0; });
   writerBusy_ = true;
   return writer_.get();
+}
+
+void ConnectionPool::acquireWriterFirst() {
+  std::unique_lock lock(mutex_);
+  ++firstWaiters_;
+  writerCv_.wait(lock, [&] { return !writerBusy_; });
+  --firstWaiters_;
+  writerBusy_ = true;
 }
 
 void ConnectionPool::releaseWriter() {
@@ -280,7 +398,7 @@ void ConnectionPool::releaseWriter() {
     std::lock_guard lock(mutex_);
     writerBusy_ = false;
   }
-  writerCv_.notify_one();
+  writerCv_.notify_all();
 }
 
 }  // namespace detail
@@ -580,6 +698,8 @@ ReadTxn QuadStore::read() const { return ReadTxn(pool_, pool_->acquireReader());
 WriteTxn QuadStore::write() { return WriteTxn(pool_); }
 
 const std::string& QuadStore::path() const { return pool_->path_; }
+
+CheckpointStats QuadStore::checkpointStats() const { return pool_->checkpointStats(); }
 
 void QuadStore::makeDurable() {
   Connection* c = pool_->acquireWriter();

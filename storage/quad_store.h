@@ -48,6 +48,21 @@ struct StoreOptions {
   /// For building a brand-new file only: no journal and no fsync until `makeDurable()`.
   /// A crash meanwhile can corrupt the file, so callers build under a temporary name.
   bool unjournaled = false;
+  /// WAL checkpoints run on a background thread (its own connection) once the log holds
+  /// this many pages, so commits never copy pages back or fsync the main file. 0: SQLite's
+  /// automatic checkpoint inside the committing call (every 1000 pages), as before.
+  int backgroundCheckpointPages = 2000;
+  /// Safety net when background checkpoints cannot keep up: at this many log pages the
+  /// committing call checkpoints itself (passive: it never waits for readers).
+  int checkpointHardLimitPages = 32000;
+};
+
+/// Counts of the background checkpointer (for metrics and tests).
+struct CheckpointStats {
+  std::uint64_t runs = 0;          ///< background checkpoints done
+  std::uint64_t inlineRuns = 0;    ///< checkpoints the writer did itself (hard limit)
+  std::uint64_t pagesCopied = 0;   ///< WAL pages copied into the main file by background runs
+  std::uint64_t lastLogPages = 0;  ///< WAL size (pages) the last commit reported
 };
 
 /// Counts for `rkg stats` and the optimizer.
@@ -171,6 +186,8 @@ class QuadStore {
   /// syncs the file to disk.
   void makeDurable();
   const std::string& path() const;
+  /// What the background checkpointer did so far.
+  CheckpointStats checkpointStats() const;
 
  private:
   std::shared_ptr<detail::ConnectionPool> pool_;

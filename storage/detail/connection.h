@@ -2,10 +2,12 @@
 // One SQLite connection with its prepared statements and term caches, and the pool of them.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -76,6 +78,39 @@ class Connection {
   std::unordered_map<std::string, TermId> lookupCache_;
 };
 
+class ConnectionPool;
+
+/// Runs WAL checkpoints on its own thread and connection when the writer's commit hook asks
+/// for one, so that commits only append to the log. A pass copies the log without blocking
+/// anyone, then holds the writer role just long enough to copy what was committed meanwhile:
+/// a log copied to its end restarts from its beginning at the next commit instead of growing.
+class Checkpointer {
+ public:
+  Checkpointer(ConnectionPool& pool, const StoreOptions& options);
+  ~Checkpointer();
+  Checkpointer(const Checkpointer&) = delete;
+  Checkpointer& operator=(const Checkpointer&) = delete;
+  /// Installs the commit hook on the writer's connection (replaces SQLite's autocheckpoint).
+  void attach(sqlite3* writer);
+  CheckpointStats stats() const;
+
+ private:
+  static int onCommit(void* self, sqlite3* db, const char* schema, int logPages);
+  void loop();
+
+  ConnectionPool& pool_;
+  const int threshold_, hardLimit_;
+  const bool synchronousFull_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  bool requested_ = false;
+  bool stop_ = false;
+  std::atomic<bool> pending_{false};
+  std::atomic<std::uint64_t> runs_{0}, inlineRuns_{0}, pagesCopied_{0}, lastLogPages_{0},
+      commits_{0};
+  std::thread thread_;
+};
+
 /// Read connections are pooled; the one writer connection is handed out under a lock.
 class ConnectionPool {
  public:
@@ -83,7 +118,13 @@ class ConnectionPool {
   Connection* acquireReader();
   void releaseReader(Connection* c);
   Connection* acquireWriter();
+  /// acquireWriter() ahead of every caller of acquireWriter() that has not got it yet (the
+  /// checkpointer's short turn must not starve behind a writer that commits back to back).
+  void acquireWriterFirst();
   void releaseWriter();
+  CheckpointStats checkpointStats() const {
+    return checkpointer_ ? checkpointer_->stats() : CheckpointStats{};
+  }
 
   const std::string path_;
   const StoreOptions options_;
@@ -95,7 +136,9 @@ class ConnectionPool {
   std::vector<Connection*> idle_;
   std::unique_ptr<Connection> writer_;
   bool writerBusy_ = false;
+  int firstWaiters_ = 0;
   std::condition_variable writerCv_;
+  std::unique_ptr<Checkpointer> checkpointer_;
 };
 
 }  // namespace rkg::storage::detail

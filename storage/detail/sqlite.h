@@ -55,7 +55,8 @@ class Stmt {
 /// An open connection; closes on destruction.
 class Db {
  public:
-  Db(const std::string& path, bool readOnly);
+  /// `vfs`: a registered VFS name, or null for the default.
+  Db(const std::string& path, bool readOnly, const char* vfs = nullptr);
   ~Db();
   Db(const Db&) = delete;
   Db& operator=(const Db&) = delete;

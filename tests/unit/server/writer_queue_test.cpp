@@ -110,3 +110,66 @@ TEST(WriterQueue, StopCommitsQueuedWritesThenRefuses) {
   EXPECT_EQ(ts.store->read().count(QuadPattern{}), 20u);
   EXPECT_THROW(q->submit(insertOne(99)).get(), WriterStopped);
 }
+
+TEST(WriterQueue, RunOnAnIdleWriterCommitsOnTheCallingThread) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 8);
+  std::thread::id ranOn;
+  q.run([&](WriteTxn& t) {
+    ranOn = std::this_thread::get_id();
+    insertOne(1)(t);
+  });
+  EXPECT_EQ(ranOn, std::this_thread::get_id());
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 1u);
+  EXPECT_EQ(q.stats().commits, 1u);
+  // A failing write on the calling thread rethrows there and has no effect.
+  EXPECT_THROW(q.run([](WriteTxn& t) {
+    insertOne(2)(t);
+    throw std::runtime_error("boom");
+  }),
+               std::runtime_error);
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 1u);
+  EXPECT_EQ(q.stats().failed, 1u);
+}
+
+TEST(WriterQueue, RunWhileAWriteIsInFlightQueuesBehindIt) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 8);
+  std::promise<void> inside, release;
+  auto gate = release.get_future().share();
+  std::thread first([&] {
+    q.run([&, gate](WriteTxn& t) {
+      insertOne(1)(t);
+      inside.set_value();
+      gate.wait();
+    });
+  });
+  inside.get_future().wait();
+  std::atomic<bool> secondDone{false};
+  std::thread second([&] {
+    q.run(insertOne(2));
+    secondDone = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(secondDone.load());  // it waits for the write in flight, not alongside it
+  release.set_value();
+  first.join();
+  second.join();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 2u);
+  EXPECT_EQ(q.stats().writes, 2u);
+}
+
+TEST(WriterQueue, ManyThreadsRunningWritesAllLand) {
+  TempStore ts;
+  WriterQueue q(*ts.store, 64);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 50; ++i) q.run(insertOne(t * 1000 + i));
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 400u);
+  EXPECT_EQ(q.stats().writes, 400u);
+  q.stop();
+  EXPECT_THROW(q.run(insertOne(9999)), WriterStopped);
+}

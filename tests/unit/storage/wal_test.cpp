@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// The write path's log: gathered WAL writes, background checkpoints, commits that survive a kill.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "storage/quad_store.h"
+#include "test_util.h"
+
+using namespace rkg::storage;
+using rkg::storage::testing::TempDb;
+
+namespace {
+
+/// Commits `quads` quads with fresh subjects (and a long literal each, so pages fill fast).
+void commitBatch(QuadStore& store, int batch, int quads) {
+  auto txn = store.write();
+  TermId p = txn.intern(Term::iri("http://example.org/p"));
+  TermId g = txn.intern(Term::iri("http://example.org/g"));
+  for (int i = 0; i < quads; ++i) {
+    std::string n = std::to_string(batch) + "_" + std::to_string(i);
+    txn.insert(Quad{txn.intern(Term::iri("http://example.org/s" + n)), p,
+                    txn.intern(Term::literal(n + std::string(200, 'x'))), g});
+  }
+  txn.commit();
+}
+
+std::uint64_t countQuads(const QuadStore& store) { return store.read().count(QuadPattern{}); }
+
+}  // namespace
+
+TEST(WalLog, EveryCommitIsVisibleToAnotherConnectionAtOnce) {
+  TempDb db;
+  QuadStore store(db.path());
+  // Small, medium (> one 124 KiB write) and large (> the 4 MiB gathering limit) transactions.
+  const int sizes[] = {1, 12, 700, 20000, 3};
+  std::uint64_t expected = 0;
+  int batch = 0;
+  for (int size : sizes) {
+    commitBatch(store, batch++, size);
+    expected += static_cast<std::uint64_t>(size);
+    EXPECT_EQ(countQuads(store), expected) << "after a commit of " << size << " quads";
+    // A second store object is another set of connections (another process sees the same).
+    QuadStore other(db.path(), StoreOptions{.readOnly = true});
+    EXPECT_EQ(countQuads(other), expected);
+  }
+  EXPECT_EQ(store.read().integrityCheck(), "ok");
+}
+
+TEST(WalLog, RolledBackTransactionsLeaveNoTrace) {
+  TempDb db;
+  {
+    QuadStore store(db.path());
+    commitBatch(store, 0, 50);
+    {
+      auto txn = store.write();
+      TermId x = txn.intern(Term::iri("http://example.org/x"));
+      for (int i = 0; i < 2000; ++i)
+        txn.insert(Quad{x, x, txn.intern(Term::literal(std::to_string(i))), kDefaultGraph});
+      txn.rollback();
+    }
+    commitBatch(store, 1, 50);
+    EXPECT_EQ(countQuads(store), 100u);
+  }
+  QuadStore reopened(db.path());
+  EXPECT_EQ(countQuads(reopened), 100u);
+  EXPECT_EQ(reopened.read().integrityCheck(), "ok");
+}
+
+TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
+  TempDb db;
+  StoreOptions o;
+  o.backgroundCheckpointPages = 32;
+  QuadStore store(db.path(), o);
+  for (int b = 0; b < 400; ++b) commitBatch(store, b, 12);
+  // Wait until the checkpointer has run and is idle (no run for a while).
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  std::uint64_t runs = 0;
+  for (int quiet = 0; quiet < 20 && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::uint64_t now = store.checkpointStats().runs;
+    quiet = now == runs && now > 0 ? quiet + 1 : 0;
+    runs = now;
+  }
+  CheckpointStats st = store.checkpointStats();
+  EXPECT_GT(st.runs, 0u);
+  EXPECT_GT(st.pagesCopied, 0u);
+  EXPECT_EQ(st.inlineRuns, 0u);
+  // One commit here writes ~40 log pages; without restarts 400 of them would add up to ~16k.
+  EXPECT_GT(st.lastLogPages, 32u);
+  // The last run copied the log to its end: the next commit starts it over.
+  commitBatch(store, 400, 12);
+  EXPECT_LT(store.checkpointStats().lastLogPages, 100u);
+  EXPECT_EQ(countQuads(store), 4812u);
+  EXPECT_EQ(store.read().integrityCheck(), "ok");
+}
+
+TEST(WalLog, NoCheckpointBelowTheThresholdAndTheLogSizeIsReported) {
+  TempDb db;
+  StoreOptions o;
+  o.backgroundCheckpointPages = 100000;  // the background never triggers
+  o.checkpointHardLimitPages = 100000;
+  QuadStore quiet(db.path(), o);
+  for (int b = 0; b < 20; ++b) commitBatch(quiet, b, 12);
+  EXPECT_EQ(quiet.checkpointStats().runs, 0u);
+  EXPECT_EQ(quiet.checkpointStats().inlineRuns, 0u);
+  EXPECT_GT(quiet.checkpointStats().lastLogPages, 0u);
+}
+
+TEST(WalLog, AcknowledgedCommitsSurviveSigkill) {
+  TempDb db;
+  { QuadStore create(db.path()); }
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    close(fds[0]);
+    QuadStore store(db.path());
+    for (int b = 0;; ++b) {
+      commitBatch(store, b, 12);
+      // Acknowledge after the commit returned, as the server does.
+      if (write(fds[1], &b, sizeof b) != sizeof b) _exit(1);
+    }
+  }
+  close(fds[1]);
+  int acked = -1, b = 0;
+  auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(800);
+  while (std::chrono::steady_clock::now() < until && read(fds[0], &b, sizeof b) == sizeof b)
+    acked = b;
+  kill(child, SIGKILL);
+  while (read(fds[0], &b, sizeof b) == sizeof b) acked = b;  // acknowledged before the kill
+  close(fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_GE(acked, 10) << "the child committed too little to test anything";
+  QuadStore store(db.path());
+  EXPECT_EQ(store.read().integrityCheck(), "ok");
+  // Every acknowledged batch is there, whole; at most the one in flight came on top.
+  std::uint64_t n = countQuads(store);
+  EXPECT_GE(n, static_cast<std::uint64_t>(acked + 1) * 12);
+  EXPECT_LE(n, static_cast<std::uint64_t>(acked + 2) * 12);
+  EXPECT_EQ(n % 12, 0u);
+}
