@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `rkg`: load, dump and inspect an rkg store from the command line.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "executor/control/scenario.h"
+#include "executor/robot/scenario_task.h"
 #include "executor/specify/cli.h"
 #include "query/engine.h"
 #include "query/results/writer.h"
@@ -358,37 +360,68 @@ int cmdQuery(const Args& a) {
 }
 
 constexpr const char* kSimulateUsage =
-    R"(usage: rkg simulate SCENARIO.json [--mode waypoint|velocity] [--seed N] [--record DIR]
+    R"(usage: rkg simulate SCENARIO.json [--mode waypoint|velocity] [--seed N] [--db PATH]
+                    [--record DIR] [--tick-rate HZ] [--max-ticks N] [--id TASK_ID]
 
-Runs a scenario (executor/control/scenarios/*.json) headless in the simulator on the virtual
-clock and prints its outcome as one JSON object (success, virtual seconds, ticks, steps with
-their final errors). --seed N > 0 randomises object poses and image noise; --record DIR saves
-every camera frame as DIR/NNNNN.png. Exit status 0 when the scenario succeeded.
-For now the scenario's script runs on the control layer directly, not yet through the
-executor and a store.
+Runs a scenario (executor/control/scenarios/*.json) as a task: its script becomes a behaviour
+tree of robot action nodes, stored as a task graph and run by the same executor, event writer
+and quad store as rkgd, on a virtual clock (1 Hz ticks by default; between ticks the simulated
+Gen3 runs its control steps at 1 kHz). Prints one JSON object: success (the task succeeded and
+the scenario's expectation holds), state, task IRI, virtual seconds, ticks, simulator steps,
+history quads, constraint events, and each action node's status, reason and final errors.
+  --db PATH       keep the task graph, its tick history and (on success) its experience in
+                  this store (default: a temporary store, removed afterwards)
+  --mode M        override the scenario's control mode
+  --seed N        N > 0 randomises object poses and image noise
+  --record DIR    save every camera frame as DIR/NNNNN.png
+Exit status 0 when the scenario succeeded.
 )";
 
 int cmdSimulate(const Args& a) {
   if (a.help) return std::fputs(kSimulateUsage, stdout), 0;
   if (a.positional.size() != 1) throw std::runtime_error("one SCENARIO.json is needed");
   rkg::control::Scenario scenario = rkg::control::Scenario::load(a.positional[0]);
-  rkg::control::RunOptions ro;
+  rkg::robot::SimulateOptions so;
   if (auto it = a.opts.find("mode"); it != a.opts.end()) {
-    if (it->second == "waypoint")
-      ro.mode = rkg::control::ControlMode::Waypoint;
-    else if (it->second == "velocity")
-      ro.mode = rkg::control::ControlMode::Velocity;
-    else
-      throw std::runtime_error("--mode is waypoint or velocity");
+    so.mode = rkg::control::parseControlMode(it->second);
+    if (!so.mode) throw std::runtime_error("--mode is waypoint or velocity");
   }
   if (auto it = a.opts.find("seed"); it != a.opts.end())
-    ro.seed = static_cast<unsigned>(std::stoul(it->second));
+    so.seed = static_cast<unsigned>(std::stoul(it->second));
   if (auto it = a.opts.find("record"); it != a.opts.end()) {
     std::filesystem::create_directories(it->second);
-    ro.recordDir = it->second;
+    so.recordDir = it->second;
   }
-  ro.scenesDir = rkg::control::defaultScenesDir();
-  rkg::control::ScenarioResult r = rkg::control::runScenario(scenario, ro);
+  if (auto it = a.opts.find("tick-rate"); it != a.opts.end()) {
+    so.tickRate = std::stod(it->second);
+    if (!(so.tickRate > 0) || so.tickRate > 1000)
+      throw std::runtime_error("--tick-rate is in (0, 1000]");
+  }
+  if (auto it = a.opts.find("max-ticks"); it != a.opts.end()) so.maxTicks = std::stoull(it->second);
+  if (auto it = a.opts.find("id"); it != a.opts.end()) so.taskId = it->second;
+  so.scenesDir = rkg::control::defaultScenesDir();
+  std::filesystem::path temp;
+  std::string db;
+  if (auto it = a.opts.find("db"); it != a.opts.end()) {
+    db = it->second;
+    if (auto dir = std::filesystem::path(db).parent_path(); !dir.empty())
+      std::filesystem::create_directories(dir);
+  } else {
+    temp = std::filesystem::temp_directory_path() / ("rkg-simulate-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(temp);
+    db = (temp / "simulate.db").string();
+  }
+  rkg::robot::SimulateResult r;
+  {
+    rkg::storage::QuadStore store(db);
+    try {
+      r = rkg::robot::simulateScenario(scenario, store, so);
+    } catch (...) {
+      if (!temp.empty()) std::filesystem::remove_all(temp);
+      throw;
+    }
+  }
+  if (!temp.empty()) std::filesystem::remove_all(temp);
   std::printf("%s\n", r.toJson().c_str());
   return r.success ? 0 : 1;
 }
