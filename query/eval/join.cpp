@@ -220,6 +220,103 @@ void HashJoinOp::explain(std::string& out, int depth) const {
   right_->explain(out, depth + 1);
 }
 
+// ---- MergeJoin ----
+
+MergeJoinOp::MergeJoinOp(OperatorPtr left, OperatorPtr right, int slot, std::vector<int> vars)
+    : left_(std::move(left)), right_(std::move(right)), slot_(slot), vars_(std::move(vars)) {
+  seedSafe = true;
+}
+
+void MergeJoinOp::open(ExecContext& ctx, const TermId* seed) {
+  ctx_ = &ctx;
+  lb_ = Batch(width);
+  rb_ = Batch(width);
+  group_ = Batch(width);
+  merged_.assign(width, 0);
+  lpos_ = rpos_ = 0;
+  haveGroup_ = rightOpen_ = false;
+  probed_ = false;
+  for (int v : vars_) probed_ |= seed[v] != 0;
+  left_->open(ctx, seed);
+  ldone_ = false;
+  rdone_ = true;
+  if (!probed_) {
+    right_->open(ctx, seed);
+    rdone_ = false;
+  }
+}
+
+bool MergeJoinOp::peek(Operator& op, Batch& b, std::size_t& pos, bool& done) {
+  while (pos >= b.rows()) {
+    if (done || !op.next(b)) {
+      done = true;
+      return false;
+    }
+    pos = 0;
+  }
+  return true;
+}
+
+bool MergeJoinOp::nextProbed(Batch& out) {
+  while (out.rows() < Batch::kTargetRows) {
+    if (rightOpen_) {
+      if (right_->next(rb_)) {
+        const TermId* l = lb_.row(lpos_ - 1);
+        for (std::size_t i = 0; i < rb_.rows(); ++i)
+          if (compatibleMerge(l, rb_.row(i), merged_.data(), width)) out.push(merged_.data());
+        continue;
+      }
+      right_->close();
+      rightOpen_ = false;
+    }
+    if (!peek(*left_, lb_, lpos_, ldone_)) break;
+    right_->open(*ctx_, lb_.row(lpos_++));
+    rightOpen_ = true;
+  }
+  return !out.empty();
+}
+
+bool MergeJoinOp::next(Batch& out) {
+  out.clear();
+  if (probed_) return nextProbed(out);
+  auto key = [&](const TermId* r) { return static_cast<std::int64_t>(r[slot_]); };
+  while (out.rows() < Batch::kTargetRows && peek(*left_, lb_, lpos_, ldone_)) {
+    const TermId* l = lb_.row(lpos_);
+    const std::int64_t k = key(l);
+    if (!haveGroup_ || k != groupKey_) {
+      // Gather the right rows with key k (those below it match no left row).
+      group_.clear();
+      while (peek(*right_, rb_, rpos_, rdone_) && key(rb_.row(rpos_)) < k) ++rpos_;
+      while (peek(*right_, rb_, rpos_, rdone_) && key(rb_.row(rpos_)) == k)
+        group_.push(rb_.row(rpos_++));
+      groupKey_ = k;
+      haveGroup_ = true;
+      if (group_.empty() && rdone_) {
+        ldone_ = true;  // the right side is exhausted: no later left row can match
+        lpos_ = lb_.rows();
+        break;
+      }
+    }
+    for (std::size_t i = 0; i < group_.rows(); ++i)
+      if (compatibleMerge(l, group_.row(i), merged_.data(), width)) out.push(merged_.data());
+    ++lpos_;
+    ctx_->check();
+  }
+  return !out.empty();
+}
+
+void MergeJoinOp::close() {
+  if (rightOpen_ || !probed_) right_->close();
+  rightOpen_ = false;
+  left_->close();
+}
+
+void MergeJoinOp::explain(std::string& out, int depth) const {
+  line(out, depth, "MergeJoin on #" + std::to_string(slot_), estimate);
+  left_->explain(out, depth + 1);
+  right_->explain(out, depth + 1);
+}
+
 // ---- LeftJoin ----
 
 LeftJoinOp::LeftJoinOp(OperatorPtr left, OperatorPtr right, std::vector<CompiledExpr> filter,

@@ -37,8 +37,23 @@ bool FilterOp::next(Batch& out) {
   return true;
 }
 
+namespace {
+
+// The plans of the EXISTS patterns inside an expression, one block each.
+void explainExists(const CompiledExpr& e, std::string& out, int depth) {
+  if (e.exists) {
+    indent(out, depth);
+    out += "Exists\n";
+    e.exists->explain(out, depth + 1);
+  }
+  for (const auto& a : e.args) explainExists(a, out, depth);
+}
+
+}  // namespace
+
 void FilterOp::explain(std::string& out, int depth) const {
   line(out, depth, "Filter " + text_, estimate);
+  for (const auto& e : exprs_) explainExists(e, out, depth + 1);
   input_->explain(out, depth + 1);
 }
 

@@ -424,6 +424,20 @@ class Planner : public std::enable_shared_from_this<Planner> {
       // steps, so reading the triple once wins well before it is smaller than the probes.
       if ((!pending.empty() || chain) && shares && !ranged && rows * opens >= 5000 &&
           standalone < kProbeCost * rows * opens) {
+        // Both read once anyway: when the two come in the same order, merge them.
+        if (!chain && pending.size() == 1 && opens <= 1) {
+          if (OperatorPtr m = mergeJoin(pending[0], t, op, g, bound, ranges, rows * e)) {
+            chain = std::move(m);
+            chainEst = chain->estimate;
+            for (const Triple* x : {static_cast<const Triple*>(&pending[0]), &t})
+              for (const Node* n : {&x->s, &x->p, &x->o})
+                if (n->isVar()) chainVars.insert(n->value);
+            pending.clear();
+            rows *= e;
+            for (const auto& v : tv) seen.insert(v);
+            continue;
+          }
+        }
         if (!flush()) return std::make_unique<detail::EmptyOp>("unknown term");
         OperatorPtr build = scanOf({t}, op, g, bound, ranges);
         if (!build) return std::make_unique<detail::EmptyOp>("unknown term");
@@ -447,6 +461,67 @@ class Planner : public std::enable_shared_from_this<Planner> {
     if (!flush()) return std::make_unique<detail::EmptyOp>("unknown term");
     chain->seedSafe = true;
     return chain;
+  }
+
+  // The variable a scan of `t` alone returns its rows ordered by (the first free position of
+  // the index the store picks), or "" when that is no variable of the triple. Only for
+  // graphs whose scans keep index order: the store's default graph, one graph, the union.
+  static std::string orderedVariable(const Triple& t, const GraphSpec& g) {
+    storage::QuadPattern pat;
+    if (!t.s.isVar()) pat.s = 1;
+    if (!t.p.isVar()) pat.p = 1;
+    if (!t.o.isVar()) pat.o = 1;
+    if (g.kind == GraphSpec::Kind::Store || g.kind == GraphSpec::Kind::Fixed)
+      pat.g = 1;
+    else if (g.kind != GraphSpec::Kind::Union)
+      return "";
+    const Node* spo[3] = {&t.s, &t.p, &t.o};
+    static constexpr int kPositions[4][4] = {
+        {0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 0, 1, 2}};  // SPOG POSG OSPG GSPO
+    for (int pos : kPositions[static_cast<int>(storage::chooseIndex(pat))]) {
+      if (pos == 3) {
+        if (pat.g) continue;
+        return "";
+      }
+      const Node& n = *spo[pos];
+      if (!n.isVar()) continue;
+      int uses = 0;
+      for (const Node* m : spo) uses += m->isVar() && m->value == n.value;
+      return uses == 1 ? n.value : "";
+    }
+    return "";
+  }
+
+  // A merge join of `a` then `b` when both scans come ordered on the one variable they share
+  // and neither sees a binding from outside (nullptr otherwise).
+  OperatorPtr mergeJoin(const Triple& a, const Triple& b, const Op& op, const GraphSpec& g,
+                        const std::set<std::string>& bound, const std::vector<RangeBound>& ranges,
+                        double estimate) {
+    std::set<std::string> va, shared;
+    for (const Node* n : {&a.s, &a.p, &a.o})
+      if (n->isVar()) va.insert(n->value);
+    std::vector<int> all;
+    for (const Node* n : {&a.s, &a.p, &a.o, &b.s, &b.p, &b.o}) {
+      if (!n->isVar()) continue;
+      if (bound.count(n->value)) return nullptr;
+      for (const auto& r : ranges)
+        if (r.var == n->value) return nullptr;
+      all.push_back(vars_.slot(n->value));
+    }
+    for (const Node* n : {&b.s, &b.p, &b.o})
+      if (n->isVar() && va.count(n->value)) shared.insert(n->value);
+    if (shared.size() != 1) return nullptr;
+    const std::string& v = *shared.begin();
+    if (orderedVariable(a, g) != v || orderedVariable(b, g) != v) return nullptr;
+    OperatorPtr left = scanOf({a}, op, g, bound, ranges);
+    OperatorPtr right = scanOf({b}, op, g, bound, ranges);
+    if (!left || !right) return nullptr;
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    auto o = std::make_unique<detail::MergeJoinOp>(std::move(left), std::move(right), vars_.slot(v),
+                                                   std::move(all));
+    annotate(*o, op, estimate);
+    return o;
   }
 
   // The estimate of `t`, counting the id range of a pushed-down filter on its object.

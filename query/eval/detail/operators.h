@@ -291,6 +291,34 @@ class HashJoinOp final : public Operator {
   Batch in_;
 };
 
+/// Merge join of two scans whose rows both come in index order of the join variable `slot`
+/// (signed id order, as SQLite sorts them): no hash table, no index probe per row. When the
+/// seed binds a variable of either side (EXISTS, a bind join's probe) the index order no
+/// longer follows, and the right side is probed per left row instead.
+class MergeJoinOp final : public Operator {
+ public:
+  MergeJoinOp(OperatorPtr left, OperatorPtr right, int slot, std::vector<int> vars);
+  void open(ExecContext& ctx, const TermId* seed) override;
+  bool next(Batch& out) override;
+  void close() override;
+  void explain(std::string& out, int depth) const override;
+
+ private:
+  // The current row of a side, reading its next batch when needed; false at its end.
+  static bool peek(Operator& op, Batch& b, std::size_t& pos, bool& done);
+  bool nextProbed(Batch& out);
+  OperatorPtr left_, right_;
+  int slot_;
+  std::vector<int> vars_;  // the variables of both sides
+  ExecContext* ctx_ = nullptr;
+  bool probed_ = false;
+  Batch lb_, rb_, group_;  // group_: the right rows whose key is groupKey_
+  std::size_t lpos_ = 0, rpos_ = 0;
+  bool ldone_ = true, rdone_ = true, haveGroup_ = false, rightOpen_ = false;
+  std::int64_t groupKey_ = 0;
+  std::vector<TermId> merged_;
+};
+
 /// OPTIONAL: LeftJoin(left, right, filter). With `bindRight` the right side is probed per
 /// left row with it as seed, otherwise it is hashed once.
 class LeftJoinOp final : public Operator {

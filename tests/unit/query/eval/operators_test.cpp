@@ -263,3 +263,60 @@ TEST_F(LargerStoreTest, RepeatedProbesReplayFromMemory) {
 
 }  // namespace
 }  // namespace rkg::query::testing
+
+namespace rkg::query::testing {
+namespace {
+
+// Two big scans that the store returns in the same order: the planner merges them.
+class MergeJoinTest : public EngineFixture {
+ protected:
+  void SetUp() override {
+    std::string trig = "@prefix : <http://ex/> .\n";
+    for (int i = 0; i < 12000; ++i) {
+      std::string e = ":e" + std::to_string(i);
+      trig += e + " :kind " + (i % 2 ? ":A" : ":B") + " ; :flag " + (i % 3 != 0 ? ":Yes" : ":No") +
+              " .\n:hub :link " + e + " .\n";
+    }
+    // The same triple in two named graphs counts once in the union default graph.
+    trig += ":g1 { :e3 :kind :A } :g2 { :e3 :kind :A . :e9 :flag :Yes }\n";
+    load(trig);
+  }
+  static QueryOptions unionGraph() {
+    QueryOptions o;
+    o.unionDefaultGraph = true;
+    return o;
+  }
+};
+
+TEST_F(MergeJoinTest, SubjectOrderedScansAreMerged) {
+  const std::string query =
+      "PREFIX : <http://ex/>\nSELECT (COUNT(*) AS ?n) WHERE { ?x :kind :A . ?x :flag :Yes }";
+  expectRows(query, "?n\n4000\n");                       // i odd and not divisible by 3
+  expectRows(query, "?n\n4001\n", false, unionGraph());  // :e9 is flagged in :g2
+  EXPECT_NE(explain(query).find("MergeJoin"), std::string::npos) << explain(query);
+}
+
+TEST_F(MergeJoinTest, ObjectOrderedScanMergesWithSubjectOrderedScan) {
+  const std::string query =
+      "PREFIX : <http://ex/>\nSELECT ?e WHERE { :hub :link ?e . ?e :flag :Yes } ORDER BY ?e";
+  CollectingSink s = run(query);
+  EXPECT_EQ(s.result().table.rows.size(), 8000u);
+  EXPECT_NE(explain(query).find("MergeJoin"), std::string::npos) << explain(query);
+  // Same rows as a plan without the merge (a single-use probe per row via VALUES-free EXISTS).
+  expectRows(
+      "PREFIX : <http://ex/>\nSELECT (COUNT(*) AS ?n) WHERE { :hub :link ?e "
+      "FILTER EXISTS { ?e :flag :Yes } }",
+      "?n\n8000\n");
+}
+
+TEST_F(MergeJoinTest, SeededMergeJoinProbesInstead) {
+  // EXISTS opens its pattern with the outer row as seed: ?x is then bound on both sides.
+  const std::string query =
+      "PREFIX : <http://ex/>\nSELECT (COUNT(*) AS ?n) WHERE { ?x :flag :Yes "
+      "FILTER EXISTS { ?x :kind :A . ?x :flag :Yes } }";
+  expectRows(query, "?n\n4000\n");
+  EXPECT_NE(explain(query).find("MergeJoin"), std::string::npos) << explain(query);
+}
+
+}  // namespace
+}  // namespace rkg::query::testing
