@@ -23,6 +23,13 @@ void TickLog::record(const bt::TickTrace& trace, std::int64_t epochMillis) {
       n.concurrentParent = records[p].nodeId;
     scratch_.push_back(n);
   }
+  for (const bt::HaltRecord& h : trace.halts()) {
+    NodeTick n;
+    n.node = h.nodeId;
+    n.halted = true;
+    if (h.by != bt::kNoRecord) n.haltedBy = records[h.by].nodeId;
+    scratch_.push_back(n);
+  }
   ++ticks_;
   if (!runs_.empty() && runs_.back().nodes == scratch_) {
     Run& run = runs_.back();
@@ -45,13 +52,16 @@ task::TripleSet abstractExperience(const task::TaskDescription& task, const Tree
   for (const TickLog::Run& run : log.runs()) {
     auto inst = [&](bt::NodeId n) { return tickInstanceIri(nodes.iris[n], run.firstTick); };
     for (const TickLog::NodeTick& n : run.nodes) {
-      const std::string i = inst(n.node);
+      const std::string i =
+          n.halted ? haltInstanceIri(nodes.iris[n.node], run.firstTick) : inst(n.node);
       out.addIri(nodes.iris[n.node], Vocabulary::sem("hasSubEvent"), i);
       out.addIri(i, type, nodes.classes[n.node]);
       out.addIri(i, v.kgs("hasStatus"),
-                 v.revt(n.status == bt::Status::Success   ? "Success"
+                 v.revt(n.halted                          ? "Halted"
+                        : n.status == bt::Status::Success ? "Success"
                         : n.status == bt::Status::Failure ? "Failure"
                                                           : "Running"));
+      if (n.haltedBy != bt::kNoNode) out.addIri(i, v.kgs("haltedBy"), inst(n.haltedBy));
       out.addLiteral(i, v.kgs("tickIndex"), std::to_string(run.firstTick), xsd + "integer");
       out.addLiteral(i, Vocabulary::sem("hasTimeStamp"), dateTimeLexical(run.firstMillis),
                      xsd + "dateTime");

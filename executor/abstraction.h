@@ -15,8 +15,9 @@ namespace rkg::executor {
 
 /// The routing pattern of each tick, with runs of identical consecutive ticks collapsed: a tick
 /// is identical to the previous one when every node ticked, its status and its links
-/// (kgs:nextEvent, kgs:hasConcurrentEvent) are the same. Memory grows with status changes,
-/// not with ticks.
+/// (kgs:nextEvent, kgs:hasConcurrentEvent) and every halt are the same. Memory grows with
+/// status changes, not with ticks. Cancellations are not recorded (a cancelled task never
+/// enters the knowledge base).
 class TickLog {
  public:
   struct NodeTick {
@@ -24,6 +25,10 @@ class TickLog {
     bt::Status status = bt::Status::Running;
     bt::NodeId next = bt::kNoNode;              ///< kgs:nextEvent target node
     bt::NodeId concurrentParent = bt::kNoNode;  ///< kgs:hasConcurrentEvent source node
+    /// A halt event (revt:Halted) rather than a tick; `haltedBy` is the node whose tick
+    /// halted it.
+    bool halted = false;
+    bt::NodeId haltedBy = bt::kNoNode;
     bool operator==(const NodeTick&) const = default;
   };
   /// One run of identical ticks, named by its first tick.
@@ -55,9 +60,10 @@ struct TreeNodes {
 ///   <node> sem:hasSubEvent I . I a <class> ; kgs:hasStatus s ; kgs:tickIndex first ;
 ///   sem:hasTimeStamp t_first ; kgs:repeatCount n ; [sem:hasEndTimeStamp t_last if n > 1] ;
 ///   sem:hasActor a ; sem:hasPlace p .
-/// and the run's kgs:nextEvent / kgs:hasConcurrentEvent links between those instances. Status
-/// changes are therefore all kept; a node Running for 500 identical ticks is one instance.
-/// (kgs:repeatCount is not in kgs.ttl yet.)
+/// and the run's kgs:nextEvent / kgs:hasConcurrentEvent links between those instances; a halt
+/// in the run's ticks is the halt event <node>_h<first> (revt:Halted, kgs:haltedBy the
+/// halting node's instance). Status changes are therefore all kept; a node Running for 500
+/// identical ticks is one instance.
 task::TripleSet abstractExperience(const task::TaskDescription& task, const TreeNodes& nodes,
                                    const TickLog& log, const task::TaskGraphCodec& codec);
 

@@ -34,6 +34,10 @@ std::string tickInstanceIri(const std::string& nodeIri, std::uint64_t tick) {
   return nodeIri + "_t" + std::to_string(tick);
 }
 
+std::string haltInstanceIri(const std::string& nodeIri, std::uint64_t tick) {
+  return nodeIri + "_h" + std::to_string(tick);
+}
+
 std::string dateTimeLexical(std::int64_t epochMillis) {
   std::int64_t secs = epochMillis >= 0 ? epochMillis / 1000 : (epochMillis - 999) / 1000;
   int millis = static_cast<int>(epochMillis - secs * 1000);
@@ -62,6 +66,8 @@ Conceptualizer::Conceptualizer(ConceptualizerSetup setup, EventWriter& writer)
   t.push_back(Term::iri(setup_.revt + "Success"));
   t.push_back(Term::iri(setup_.revt + "Running"));
   t.push_back(Term::iri(setup_.revt + "Failure"));
+  t.push_back(Term::iri(setup_.revt + "Halted"));
+  t.push_back(Term::iri(setup_.kgs + "haltedBy"));
   t.push_back(Term::iri(setup_.actor.empty() ? std::string("urn:rkg:none") : setup_.actor));
   t.push_back(Term::iri(setup_.place.empty() ? std::string("urn:rkg:none") : setup_.place));
   for (std::size_t i = 0; i < setup_.nodeIris.size(); ++i) {
@@ -72,28 +78,25 @@ Conceptualizer::Conceptualizer(ConceptualizerSetup setup, EventWriter& writer)
 }
 
 void Conceptualizer::conceptualize(const bt::TickTrace& trace, std::int64_t epochMillis) {
-  if (trace.isCancellation()) return;  // halts are not events in the paper's model
   const auto records = trace.records();
+  const auto halts = trace.halts();
+  if (records.empty() && halts.empty()) return;
   EventBatch batch;
   batch.shared = shared_;
   batch.tick = trace.tickIndex();
-  batch.local.reserve(records.size() + 2);
-  batch.triples.reserve(records.size() * 9);
+  batch.local.reserve(records.size() + halts.size() + 2);
+  batch.triples.reserve(records.size() * 9 + halts.size() * 8);
   const EventBatch::Ref stamp = batch.addLocal(
       Term::literal(dateTimeLexical(epochMillis), "http://www.w3.org/2001/XMLSchema#dateTime"));
   const EventBatch::Ref index = batch.addLocal(
       Term::literal(std::to_string(trace.tickIndex()), "http://www.w3.org/2001/XMLSchema#integer"));
-  const std::string suffix = "_t" + std::to_string(trace.tickIndex());
+  const std::string tickSuffix = "_t" + std::to_string(trace.tickIndex());
+  const std::string haltSuffix = "_h" + std::to_string(trace.tickIndex());
 
-  instances_.resize(records.size());
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const bt::TickRecord& r = records[i];
-    const auto node = static_cast<EventBatch::Ref>(kFirstNode + 2 * r.nodeId);
-    instances_[i] = batch.addLocal(Term::iri(setup_.nodeIris[r.nodeId] + suffix));
-    const EventBatch::Ref inst = instances_[i];
-    const EventBatch::Ref status = r.status == bt::Status::Success   ? kSuccess
-                                   : r.status == bt::Status::Failure ? kFailure
-                                                                     : kRunning;
+  // The triples every event of the tick has; returns the event's reference.
+  auto event = [&](bt::NodeId nodeId, const std::string& suffix, EventBatch::Ref status) {
+    const auto node = static_cast<EventBatch::Ref>(kFirstNode + 2 * nodeId);
+    const EventBatch::Ref inst = batch.addLocal(Term::iri(setup_.nodeIris[nodeId] + suffix));
     batch.triples.push_back({inst, kType, node + 1});
     batch.triples.push_back({inst, kHasStatus, status});
     batch.triples.push_back({inst, kTickIndex, index});
@@ -101,6 +104,20 @@ void Conceptualizer::conceptualize(const bt::TickTrace& trace, std::int64_t epoc
     if (!setup_.actor.empty()) batch.triples.push_back({inst, kActorP, kActor});
     if (!setup_.place.empty()) batch.triples.push_back({inst, kPlaceP, kPlace});
     batch.triples.push_back({node, kSubEvent, inst});
+    return inst;
+  };
+
+  instances_.resize(records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const bt::TickRecord& r = records[i];
+    instances_[i] = event(r.nodeId, tickSuffix,
+                          r.status == bt::Status::Success   ? kSuccess
+                          : r.status == bt::Status::Failure ? kFailure
+                                                            : kRunning);
+  }
+  for (const bt::HaltRecord& h : halts) {
+    const EventBatch::Ref inst = event(h.nodeId, haltSuffix, kHalted);
+    if (h.by != bt::kNoRecord) batch.triples.push_back({inst, kHaltedBy, instances_[h.by]});
   }
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto ri = static_cast<bt::RecordIndex>(i);
@@ -111,8 +128,8 @@ void Conceptualizer::conceptualize(const bt::TickTrace& trace, std::int64_t epoc
     if (parent != bt::kNoRecord)
       batch.triples.push_back({instances_[parent], kConcurrent, instances_[i]});
   }
-  ++ticks_;
-  events_ += records.size();
+  if (!trace.isCancellation()) ++ticks_;
+  events_ += records.size() + halts.size();
   quads_ += batch.triples.size();
   batch.created = std::chrono::steady_clock::now();
   writer_.submit(std::move(batch));

@@ -107,6 +107,9 @@ struct ConceptualizerSetup {
 
 /// The IRI of node `nodeIri`'s tick instance at root tick `tick`: "<nodeIri>_t<tick>".
 std::string tickInstanceIri(const std::string& nodeIri, std::uint64_t tick);
+/// The IRI of the event "node `nodeIri` was halted during root tick `tick`" (for a
+/// cancellation: before tick `tick`, which never ran): "<nodeIri>_h<tick>".
+std::string haltInstanceIri(const std::string& nodeIri, std::uint64_t tick);
 /// xsd:dateTime lexical form in UTC with milliseconds, e.g. "2026-12-14T02:00:03.250Z"
 /// (the storage layer inlines it, so timestamps are range-filterable).
 std::string dateTimeLexical(std::int64_t epochMillis);
@@ -116,10 +119,16 @@ std::string dateTimeLexical(std::int64_t epochMillis);
 ///     sem:hasTimeStamp t ; sem:hasActor a ; sem:hasPlace p .   <node> sem:hasSubEvent I .
 ///   I kgs:nextEvent J          for J = trace.routedNext(I)   (sequence; failed fallback child)
 ///   P kgs:hasConcurrentEvent I for P = trace.concurrentParent(I)   (parallel)
+/// and for every running node halted during the tick (or by a cancellation), H = its halt
+/// event, typed, timed and linked like a tick instance:
+///   H a <node class> ; kgs:hasStatus revt:Halted ; kgs:tickIndex n ; ... <node> sem:hasSubEvent H
+///   . H kgs:haltedBy B           for B = the tick instance whose tick halted it (none on cancel)
 class Conceptualizer {
  public:
   Conceptualizer(ConceptualizerSetup setup, EventWriter& writer);
-  /// Conceptualizes one tick; `epochMillis` is the wall time of the tick's start.
+  /// Conceptualizes one tick, or a cancellation (trace.isCancellation(): only halts);
+  /// `epochMillis` is the wall time of the tick's start. A trace with nothing in it (a
+  /// cancellation of a tree that was not running) writes nothing.
   void conceptualize(const bt::TickTrace& trace, std::int64_t epochMillis);
 
   std::uint64_t ticks() const { return ticks_; }
@@ -141,6 +150,8 @@ class Conceptualizer {
     kSuccess,
     kRunning,
     kFailure,
+    kHalted,
+    kHaltedBy,
     kActor,
     kPlace,
     kFirstNode

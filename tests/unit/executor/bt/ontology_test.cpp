@@ -310,7 +310,8 @@ TEST(OntologyTest, TickEventsAreFoundThroughSubClassOfStar) {
 TEST(OntologyTest, StatusesAndEnumerationsAreIndividuals) {
   const Graph& g = schema();
   EXPECT_EQ(g.subjectsOfType(kKgs + "Status"),
-            (std::set<std::string>{kRevt + "Success", kRevt + "Running", kRevt + "Failure"}));
+            (std::set<std::string>{kRevt + "Success", kRevt + "Running", kRevt + "Failure",
+                                   kRevt + "Halted"}));
   EXPECT_EQ(g.subjectsOfType(kKgs + "ControlMode"),
             (std::set<std::string>{kKgs + "WaypointControl", kKgs + "VelocityControl"}));
   EXPECT_EQ(g.subjectsOfType(kKgs + "ConstraintCombination"),
@@ -400,7 +401,7 @@ TEST(OntologyTest, TheReadmeExamplesParseAndUseOnlyDeclaredTerms) {
       }
     }
   }
-  EXPECT_EQ(blocks, 2);
+  EXPECT_EQ(blocks, 3);
 }
 
 }  // namespace

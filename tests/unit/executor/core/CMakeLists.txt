@@ -4,6 +4,7 @@
 if(TARGET rkg_executor)
   add_executable(rkg_executor_tests
     abstraction_test.cpp
+    halt_test.cpp
     routing_test.cpp
     service_test.cpp
     throughput_test.cpp
