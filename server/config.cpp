@@ -66,6 +66,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.retryAfterSeconds = parseNumber<int>(key, v, 0, 3600);
   } else if (key == "threads") {
     c.threads = parseNumber<int>(key, v, 2, 1024);
+  } else if (key == "keep-alive-requests") {
+    c.keepAliveRequests = parseNumber<int>(key, v, 1, 1000000);
   } else if (key == "cors-origin") {
     c.corsOrigin = v;
   } else if (key == "load-dir") {
@@ -161,7 +163,8 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --max-result-rows N        rows per answer, then the answer is cut (default 0: no limit)
   --max-concurrent-queries N beyond this many running queries, 503 + Retry-After (default 16)
   --retry-after S            the Retry-After of a 503 (default 1)
-  --threads N                HTTP worker threads (default 32)
+  --threads N                HTTP worker threads; each open connection holds one (default 64)
+  --keep-alive-requests N    requests on one connection before it is closed (default 1000)
   --cors-origin ORIGIN       send Access-Control-Allow-Origin: ORIGIN (default: no CORS)
   --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
   --group-commit-batch N     writes that may share one commit (default 64)

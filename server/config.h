@@ -33,7 +33,8 @@ struct ServerConfig {
   std::uint64_t maxResultRows = 0;       ///< max-result-rows: rows per answer (0: no limit)
   int maxConcurrentQueries = 16;         ///< max-concurrent-queries: beyond, 503
   int retryAfterSeconds = 1;             ///< retry-after: Retry-After of a 503
-  int threads = 32;                      ///< threads: HTTP worker threads
+  int threads = 64;                      ///< threads: HTTP worker threads (one per connection)
+  int keepAliveRequests = 1000;          ///< keep-alive-requests: requests per connection
   std::string corsOrigin;                ///< cors-origin: Access-Control-Allow-Origin (off)
   std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit

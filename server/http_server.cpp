@@ -78,6 +78,9 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
   int threads = config_.threads;
   s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(config_.maxBodyBytes);
+  // cpp-httplib closes a keep-alive connection after 5 requests by default: a client then
+  // pays a new TCP handshake (and a hand-over to another worker thread) every fifth request.
+  s.set_keep_alive_max_count(static_cast<size_t>(config_.keepAliveRequests));
   s.set_socket_options([](socket_t sock) {
     int one = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);

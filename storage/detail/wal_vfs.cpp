@@ -88,9 +88,13 @@ struct WalFile {
     }
     if (buffer.empty()) start = offset;
     std::size_t at = static_cast<std::size_t>(offset - start);
-    if (at + static_cast<std::size_t>(amount) > buffer.size())
-      buffer.resize(at + static_cast<std::size_t>(amount));
-    std::memcpy(buffer.data() + at, data, static_cast<std::size_t>(amount));
+    std::size_t n = static_cast<std::size_t>(amount);
+    if (at == buffer.size()) {  // the usual case: the next frame
+      buffer.append(static_cast<const char*>(data), n);
+    } else {  // a page rewritten within the transaction
+      if (at + n > buffer.size()) buffer.resize(at + n);
+      std::memcpy(buffer.data() + at, data, n);
+    }
     if ((flushAt >= 0 && start + static_cast<sqlite3_int64>(buffer.size()) >= flushAt) ||
         buffer.size() >= kMaxBuffer)
       return flush();

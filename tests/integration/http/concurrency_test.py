@@ -17,8 +17,15 @@ def count(server):
 
 
 class Concurrency(RkgdTest):
+    def union_count(self):
+        r = self.server.query(COUNT, "application/sparql-results+json", **{"union-default-graph": "true"})
+        self.assertEqual(r.status, 200, r.text)
+        return int(json.loads(r.text)["results"]["bindings"][0]["n"]["value"])
+
     def test_readers_answer_during_a_long_write(self):
         self.server.update("INSERT DATA { <http://seed> <http://p> 1 }")
+        # rkgd may seed named graphs (a knowledge base) into a fresh store: count them too.
+        before = self.union_count()
         big = "".join(f"<http://s/{i}> <http://p> \"v{i}\" .\n" for i in range(400000))
         done = {}
 
@@ -43,8 +50,7 @@ class Concurrency(RkgdTest):
         self.assertTrue(all(n == 1 or n == 400001 for n in seen), seen)
         self.assertLess(max(latencies), 1.0, f"reader latencies {sorted(latencies)[-5:]} during a {done['secs']:.1f}s write")
         self.assertEqual(count(self.server), 1)  # the default graph only
-        r = self.server.query(COUNT, "application/sparql-results+json", **{"union-default-graph": "true"})
-        self.assertIn('"400001"', r.text)
+        self.assertEqual(self.union_count(), before + 400000)
 
     def test_concurrent_writers_all_land_with_group_commit(self):
         errors = []
