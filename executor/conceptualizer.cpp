@@ -29,6 +29,7 @@ double quantile(std::vector<std::uint32_t> v, double q) {
 
 double WriterStats::latencyQuantile(double q) const { return quantile(latencyMicros, q); }
 double WriterStats::commitQuantile(double q) const { return quantile(commitMicros, q); }
+double WriterStats::openQuantile(double q) const { return quantile(openMicros, q); }
 
 std::string tickInstanceIri(const std::string& nodeIri, std::uint64_t tick) {
   return nodeIri + "_t" + std::to_string(tick);

@@ -65,6 +65,8 @@ struct WriterStats {
   std::vector<std::uint32_t> latencyMicros;
   /// Wall-clock microseconds of each commit (write transaction opened to committed).
   std::vector<std::uint32_t> commitMicros;
+  /// Of which waiting to open the write transaction (another writer, a checkpoint's tail).
+  std::vector<std::uint32_t> openMicros;
   /// CPU time the committing thread spent in commits, split by phase (seconds): opening the
   /// transaction, encoding terms (dictionary), inserting quads, and COMMIT (the WAL write).
   double cpuBegin = 0, cpuEncode = 0, cpuInsert = 0, cpuCommit = 0;
@@ -72,6 +74,8 @@ struct WriterStats {
   double latencyQuantile(double q) const;
   /// The q-quantile (0..1) of commitMicros, 0 when empty.
   double commitQuantile(double q) const;
+  /// The q-quantile (0..1) of openMicros, 0 when empty.
+  double openQuantile(double q) const;
 };
 
 /// Writes batches into a QuadStore. `PerTick`: each submit() commits one transaction on the

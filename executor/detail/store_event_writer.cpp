@@ -78,7 +78,7 @@ struct StoreEventWriter::Impl {
   /// What one commit did, accounted into `stats` under the mutex.
   struct Commit {
     std::uint64_t quads = 0;
-    std::chrono::steady_clock::time_point start, end;
+    std::chrono::steady_clock::time_point start, opened, end;
     double cpu[4] = {};  // begin, encode, insert, commit
   };
 
@@ -87,6 +87,7 @@ struct StoreEventWriter::Impl {
     const auto wall0 = std::chrono::steady_clock::now();
     const double c0 = threadCpuSeconds();
     auto txn = store.write();
+    const auto opened = std::chrono::steady_clock::now();
     const double c1 = threadCpuSeconds();
     quads.clear();
     fresh.clear();
@@ -116,6 +117,7 @@ struct StoreEventWriter::Impl {
     fresh.clear();
     return {quads.size(),
             wall0,
+            opened,
             std::chrono::steady_clock::now(),
             {c1 - c0, c2 - c1, c3 - c2, c4 - c3}};
   }
@@ -126,6 +128,7 @@ struct StoreEventWriter::Impl {
     stats.cpuInsert += c.cpu[2];
     stats.cpuCommit += c.cpu[3];
     stats.commitMicros.push_back(micros(c.end - c.start));
+    stats.openMicros.push_back(micros(c.opened - c.start));
     stats.commits += 1;
     stats.batches += batches.size();
     stats.quads += c.quads;

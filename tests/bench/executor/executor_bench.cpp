@@ -328,7 +328,8 @@ int main(int argc, char** argv) {
         "(%.1f quads/tick)\n"
         "  tick (with conceptualization) p50 %.1f us, p99 %.1f us, max %.1f us\n"
         "  tick-to-commit p50 %.2f ms, p99 %.2f ms, max %.2f ms\n"
-        "  commit (transaction open to committed) p50 %.2f ms, p99 %.2f ms; writer CPU %.3f s: "
+        "  commit (transaction open to committed) p50 %.2f ms, p99 %.2f ms (waiting to open: p99 "
+        "%.2f ms, max %.2f ms)\n  writer CPU %.3f s: "
         "begin %.3f, encode %.3f, insert %.3f (%.2f us/quad), COMMIT %.3f (%.3f ms/commit)\n"
         "  readers: %zu queries (%.0f/s), %llu rows, %llu failures, latency p50 %.2f ms, p99 %.2f "
         "ms\n"
@@ -344,8 +345,8 @@ int main(int argc, char** argv) {
         quantile(tickNanos, 0.5) / 1000, quantile(tickNanos, 0.99) / 1000,
         quantile(tickNanos, 1.0) / 1000, s.latencyQuantile(0.5) / 1000,
         s.latencyQuantile(0.99) / 1000, s.latencyQuantile(1.0) / 1000, s.commitQuantile(0.5) / 1000,
-        s.commitQuantile(0.99) / 1000, s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit,
-        s.cpuBegin, s.cpuEncode, s.cpuInsert,
+        s.commitQuantile(0.99) / 1000, s.openQuantile(0.99) / 1000, s.openQuantile(1.0) / 1000,
+        s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, s.cpuBegin, s.cpuEncode, s.cpuInsert,
         s.quads ? 1e6 * s.cpuInsert / static_cast<double>(s.quads) : 0.0, s.cpuCommit,
         s.commits ? 1e3 * s.cpuCommit / static_cast<double>(s.commits) : 0.0, queryMicros.size(),
         static_cast<double>(queryMicros.size()) / elapsed,
