@@ -40,6 +40,7 @@ struct Config {
   int readers = 4;
   int readerPauseMs = 10;
   bool fullScans = false;
+  bool explain = false;
   bool paced = true;           // real time at `rate`; false: a virtual clock, as fast as possible
   std::string mode = "group";  // group | tick (StoreEventWriter::Mode)
   std::string db;              // empty: a temporary file
@@ -58,6 +59,7 @@ void usage() {
       "  --readers K        SPARQL clients (default 4), each: query, pause, repeat\n"
       "  --reader-pause-ms M  pause between a client's queries (default 10)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
+      "  --explain          print each client query's plan on the final history\n"
       "  --unpaced          virtual clock: tick as fast as possible (throughput)\n"
       "  --mode group|tick  StoreEventWriter group commit (default) or a commit per tick\n"
       "  --db PATH          store file (default: a fresh temporary file, removed after)\n"
@@ -90,6 +92,8 @@ Config parse(int argc, char** argv) {
       c.readerPauseMs = std::stoi(value());
     } else if (a == "--full-scans") {
       c.fullScans = true;
+    } else if (a == "--explain") {
+      c.explain = true;
     } else if (a == "--unpaced") {
       c.paced = false;
     } else if (a == "--mode") {
@@ -198,18 +202,18 @@ std::vector<std::string> readerQueries(bool fullScans) {
   std::vector<std::string> q = {
       // The events of the last second, with their statuses (a dashboard's live view).
       p + "SELECT ?e ?s WHERE { " + g +
-          "{ ?e sem:hasTimeStamp ?t ; kgs:hasStatus ?s } FILTER(?t >= %NOW%) }",
+          "{ ?e sem:hasTimeStamp ?t ; kgs:hasStatus ?s FILTER(?t >= %NOW%) } }",
       // The latest ten ticks of one node.
       p + "SELECT ?e ?i ?s WHERE { " + g +
           "{ revt:bench_root sem:hasSubEvent ?e . ?e kgs:tickIndex ?i ; kgs:hasStatus ?s } } "
           "ORDER BY DESC(?i) LIMIT 10",
       // The latest status of every node ticked in the last second.
       p + "SELECT ?node (MAX(?i) AS ?last) WHERE { " + g +
-          "{ ?node sem:hasSubEvent ?e . ?e sem:hasTimeStamp ?t ; kgs:tickIndex ?i } "
-          "FILTER(?t >= %NOW%) } GROUP BY ?node",
+          "{ ?node sem:hasSubEvent ?e . ?e sem:hasTimeStamp ?t ; kgs:tickIndex ?i "
+          "FILTER(?t >= %NOW%) } } GROUP BY ?node",
       // How routing went in the last second: the nextEvent links.
       p + "SELECT (COUNT(*) AS ?n) WHERE { " + g +
-          "{ ?a kgs:nextEvent ?b . ?a sem:hasTimeStamp ?t } FILTER(?t >= %NOW%) }",
+          "{ ?a kgs:nextEvent ?b . ?a sem:hasTimeStamp ?t FILTER(?t >= %NOW%) } }",
   };
   if (fullScans) {
     q.push_back(p + "SELECT (COUNT(*) AS ?n) WHERE { " + g + "{ ?e kgs:hasStatus ?s } }");
@@ -365,6 +369,26 @@ int main(int argc, char** argv) {
         s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
         s.latencyQuantile(1.0) / 1000, queryMicros.size(), quantile(queryMicros, 0.99) / 1000,
         s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, cpu);
+    // What each client query costs on the final history (alone, best of three).
+    for (std::size_t k = 0; k < queries.size(); ++k) {
+      std::string text = queries[k];
+      const std::string now = dateTimeLiteral(wallStart + treeMillis.load() - 1000);
+      for (std::size_t at; (at = text.find("%NOW%")) != std::string::npos;)
+        text.replace(at, 5, now);
+      double best = 1e30;
+      std::uint64_t answer = 0;
+      for (int run = 0; run < 3; ++run) {
+        CountingSink sink;
+        const auto q0 = Clock::now();
+        auto snap = store.read();
+        engine.execute(snap, text, {}, sink);
+        best = std::min(best, std::chrono::duration<double, std::milli>(Clock::now() - q0).count());
+        answer = sink.rows;
+      }
+      std::printf("  query %zu on the final history: %.2f ms, %llu rows\n", k + 1, best,
+                  static_cast<unsigned long long>(answer));
+      if (config.explain) std::printf("%s\n", engine.explain(store.read(), text, {}).c_str());
+    }
     if (s.batches != ticks) {
       std::fprintf(stderr, "expected %llu ticks, the writer committed %llu\n",
                    static_cast<unsigned long long>(ticks),
