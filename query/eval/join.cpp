@@ -54,13 +54,19 @@ void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::ve
   op.open(ctx, seed);
   while (op.next(b)) {
     more.clear();
-    for (std::size_t k = 0; k < width; ++k) {
-      if (std::binary_search(cols_.begin(), cols_.end(), static_cast<int>(k))) continue;
-      for (std::size_t i = 0; i < b.rows(); ++i)
-        if (b.row(i)[k]) {
-          more.push_back(static_cast<int>(k));
-          break;
+    if (cols_.size() < width) {
+      // Slots bound in this batch but not yet stored (cols_ is sorted).
+      for (std::size_t k = 0, c = 0; k < width; ++k) {
+        if (c < cols_.size() && cols_[c] == static_cast<int>(k)) {
+          ++c;
+          continue;
         }
+        for (std::size_t i = 0; i < b.rows(); ++i)
+          if (b.row(i)[k]) {
+            more.push_back(static_cast<int>(k));
+            break;
+          }
+      }
     }
     if (!more.empty()) {
       addColumns(more);
@@ -68,12 +74,16 @@ void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::ve
         data_.reserve(static_cast<std::size_t>(std::clamp(op.estimate, 16.0, 1048576.0)) *
                       cols_.size());
     }
-    const std::size_t n = cols_.size();
-    for (std::size_t i = 0; i < b.rows(); ++i) {
+    const std::size_t n = cols_.size(), rows = b.rows();
+    const std::size_t at = data_.size();
+    data_.resize(at + rows * n);
+    TermId* dst = data_.data() + at;
+    const int* cols = cols_.data();
+    for (std::size_t i = 0; i < rows; ++i, dst += n) {
       const TermId* r = b.row(i);
-      for (std::size_t c = 0; c < n; ++c) data_.push_back(r[cols_[c]]);
+      for (std::size_t c = 0; c < n; ++c) dst[c] = r[cols[c]];
     }
-    count_ += b.rows();
+    count_ += rows;
     ctx.check();
   }
   op.close();
