@@ -75,13 +75,10 @@ void RowTable::build(Operator& op, ExecContext& ctx, const TermId* seed, std::ve
                       cols_.size());
     }
     const std::size_t n = cols_.size(), rows = b.rows();
-    const std::size_t at = data_.size();
-    data_.resize(at + rows * n);
-    TermId* dst = data_.data() + at;
     const int* cols = cols_.data();
-    for (std::size_t i = 0; i < rows; ++i, dst += n) {
+    for (std::size_t i = 0; i < rows; ++i) {
       const TermId* r = b.row(i);
-      for (std::size_t c = 0; c < n; ++c) dst[c] = r[cols[c]];
+      for (std::size_t c = 0; c < n; ++c) data_.push_back(r[cols[c]]);
     }
     count_ += rows;
     ctx.check();
