@@ -199,6 +199,7 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
   const auto period = std::chrono::nanoseconds(
       std::llround(1e9 / (task.description.tickRate > 0 ? task.description.tickRate : 1.0)));
   const bt::Clock::TimePoint start = clock.now();
+  const auto wallStart = std::chrono::steady_clock::now();
   TickRecorder recorder(conceptualizer, log, start, wallNow());
   tree.setObserver(&recorder);
   for (std::uint64_t k = 0;; ++k) {
@@ -213,6 +214,13 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
       }
     }
     if (options_.virtualClock != nullptr) {
+      if (options_.pace > 0) {
+        const auto wallDue =
+            wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            (due - start) / options_.pace);
+        std::unique_lock lock(mutex_);
+        wake_.wait_until(lock, wallDue, [&] { return cancelCurrent_.load() || stopping_.load(); });
+      }
       if (options_.virtualClock->now() < due) options_.virtualClock->set(due);
     } else {
       std::unique_lock lock(mutex_);

@@ -29,6 +29,9 @@ struct ExecutorOptions {
   /// Virtual time: the executor sets this clock to each tick's due time instead of sleeping,
   /// so a task runs as fast as it can be ticked. Null: the steady clock and real sleeps.
   bt::VirtualClock* virtualClock = nullptr;
+  /// With virtualClock: at most this many virtual seconds per wall-clock second (1: in step
+  /// with the wall clock, like a real robot; 10: ten times faster); 0: as fast as possible.
+  double pace = 0;
   /// Wall-clock milliseconds since the epoch at the start of a task (sem:hasTimeStamp of a tick
   /// is this plus the tree clock's elapsed time). System clock when empty.
   std::function<std::int64_t()> wallMillis;

@@ -15,8 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include "executor/bt/clock.h"
 #include "executor/conceptualizer.h"
 #include "executor/executor.h"
+#include "executor/robot/robot_actions.h"
+#include "executor/robot/robot_session.h"
+#include "executor/specify/hook.h"
+#include "executor/specify/specifier.h"
 #include "executor/task_service.h"
 #include "server/config.h"
 #include "server/endpoint.h"
@@ -66,18 +71,94 @@ class Watchdog {
   std::thread thread_;
 };
 
+/// The executor's robot and knowledge base (options taken out of the command line before the
+/// server's own parser sees it).
+struct RobotConfig {
+  bool robot = true;
+  std::string scene = "marker_pen.json";
+  std::string scenesDir;
+  double simSpeed = 1;
+  bool kb = true;
+  std::string kbDir = RKG_SPECIFY_KB_DIR;
+  std::string method = "combined";
+};
+
+constexpr const char* kRobotUsage = R"(
+Robot and task specification (the executor's; not config-file keys yet):
+  --scene FILE               default simulator scene of a task that names none, when it has
+                             every object the task's tree names (default marker_pen.json; else
+                             the first scene of --scenes-dir that has them). A JSON task may say
+                             "scene": "lemon_bowl.json", "seed": N
+  --scenes-dir DIR           scene files (default drivers/scenes of the source tree)
+  --sim-speed X              virtual seconds of the simulated world per wall second (default 1:
+                             in step with the wall clock; 10: ten times faster; 0: as fast as
+                             the CPU allows). Behaviour-tree ticks follow the same clock
+  --no-robot                 no robot action nodes (Servo, Approach, Grasp, Release, Retreat);
+                             tasks tick in real time
+  --kb DIR                   knowledge base loaded at start-up when its graphs are absent
+                             (default ontology/kb of the source tree)
+  --no-kb                    neither load the knowledge base nor specify tasks from it
+  --specify-method M         symbolic, canonical, image or combined (default combined): how a
+                             task submitted with only a context is specified (POST /tasks
+                             {"context": "grasp the marker pen"}); the reply explains the choice
+)";
+
+/// Removes the robot options from `args` into `out`; throws ConfigError on a bad value.
+std::vector<std::string> takeRobotOptions(std::vector<std::string> args, RobotConfig& out) {
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string a = args[i], value;
+    const auto eq = a.find('=');
+    const std::string name = a.rfind("--", 0) == 0 ? a.substr(0, eq) : a;
+    auto take = [&]() -> std::string {
+      if (eq != std::string::npos) return a.substr(eq + 1);
+      if (i + 1 >= args.size()) throw ConfigError("option " + name + " needs a value");
+      return args[++i];
+    };
+    if (name == "--scene") {
+      out.scene = take();
+    } else if (name == "--scenes-dir") {
+      out.scenesDir = take();
+    } else if (name == "--sim-speed") {
+      const std::string v = take();
+      try {
+        out.simSpeed = std::stod(v);
+      } catch (const std::exception&) {
+        throw ConfigError("--sim-speed: \"" + v + "\" is not a number");
+      }
+      if (!(out.simSpeed >= 0)) throw ConfigError("--sim-speed must be 0 or positive");
+    } else if (name == "--no-robot") {
+      out.robot = false;
+    } else if (name == "--kb") {
+      out.kbDir = take();
+    } else if (name == "--no-kb") {
+      out.kb = false;
+    } else if (name == "--specify-method") {
+      out.method = take();
+      if (!rkg::specify::parseMethod(out.method))
+        throw ConfigError("--specify-method is symbolic, canonical, image or combined");
+    } else {
+      rest.push_back(args[i]);
+    }
+  }
+  return rest;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CommandLine cl;
+  RobotConfig robotConfig;
   try {
-    cl = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+    cl = parseCommandLine(
+        takeRobotOptions(std::vector<std::string>(argv + 1, argv + argc), robotConfig));
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "rkgd: %s\n%s", e.what(), usage().c_str());
+    std::fprintf(stderr, "rkgd: %s\n%s%s", e.what(), usage().c_str(), kRobotUsage);
     return 2;
   }
   if (cl.help) {
     std::fputs(usage().c_str(), stdout);
+    std::fputs(kRobotUsage, stdout);
     return 0;
   }
   const ServerConfig& config = cl.config;
@@ -109,14 +190,59 @@ int main(int argc, char** argv) {
     HttpServer server(config, endpoint);
     // The executor ticks submitted tasks and writes their events into the same store.
     std::unique_ptr<rkg::executor::StoreEventWriter> events;
+    std::unique_ptr<rkg::robot::RobotSession> robot;
+    rkg::bt::VirtualClock simClock;
+    std::shared_ptr<rkg::specify::Specifier> specifier;
     std::unique_ptr<rkg::executor::Executor> executor;
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
     if (!config.readOnly) {
       events = std::make_unique<rkg::executor::StoreEventWriter>(store);
-      executor = std::make_unique<rkg::executor::Executor>(
-          store, rkg::bt::NodeRegistry::withBuiltins(), *events);
+      rkg::bt::NodeRegistry registry = rkg::bt::NodeRegistry::withBuiltins();
+      rkg::executor::ExecutorOptions eo;
+      if (robotConfig.robot) {
+        // The simulated Gen3 behind the robot action nodes, on the virtual clock.
+        rkg::robot::SessionOptions so;
+        so.scenesDir = robotConfig.scenesDir;
+        so.defaultScene = robotConfig.scene;
+        robot = std::make_unique<rkg::robot::RobotSession>(so);
+        rkg::robot::registerRobotActions(registry, *robot);
+        eo.virtualClock = &simClock;
+        eo.pace = robotConfig.simSpeed;
+      }
+      executor = std::make_unique<rkg::executor::Executor>(store, std::move(registry), *events, eo);
+      if (robot) executor->setEnvironment(robot.get());
       tasks = std::make_unique<rkg::executor::TaskService>(store, *executor);
+      if (robotConfig.kb) {
+        // Algorithm 1's first stage: a task with only a context gets the tree of the most
+        // relevant successful experience, at submission (the reply explains it) or, for task
+        // graphs written by other means, when the executor pulls it.
+        const std::size_t loaded = rkg::specify::ensureKnowledgeBase(store, robotConfig.kbDir);
+        if (loaded > 0)
+          log(LogLevel::Info, "knowledge base: loaded " + std::to_string(loaded) + " quads from " +
+                                  robotConfig.kbDir);
+        rkg::specify::SpecifierConfig sc;
+        sc.scenesDir = robotConfig.scenesDir.empty() ? std::string(RKG_SPECIFY_SCENES_DIR)
+                                                     : robotConfig.scenesDir;
+        specifier = std::make_shared<rkg::specify::Specifier>(sc);
+        rkg::specify::HookOptions ho;
+        ho.method = *rkg::specify::parseMethod(robotConfig.method);
+        ho.firstFrame = [specifier](const rkg::task::TaskDescription& t) {
+          return t.scene.empty() ? cv::Mat() : specifier->renderFrame(t.scene, t.sceneSeed);
+        };
+        rkg::specify::HookOptions executorHook = ho;
+        executorHook.onSpecified = rkg::specify::explanationWriter(store);
+        executor->setSpecifier(rkg::specify::makeSpecifyHook(specifier, executorHook));
+        tasks->setSpecifier([specifier, ho, robotSession = robot.get()](
+                                rkg::task::TaskDescription& t, const rkg::storage::Snapshot& snap) {
+          rkg::specify::SubmitResult r = rkg::specify::specifyOnSubmit(*specifier, t, snap, ho);
+          // The task graph records the world it will run in.
+          if (r.found && t.scene.empty() && robotSession != nullptr)
+            t.scene = std::filesystem::path(robotSession->chooseScene(t)).filename().string();
+          return rkg::executor::SubmitSpecification{r.found, std::move(r.reason), std::move(r.json),
+                                                    std::move(r.triples)};
+        });
+      }
       taskRoutes = std::make_unique<TaskRoutes>(*tasks, endpoint);
       server.mountTasks(*taskRoutes);
       executor->start();

@@ -16,6 +16,7 @@
 
 #include "drivers/sim/sim_world.h"
 #include "executor/control/scenario.h"
+#include "executor/robot/robot_actions.h"
 
 namespace rkg::robot {
 
@@ -330,6 +331,14 @@ std::vector<std::string> RobotSession::objectNames(const bt::NodeSpec& tree) {
   return names;
 }
 
+bool RobotSession::usesRobot(const bt::NodeSpec& tree) {
+  static const std::vector<std::string> kTypes = robotActionTypes();
+  if (std::find(kTypes.begin(), kTypes.end(), tree.type) != kTypes.end()) return true;
+  for (const bt::NodeSpec& c : tree.children)
+    if (usesRobot(c)) return true;
+  return false;
+}
+
 std::string RobotSession::chooseScene(const task::TaskDescription& task) const {
   const Impl& m = *impl_;
   if (!task.scene.empty()) return task.scene;
@@ -393,6 +402,16 @@ void RobotSession::setRecordDir(std::string dir) { impl_->options.recordDir = st
 
 void RobotSession::beginTask(const task::TaskDescription& task) {
   Impl& m = *impl_;
+  if (!task.tree || !usesRobot(*task.tree)) {
+    // A tree without robot actions: no world to run (and none to advance).
+    m.haltAll();
+    m.entries.clear();
+    m.records.clear();
+    m.perception.reset();
+    m.world.reset();
+    m.scenePath.clear();
+    return;
+  }
   openScene(chooseScene(task), task.sceneSeed);
   m.controller = m.options.controller;
   const std::string& mode = task.controlMode;

@@ -82,6 +82,9 @@ class RobotSession final : public executor::TaskEnvironment {
   /// The scene `task` runs in: its own, else the default scene when it has every object the
   /// tree names, else the first scene of scenesDir that has them all, else the default.
   std::string chooseScene(const task::TaskDescription& task) const;
+  /// Whether `tree` has a robot action node (robotActionTypes()); tasks without one get no
+  /// world.
+  static bool usesRobot(const bt::NodeSpec& tree);
   /// The names the tree's parameters give to scene objects (points, object), gripper excluded.
   static std::vector<std::string> objectNames(const bt::NodeSpec& tree);
   /// The open world (throws std::runtime_error when none is open).

@@ -2,6 +2,8 @@
 // The specify hook: context -> Specification -> task description fields.
 #include "executor/specify/hook.h"
 
+#include <nlohmann/json.hpp>
+
 namespace rkg::specify {
 
 bool applySpecification(const Specification& spec, task::TaskDescription& task) {
@@ -24,6 +26,48 @@ explanationWriter(storage::QuadStore& store, task::Vocabulary vocabulary) {
           txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
         txn.commit();
       };
+}
+
+SubmitResult specifyOnSubmit(const Specifier& specifier, task::TaskDescription& task,
+                             const storage::Snapshot& snapshot, const HookOptions& options) {
+  SpecifyRequest request;
+  request.context = task.contextLabel;
+  request.method = options.method;
+  request.taskIri = task.iri;
+  if (options.firstFrame) request.image = options.firstFrame(task);
+  const Specification spec = specifier.specify(snapshot, request);
+  SubmitResult out;
+  out.json = toJson(spec).dump();
+  out.found = applySpecification(spec, task);
+  if (out.found) {
+    out.triples = specifier.explanationTriples(spec, task.iri);
+  } else {
+    out.reason = "no successful experience in the knowledge base fits it (method " +
+                 std::string(methodName(spec.method)) + ", decided by " +
+                 (spec.path.empty() ? std::string("none") : spec.path) + ")";
+    for (const std::string& n : spec.notes) out.reason += "; " + n;
+  }
+  return out;
+}
+
+std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
+                                const SpecifierConfig& config) {
+  const task::Vocabulary v(config.namespaces);
+  const std::string taxonomy =
+      config.taxonomyGraph.empty() ? config.namespaces.graphs + "taxonomy" : config.taxonomyGraph;
+  const std::string prefix =
+      config.knowledgePrefix.empty() ? v.knowledgePrefix() : config.knowledgePrefix;
+  {
+    const storage::Snapshot snap = store.read();
+    bool hasTaxonomy = false, hasExperience = false;
+    for (const storage::TermId g : snap.namedGraphs()) {
+      const std::string iri = snap.decode(g).value;
+      hasTaxonomy = hasTaxonomy || iri == taxonomy;
+      hasExperience = hasExperience || iri.starts_with(prefix);
+    }
+    if (hasTaxonomy && hasExperience) return 0;
+  }
+  return loadKnowledgeBase(store, kbDir, config);
 }
 
 TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier, HookOptions options) {

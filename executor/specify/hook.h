@@ -41,4 +41,22 @@ explanationWriter(storage::QuadStore& store, task::Vocabulary vocabulary = {});
 /// Applies `spec` to `task` (what the hook does); false when nothing was found.
 bool applySpecification(const Specification& spec, task::TaskDescription& task);
 
+/// A specification made when a task is submitted (TaskService's submit-time specifier).
+struct SubmitResult {
+  bool found = false;
+  std::string reason;       ///< why nothing was found: the context, the method, the notes
+  std::string json;         ///< toJson(spec) as text, for the REST reply
+  task::TripleSet triples;  ///< explanationTriples(spec, task.iri), for the task graph
+};
+
+/// Specifies `task` (a context, no tree) from the knowledge base in `snapshot` and applies the
+/// result to it; `options.method` and `options.firstFrame` as for the hook.
+SubmitResult specifyOnSubmit(const Specifier& specifier, task::TaskDescription& task,
+                             const storage::Snapshot& snapshot, const HookOptions& options = {});
+
+/// Loads `kbDir` (ontology/kb) into `store` with loadKnowledgeBase unless its graphs are there
+/// already (the taxonomy graph and at least one experience graph). Returns the quads loaded.
+std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
+                                const SpecifierConfig& config = {});
+
 }  // namespace rkg::specify
