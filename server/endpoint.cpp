@@ -25,8 +25,10 @@ namespace {
 
 using storage::Term;
 
-/// The niceness of query threads, above the writer's and the HTTP threads' 0.
-constexpr int kQueryNice = 10;
+/// The niceness of query threads, above the writer's and the HTTP threads' 0: the robot's
+/// event writes must keep their rate while many clients query (at 10, 32 busy query threads
+/// outweighed the one writing thread about 3.5 to 1 on the CPU).
+constexpr int kQueryNice = 19;
 
 /// Thrown out of a stream when the client went away, to stop producing.
 struct ClientGone {};
@@ -489,8 +491,18 @@ Reply Endpoint::metrics() {
     if (!ec) bytes += n;
   }
   counter("rkg_store_bytes", "Size of the store file and its write-ahead log.", bytes, "gauge");
-  counter("rkg_executor_running", "1 while the task executor runs a task (no executor yet: 0).", 0,
+  storage::CheckpointStats ck = store_.checkpointStats();
+  counter("rkg_wal_pages", "Pages in the write-ahead log at the last commit.", ck.lastLogPages,
           "gauge");
+  counter("rkg_checkpoints_total", "Background WAL checkpoints.", ck.runs);
+  counter("rkg_checkpoint_restarts_total",
+          "Background checkpoints that copied the whole log (holding the writer briefly).",
+          ck.restarts);
+  counter("rkg_checkpoints_inline_total",
+          "WAL checkpoints a commit had to run itself (background behind).", ck.inlineRuns);
+  if (!metrics_.hasFamily("rkg_executor_running"))
+    counter("rkg_executor_running", "1 while the task executor runs a task (not wired: 0).", 0,
+            "gauge");
   Reply r;
   r.contentType = "text/plain; version=0.0.4";
   r.body = std::move(out);

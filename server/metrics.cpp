@@ -8,9 +8,10 @@ namespace rkg::server {
 namespace {
 const char* const kKindNames[] = {"query", "update", "graph_read", "graph_write", "other"};
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
+/// `%g` keeps bucket bounds short; gauges get 15 digits so that counts stay exact.
+std::string number(double v, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 }  // namespace
@@ -70,7 +71,49 @@ std::string Metrics::render() const {
       "# HELP rkg_queries_rejected_total Queries refused with 503 (too many at once).\n# TYPE "
       "rkg_queries_rejected_total counter\n";
   out += "rkg_queries_rejected_total " + std::to_string(rejectedBusy.load()) + "\n";
+  std::lock_guard lock(callbacksMu_);
+  std::vector<bool> done(callbacks_.size(), false);
+  for (std::size_t i = 0; i < callbacks_.size(); ++i) {
+    if (done[i]) continue;
+    const Callback& head = callbacks_[i];
+    out += "# HELP " + head.family + " " + head.help + "\n# TYPE " + head.family + " " +
+           (head.counter ? "counter" : "gauge") + "\n";
+    for (std::size_t j = i; j < callbacks_.size(); ++j) {
+      const Callback& c = callbacks_[j];
+      if (done[j] || c.family != head.family) continue;
+      done[j] = true;
+      double v = 0;
+      try {
+        v = c.read();
+      } catch (...) {  // a failing probe must not take /metrics down
+        continue;
+      }
+      out += c.family + (c.labels.empty() ? "" : "{" + c.labels + "}") + " " + number(v, 15) + "\n";
+    }
+  }
   return out;
+}
+
+void Metrics::add(Callback c) {
+  std::lock_guard lock(callbacksMu_);
+  callbacks_.push_back(std::move(c));
+}
+
+void Metrics::addGauge(std::string family, std::string help, std::function<double()> read,
+                       std::string labels) {
+  add({std::move(family), std::move(help), std::move(labels), false, std::move(read)});
+}
+
+void Metrics::addCounter(std::string family, std::string help, std::function<double()> read,
+                         std::string labels) {
+  add({std::move(family), std::move(help), std::move(labels), true, std::move(read)});
+}
+
+bool Metrics::hasFamily(const std::string& family) const {
+  std::lock_guard lock(callbacksMu_);
+  for (const auto& c : callbacks_)
+    if (c.family == family) return true;
+  return false;
 }
 
 }  // namespace rkg::server

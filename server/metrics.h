@@ -5,7 +5,10 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <mutex>
 #include <string>
+#include <vector>
 
 namespace rkg::server {
 
@@ -35,8 +38,31 @@ struct Metrics {
   std::atomic<int> queriesRunning{0};
 
   void record(Kind kind, int status, double seconds);
-  /// The Prometheus text of the counters above (the server appends store and writer gauges).
+  /// The Prometheus text of the counters above and of every registered gauge (the server
+  /// appends store and writer figures).
   std::string render() const;
+
+  /// Registers a value that is read each time /metrics is rendered, e.g. executor state:
+  ///   metrics.addGauge("rkg_executor_running", "1 while a task runs.", [&] { return ...; });
+  /// `labels` (`state="queued"`) lets several values share one family; HELP and TYPE are
+  /// written once per family. `read` runs on an HTTP thread: it must be thread-safe and quick.
+  void addGauge(std::string family, std::string help, std::function<double()> read,
+                std::string labels = {});
+  /// The same for a monotonically increasing value (TYPE counter).
+  void addCounter(std::string family, std::string help, std::function<double()> read,
+                  std::string labels = {});
+  /// True when a gauge or counter of this family is registered.
+  bool hasFamily(const std::string& family) const;
+
+ private:
+  struct Callback {
+    std::string family, help, labels;
+    bool counter;
+    std::function<double()> read;
+  };
+  void add(Callback c);
+  mutable std::mutex callbacksMu_;
+  std::vector<Callback> callbacks_;
 };
 
 }  // namespace rkg::server

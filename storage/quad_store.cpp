@@ -243,6 +243,7 @@ std::optional<TermId> Connection::lookup(const TermView& t) {
 Checkpointer::Checkpointer(ConnectionPool& pool, const StoreOptions& options)
     : pool_(pool),
       threshold_(options.backgroundCheckpointPages),
+      restartPages_(std::max(options.checkpointRestartPages, options.backgroundCheckpointPages)),
       hardLimit_(std::max(options.checkpointHardLimitPages, options.backgroundCheckpointPages)),
       synchronousFull_(options.synchronousFull),
       thread_([this] { loop(); }) {}
@@ -299,7 +300,7 @@ void Checkpointer::loop() {
       int logPages = 0, copied = 0;
       // The bulk of the copy, concurrent with commits and readers.
       sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages, &copied);
-      {
+      if (logPages >= restartPages_) {
         // The tail: with the writer role held no commit lands meanwhile, so the log is copied
         // to its end and the next commit restarts it (when no reader still reads old frames).
         pool_.acquireWriterFirst();
@@ -311,6 +312,7 @@ void Checkpointer::loop() {
         sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages,
                                   &copiedAll);
         if (copiedAll > copied) copied = copiedAll;
+        restarts_.fetch_add(1, std::memory_order_relaxed);
       }
       runs_.fetch_add(1, std::memory_order_relaxed);
       if (copied > 0) pagesCopied_.fetch_add(static_cast<std::uint64_t>(copied));
@@ -334,6 +336,7 @@ void Checkpointer::loop() {
 CheckpointStats Checkpointer::stats() const {
   CheckpointStats s;
   s.runs = runs_.load();
+  s.restarts = restarts_.load();
   s.inlineRuns = inlineRuns_.load();
   s.pagesCopied = pagesCopied_.load();
   s.lastLogPages = lastLogPages_.load();

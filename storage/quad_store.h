@@ -52,6 +52,10 @@ struct StoreOptions {
   /// this many pages, so commits never copy pages back or fsync the main file. 0: SQLite's
   /// automatic checkpoint inside the committing call (every 1000 pages), as before.
   int backgroundCheckpointPages = 2000;
+  /// At this many log pages a background run also copies the log's tail while holding the
+  /// writer role for a moment (a few ms: the tail and two fsyncs), so that the next commit
+  /// can restart the log from its beginning instead of growing it.
+  int checkpointRestartPages = 8000;
   /// Safety net when background checkpoints cannot keep up: at this many log pages the
   /// committing call checkpoints itself (passive: it never waits for readers).
   int checkpointHardLimitPages = 32000;
@@ -61,7 +65,8 @@ struct StoreOptions {
 struct CheckpointStats {
   std::uint64_t runs = 0;          ///< background checkpoints done
   std::uint64_t inlineRuns = 0;    ///< checkpoints the writer did itself (hard limit)
-  std::uint64_t pagesCopied = 0;   ///< WAL pages copied into the main file by background runs
+  std::uint64_t pagesCopied = 0;   ///< sum over runs of the log pages backfilled after each
+  std::uint64_t restarts = 0;      ///< runs that copied the log to its end (writer held)
   std::uint64_t lastLogPages = 0;  ///< WAL size (pages) the last commit reported
 };
 

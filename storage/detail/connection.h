@@ -99,15 +99,15 @@ class Checkpointer {
   void loop();
 
   ConnectionPool& pool_;
-  const int threshold_, hardLimit_;
+  const int threshold_, restartPages_, hardLimit_;
   const bool synchronousFull_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool requested_ = false;
   bool stop_ = false;
   std::atomic<bool> pending_{false};
-  std::atomic<std::uint64_t> runs_{0}, inlineRuns_{0}, pagesCopied_{0}, lastLogPages_{0},
-      commits_{0};
+  std::atomic<std::uint64_t> runs_{0}, restarts_{0}, inlineRuns_{0}, pagesCopied_{0},
+      lastLogPages_{0}, commits_{0};
   std::thread thread_;
 };
 

@@ -200,6 +200,29 @@ struct Query {
   bool graph = false;
 };
 
+/// True for CONSTRUCT and DESCRIBE: the first keyword after the prologue (comments, PREFIX
+/// and BASE declarations) names the form.
+bool isGraphQuery(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, word;
+  std::string body;
+  while (std::getline(in, line)) body += line.substr(0, line.find('#')) + "\n";
+  std::istringstream words(body);
+  while (words >> word) {
+    for (auto& ch : word) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (word == "PREFIX") {
+      words >> word >> word;  // the prefix name and its IRI
+      continue;
+    }
+    if (word == "BASE") {
+      words >> word;
+      continue;
+    }
+    return word == "CONSTRUCT" || word == "DESCRIBE";
+  }
+  return false;
+}
+
 std::vector<Query> loadQueries(const Options& o) {
   std::vector<Query> out;
   if (o.queries.empty()) return out;
@@ -217,14 +240,7 @@ std::vector<Query> loadQueries(const Options& o) {
     std::stringstream ss;
     ss << in.rdbuf();
     Query q{name, ss.str()};
-    // The form: the first keyword after the prologue.
-    std::string upper;
-    for (char ch : q.text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    auto pos = [&](const char* kw) {
-      auto p = upper.find(kw);
-      return p == std::string::npos ? upper.size() : p;
-    };
-    q.graph = std::min(pos("CONSTRUCT"), pos("DESCRIBE")) < std::min({pos("SELECT"), pos("ASK")});
+    q.graph = isGraphQuery(q.text);
     out.push_back(std::move(q));
   }
   return out;

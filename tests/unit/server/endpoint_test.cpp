@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 
 #include "server/update/engine_evaluator.h"
@@ -216,4 +217,33 @@ TEST_F(EndpointTest, ServiceDescriptionAndMetrics) {
   EXPECT_NE(m.body.find("rkg_requests_total{kind=\"query\"}"), std::string::npos);
   EXPECT_NE(m.body.find("rkg_store_bytes"), std::string::npos);
   EXPECT_EQ(endpoint_->health().status, 200);
+}
+
+TEST_F(EndpointTest, MetricsReportRegisteredGaugesAndTheWriteAheadLog) {
+  std::atomic<int> running{0};
+  metrics_.addGauge("rkg_executor_running", "1 while a task runs.",
+                    [&] { return static_cast<double>(running.load()); });
+  metrics_.addGauge(
+      "rkg_executor_tasks", "Tasks by state.", [] { return 3.0; }, "state=\"queued\"");
+  metrics_.addGauge(
+      "rkg_executor_tasks", "Tasks by state.", [] { return 12345678901.0; }, "state=\"done\"");
+  metrics_.addCounter("rkg_executor_ticks_total", "Ticks.", [] { return 7.0; });
+  metrics_.addGauge("rkg_broken", "Throws.", []() -> double { throw std::runtime_error("x"); });
+  running = 1;
+  std::string m = endpoint_->metrics().body;
+  EXPECT_NE(m.find("\nrkg_executor_running 1\n"), std::string::npos) << m;
+  // The built-in placeholder gives way to the registered gauge.
+  EXPECT_EQ(m.find("not wired"), std::string::npos);
+  EXPECT_NE(m.find("rkg_executor_tasks{state=\"queued\"} 3\n"), std::string::npos);
+  EXPECT_NE(m.find("rkg_executor_tasks{state=\"done\"} 12345678901\n"), std::string::npos);
+  std::size_t help = m.find("# HELP rkg_executor_tasks");
+  ASSERT_NE(help, std::string::npos);
+  EXPECT_EQ(m.find("# HELP rkg_executor_tasks", help + 1), std::string::npos);  // once
+  EXPECT_NE(m.find("# TYPE rkg_executor_ticks_total counter\nrkg_executor_ticks_total 7\n"),
+            std::string::npos);
+  EXPECT_EQ(m.find("\nrkg_broken "), std::string::npos);  // a failing probe is left out
+  EXPECT_NE(m.find("\nrkg_wal_pages "), std::string::npos);
+  EXPECT_NE(m.find("\nrkg_checkpoints_total "), std::string::npos);
+  running = 0;
+  EXPECT_NE(endpoint_->metrics().body.find("\nrkg_executor_running 0\n"), std::string::npos);
 }

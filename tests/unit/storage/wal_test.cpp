@@ -77,6 +77,7 @@ TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
   TempDb db;
   StoreOptions o;
   o.backgroundCheckpointPages = 32;
+  o.checkpointRestartPages = 32;
   QuadStore store(db.path(), o);
   for (int b = 0; b < 400; ++b) commitBatch(store, b, 12);
   // Wait until the checkpointer has run and is idle (no run for a while).
@@ -91,6 +92,7 @@ TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
   CheckpointStats st = store.checkpointStats();
   EXPECT_GT(st.runs, 0u);
   EXPECT_GT(st.pagesCopied, 0u);
+  EXPECT_GT(st.restarts, 0u);
   EXPECT_EQ(st.inlineRuns, 0u);
   // One commit here writes ~40 log pages; without restarts 400 of them would add up to ~16k.
   EXPECT_GT(st.lastLogPages, 32u);
@@ -99,6 +101,21 @@ TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
   EXPECT_LT(store.checkpointStats().lastLogPages, 100u);
   EXPECT_EQ(countQuads(store), 4812u);
   EXPECT_EQ(store.read().integrityCheck(), "ok");
+}
+
+TEST(WalLog, BelowTheRestartThresholdRunsNeverHoldTheWriter) {
+  TempDb db;
+  StoreOptions o;
+  o.backgroundCheckpointPages = 32;
+  o.checkpointRestartPages = 1000000;
+  QuadStore store(db.path(), o);
+  for (int b = 0; b < 200; ++b) commitBatch(store, b, 12);
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (store.checkpointStats().runs == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_GT(store.checkpointStats().runs, 0u);
+  EXPECT_EQ(store.checkpointStats().restarts, 0u);
+  EXPECT_EQ(countQuads(store), 2400u);
 }
 
 TEST(WalLog, NoCheckpointBelowTheThresholdAndTheLogSizeIsReported) {
