@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -79,12 +80,16 @@ struct WriterStats {
 };
 
 /// Writes batches into a QuadStore. `PerTick`: each submit() commits one transaction on the
-/// caller's thread. `GroupCommit`: a writer thread commits whatever batches are pending in one
-/// transaction (so commits/s adapt when ticks outpace commits); each batch is still whole.
+/// caller's thread. `GroupCommit`: a writer thread commits whatever batches are pending as soon
+/// as it is free, in one transaction (so a quiet writer commits every tick and a busy one
+/// groups the ticks that waited); each batch is still whole. When the store cannot keep up,
+/// submit() blocks once `maxPendingQuads` wait (memory stays bounded; ticking slows down).
 class StoreEventWriter final : public EventWriter {
  public:
   enum class Mode { PerTick, GroupCommit };
-  explicit StoreEventWriter(storage::QuadStore& store, Mode mode = Mode::GroupCommit);
+  static constexpr std::size_t kDefaultMaxPendingQuads = 2'000'000;
+  explicit StoreEventWriter(storage::QuadStore& store, Mode mode = Mode::GroupCommit,
+                            std::size_t maxPendingQuads = kDefaultMaxPendingQuads);
   ~StoreEventWriter() override;
   StoreEventWriter(const StoreEventWriter&) = delete;
   StoreEventWriter& operator=(const StoreEventWriter&) = delete;

@@ -45,9 +45,11 @@ struct StoreEventWriter::Impl {
 
   storage::QuadStore& store;
   Mode mode;
+  std::size_t maxPendingQuads;
   mutable std::mutex mutex;
-  std::condition_variable wake, idle;
+  std::condition_variable wake, idle, space;
   std::deque<EventBatch> pending;
+  std::size_t pendingQuads = 0;  // triples in `pending` (not those being committed)
   bool busy = false;
   bool stopping = false;
   std::exception_ptr failure;
@@ -61,7 +63,8 @@ struct StoreEventWriter::Impl {
   std::vector<storage::Quad> quads;
   std::vector<storage::TermId> local;
 
-  Impl(storage::QuadStore& s, Mode m) : store(s), mode(m) {}
+  Impl(storage::QuadStore& s, Mode m, std::size_t maxPending)
+      : store(s), mode(m), maxPendingQuads(maxPending) {}
 
   const std::vector<storage::TermId>& sharedIds(const EventBatch& b, storage::WriteTxn& txn) {
     for (const Table& t : cache)
@@ -151,12 +154,15 @@ struct StoreEventWriter::Impl {
       batches.clear();
       if (pending.size() <= kMaxBatchesPerCommit) {
         batches.swap(pending);
+        pendingQuads = 0;
       } else {
         for (std::size_t i = 0; i < kMaxBatchesPerCommit; ++i) {
+          pendingQuads -= pending.front().triples.size();
           batches.push_back(std::move(pending.front()));
           pending.pop_front();
         }
       }
+      space.notify_all();
       busy = true;
       lock.unlock();
       std::exception_ptr error;
@@ -171,6 +177,7 @@ struct StoreEventWriter::Impl {
       busy = false;
       if (error) {
         if (!failure) failure = error;
+        space.notify_all();
       } else {
         account(batches, done);
       }
@@ -179,8 +186,9 @@ struct StoreEventWriter::Impl {
   }
 };
 
-StoreEventWriter::StoreEventWriter(storage::QuadStore& store, Mode mode)
-    : impl_(std::make_unique<Impl>(store, mode)) {
+StoreEventWriter::StoreEventWriter(storage::QuadStore& store, Mode mode,
+                                   std::size_t maxPendingQuads)
+    : impl_(std::make_unique<Impl>(store, mode, maxPendingQuads)) {
   if (mode == Mode::GroupCommit) impl_->thread = std::thread([this] { impl_->run(); });
 }
 
@@ -208,8 +216,14 @@ void StoreEventWriter::submit(EventBatch batch) {
     }
     return;
   }
-  std::lock_guard lock(impl_->mutex);
+  std::unique_lock lock(impl_->mutex);
+  // Back-pressure: wait while the backlog is full (a batch alone may exceed the bound).
+  impl_->space.wait(lock, [&] {
+    return impl_->failure || impl_->pendingQuads == 0 ||
+           impl_->pendingQuads + batch.triples.size() <= impl_->maxPendingQuads;
+  });
   if (impl_->failure) std::rethrow_exception(impl_->failure);
+  impl_->pendingQuads += batch.triples.size();
   impl_->pending.push_back(std::move(batch));
   impl_->wake.notify_one();
 }

@@ -6,6 +6,7 @@ if(TARGET rkg_executor)
     abstraction_test.cpp
     halt_test.cpp
     routing_test.cpp
+    writer_test.cpp
     service_test.cpp
     throughput_test.cpp
   )
