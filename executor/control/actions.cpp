@@ -128,7 +128,8 @@ StepStatus ApproachAction::step() {
       dy = (*surface)[1] - ty;
       t = (*surface)[2] + options_.reach - tip;
     }
-    if (const auto around = ctx_.perception.surroundDepth(options_.object))
+    // The floor around the object (its far surroundings), not the rims of walls next to it.
+    if (const auto around = ctx_.perception.surroundDepth(options_.object, 0.8))
       t = std::min(t, *around - tip - options_.clearance);
     if (t <= 0 && std::hypot(dx, dy) < 1e-3) {
       reason_ = "already there";
@@ -152,7 +153,14 @@ StepStatus RetreatAction::step() {
   try {
     drivers::MoveOptions mo;
     mo.maxLinearSpeed = speed_;
-    ctx_.robot.moveRelative(translation(0, 0, -distance_), drivers::ReferenceFrame::Tool, mo);
+    const double n = std::hypot(direction_[0], direction_[1], direction_[2]);
+    if (!(n > 0)) {
+      reason_ = "retreat direction is zero";
+      return StepStatus::Failure;
+    }
+    const double k = distance_ / n;
+    ctx_.robot.moveRelative(translation(k * direction_[0], k * direction_[1], k * direction_[2]),
+                            frame_, mo);
   } catch (const drivers::DriverError& e) {
     reason_ = e.what();
     return StepStatus::Failure;

@@ -3,6 +3,7 @@
 // servoing a set of constraints, and the grasp, release, approach and retreat primitives.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -104,11 +105,16 @@ class ApproachAction final : public Action {
   ApproachOptions options_;
 };
 
-/// Move back along the tool axis by `distance` metres.
+/// Move back along the tool axis by `distance` metres; or, with a direction, move `distance`
+/// metres along that unit vector in the given frame (e.g. pulling a drawer open along its
+/// slide, which the task knows in the robot's base frame).
 class RetreatAction final : public Action {
  public:
   RetreatAction(ActionContext ctx, double distance, double speed = 0.1)
       : ctx_(ctx), distance_(distance), speed_(speed) {}
+  RetreatAction(ActionContext ctx, double distance, std::array<double, 3> direction,
+                drivers::ReferenceFrame frame, double speed = 0.1)
+      : ctx_(ctx), distance_(distance), speed_(speed), direction_(direction), frame_(frame) {}
   void start() override {}
   StepStatus step() override;
   void halt() override;
@@ -117,6 +123,8 @@ class RetreatAction final : public Action {
  private:
   ActionContext ctx_;
   double distance_, speed_;
+  std::array<double, 3> direction_{0, 0, -1};
+  drivers::ReferenceFrame frame_ = drivers::ReferenceFrame::Tool;
 };
 
 }  // namespace rkg::control

@@ -3,6 +3,7 @@
 #include "executor/control/scenario.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -100,7 +101,18 @@ TaskNode parseNode(const json& j) {
   }
   if (j.contains("retreat")) {
     n.kind = TaskNode::Kind::Retreat;
-    n.distance = j["retreat"].value("distance", 0.1);
+    const json& r = j["retreat"];
+    n.distance = r.value("distance", 0.1);
+    if (r.contains("direction")) {
+      const json& d = r["direction"];
+      if (!d.is_array() || d.size() != 3) throw ScenarioError("retreat direction takes 3 numbers");
+      n.direction = {d[0].get<double>(), d[1].get<double>(), d[2].get<double>()};
+      if (std::hypot(n.direction[0], n.direction[1], n.direction[2]) < 1e-9)
+        throw ScenarioError("retreat direction is zero");
+    }
+    const std::string frame = r.value("frame", "tool");
+    if (frame != "tool" && frame != "base") throw ScenarioError("retreat frame is tool or base");
+    n.frame = frame == "base" ? drivers::ReferenceFrame::Base : drivers::ReferenceFrame::Tool;
     return n;
   }
   throw ScenarioError("unknown task node " + j.dump());
@@ -169,7 +181,7 @@ class ScriptRunner {
         return drive(a, [] { return std::vector<double>{}; });
       }
       case TaskNode::Kind::Retreat: {
-        RetreatAction a(ctx_, n.distance);
+        RetreatAction a(ctx_, n.distance, n.direction, n.frame);
         return drive(a, [] { return std::vector<double>{}; });
       }
     }
@@ -277,8 +289,18 @@ Scenario Scenario::fromJson(const std::string& text, const std::string& baseDir)
       const json& e = doc["expect"];
       s.expect.held = e.value("held", "");
       if (e.contains("inside")) {
-        s.expect.insideObject = e["inside"].at(0).get<std::string>();
-        s.expect.insideContainer = e["inside"].at(1).get<std::string>();
+        const json& in = e["inside"];
+        if (in.at(0).is_array()) {
+          for (const json& pair : in)
+            s.expect.moreInside.emplace_back(pair.at(0).get<std::string>(),
+                                             pair.at(1).get<std::string>());
+          s.expect.insideObject = s.expect.moreInside.front().first;
+          s.expect.insideContainer = s.expect.moreInside.front().second;
+          s.expect.moreInside.erase(s.expect.moreInside.begin());
+        } else {
+          s.expect.insideObject = in.at(0).get<std::string>();
+          s.expect.insideContainer = in.at(1).get<std::string>();
+        }
       }
     }
   } catch (const json::exception& e) {
@@ -342,6 +364,11 @@ ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options) 
             scenario.expect.insideObject + " is not inside " + scenario.expect.insideContainer;
     }
   }
+  for (const auto& [object, container] : scenario.expect.moreInside)
+    if (!world.scene().isInside(object, container) || r.held == object) {
+      ok = false;
+      if (r.reason.empty()) r.reason = object + " is not inside " + container;
+    }
   r.success = ok;
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;

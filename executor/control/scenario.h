@@ -3,9 +3,11 @@
 // and primitives, and the expected outcome; and their run in the simulator on the virtual clock.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "executor/control/actions.h"
@@ -26,6 +28,10 @@ struct TaskNode {
   ConstraintSpec constraint;
   ApproachOptions approach;
   double distance = 0.1;
+  /// Retreat nodes: the unit direction of the move and its frame (default: back along the tool
+  /// axis, i.e. (0, 0, -1) in the tool frame).
+  std::array<double, 3> direction{0, 0, -1};
+  drivers::ReferenceFrame frame = drivers::ReferenceFrame::Tool;
   std::vector<MotorAxis> axes;  ///< constraint/parallel nodes: motor axes (empty: the scenario's)
   std::string describe() const;
 };
@@ -33,6 +39,8 @@ struct TaskNode {
 struct Expectation {
   std::string held;                           ///< object in the gripper at the end
   std::string insideObject, insideContainer;  ///< object resting inside a container at the end
+  /// Further (object, container) pairs that must hold at the end (`"inside": [[o, c], ...]`).
+  std::vector<std::pair<std::string, std::string>> moreInside;
 };
 
 struct Scenario {

@@ -91,6 +91,10 @@ struct UibvsController::Impl {
   std::string searchTarget;   ///< an object of the constraints not in view
   Eigen::Isometry3d searchOrigin = Eigen::Isometry3d::Identity();
   int blocked = 0;
+  Eigen::VectorXd accepted;  ///< the last error taken as real, and the pose it was seen at
+  Eigen::Isometry3d acceptedPose = Eigen::Isometry3d::Identity();
+  bool haveAccepted = false;
+  int outliers = 0;  ///< consecutive frames rejected as outliers
 
   Impl(drivers::RobotDriver& r, drivers::Camera& c, drivers::Clock& k, perception::Perception& p,
        ControllerOptions o)
@@ -238,6 +242,19 @@ struct UibvsController::Impl {
     return StepStatus::Running;
   }
 
+  /// True when `e` departs from what the Jacobian predicts for the motion since the last
+  /// accepted frame by more than `outlierPixels`: a single frame whose feature estimate jumps
+  /// (an ellipse fitted to a briefly occluded outline) should neither move the arm nor corrupt
+  /// the Broyden estimate. Two such frames in a row are taken as real.
+  bool outlier(const Eigen::VectorXd& e, const Eigen::Isometry3d& pose) {
+    if (!haveAccepted || outliers >= 2) return false;
+    const Eigen::VectorXd dq = motorDelta(acceptedPose, pose).cwiseQuotient(scale());
+    const Eigen::VectorXd change = jacobian.matrix() * dq;
+    // The estimate is rough: allow half the predicted change on top of the fixed margin.
+    return (e - accepted - change).cwiseAbs().maxCoeff() >
+           options.outlierPixels + 0.5 * change.cwiseAbs().maxCoeff();
+  }
+
   StepStatus explore();
   StepStatus servo();
 };
@@ -292,6 +309,15 @@ StepStatus UibvsController::Impl::servo() {
   missing = 0;
   ++report.steps;
   const Eigen::Isometry3d pose = toolPose();
+  if (outlier(*e, pose)) {
+    ++outliers;
+    ++report.outlierFrames;
+    return StepStatus::Running;  // the previous command stands
+  }
+  outliers = 0;
+  accepted = *e;
+  acceptedPose = pose;
+  haveAccepted = true;
   // Broyden over a baseline long enough to rise above feature noise: the reference moves on
   // once the arm has moved by half an exploratory motion since it was taken.
   const Eigen::VectorXd dq = motorDelta(posePrev, pose).cwiseQuotient(scale());
@@ -380,7 +406,8 @@ void UibvsController::start(std::vector<ConstraintSpec> constraints) {
   m.startTime = m.clock.now();
   m.nextStepTime = m.startTime;
   m.exploreAxis = 0;
-  m.converged = m.diverging = m.missing = m.blocked = 0;
+  m.converged = m.diverging = m.missing = m.blocked = m.outliers = 0;
+  m.haveAccepted = false;
   m.bestNorm = 1e18;
   m.posePrev = m.toolPose();
   m.phase = keep ? Impl::Phase::Servo : Impl::Phase::Explore;

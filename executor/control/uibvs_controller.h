@@ -61,6 +61,10 @@ struct ControllerOptions {
   /// Waypoint mode: consecutive incremental moves the arm may fail to complete (reach limit)
   /// before the run fails; a partial move is kept and servoing continues from where it ended.
   int maxBlockedMoves = 12;
+  /// A frame whose error departs from the Jacobian's prediction by more than this (px, any
+  /// row) plus half the predicted change is skipped as a perception outlier, unless the two
+  /// frames before were too.
+  double outlierPixels = 40;
 };
 
 /// What a controller run did, for events and tests.
@@ -73,8 +77,9 @@ struct ControlReport {
   int steps = 0;
   int broydenUpdates = 0;
   int explorationMoves = 0;
-  int searchMoves = 0;   ///< back-off moves made to bring a missing object into view
-  int blockedMoves = 0;  ///< waypoint moves the arm could not complete
+  int searchMoves = 0;    ///< back-off moves made to bring a missing object into view
+  int blockedMoves = 0;   ///< waypoint moves the arm could not complete
+  int outlierFrames = 0;  ///< frames skipped because their error jumped (see outlierPixels)
 };
 
 /// Drives a set of concurrent constraints to zero. The shape is a stateful action:

@@ -63,7 +63,9 @@ struct Perception::Impl {
     std::vector<float> depths;           ///< sampled depths of the blob
     std::vector<cv::Point> depthPixels;  ///< where each sample was taken
     std::optional<double> surround;
-    double peakArea = 0;  ///< largest segmented area so far
+    std::vector<float> around;  ///< depths of the ring around the blob
+    double peakArea = 0;        ///< largest segmented area so far
+    int centerHeld = 0;         ///< consecutive frames the centre was carried by the flow
     bool atBorder = false;
   };
 
@@ -141,7 +143,9 @@ void Perception::Impl::update(const drivers::Frame& frame) {
 
   // Outline-fitted centres need every other blob's mask (and the gripper's) as occluders;
   // only the region around the blob matters.
-  for (auto& t : tracks) {
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    Track& t = tracks[i];
+    const std::optional<Point2> previous = t.center;
     t.center.reset();
     if (!t.seenThisFrame) continue;
     const cv::Rect roi = cv::Rect(t.blob.bbox.x - 4, t.blob.bbox.y - 4, t.blob.bbox.width + 8,
@@ -153,7 +157,23 @@ void Perception::Impl::update(const drivers::Frame& frame) {
     for (const auto& o : tracks)
       if (&o != &t && o.seenThisFrame && !o.mask.empty()) local |= o.mask(roi);
     cv::dilate(local, local, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-    t.center = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
+    const auto fitted = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
+    // An ellipse fitted to a partly hidden outline can flip between solutions from one frame
+    // to the next; a rigid object's centre moves with the object's KLT flow. A fit that
+    // disagrees with that prediction is replaced by it (for up to maxCenterHold frames: the
+    // flow drifts slowly); a fit that agrees again re-anchors it.
+    std::optional<Point2> predicted;
+    if (previous && hasFlow[i]) predicted = shifted(*previous, flows[i]);
+    const bool agrees =
+        fitted && predicted &&
+        std::hypot(fitted->u - predicted->u, fitted->v - predicted->v) <= options.maxCenterJump;
+    if (predicted && !agrees && t.centerHeld < options.maxCenterHold) {
+      t.center = predicted;
+      ++t.centerHeld;
+    } else {
+      t.center = fitted;
+      t.centerHeld = 0;
+    }
   }
   if (!frame.depth.empty() && frame.depth.type() == CV_32F)
     for (auto& t : tracks)
@@ -288,7 +308,11 @@ void Perception::Impl::measureDepth(Track& t, const cv::Mat& depth) {
       if (d > 0) around.push_back(d);
     }
   t.surround.reset();
-  if (around.size() >= 10) t.surround = quantile(around, 0.5);
+  t.around.clear();
+  if (around.size() >= 10) {
+    t.surround = quantile(around, 0.5);
+    t.around = std::move(around);
+  }
 }
 
 Perception::Perception(std::vector<ObjectModel> objects, const PerceptionOptions& options)
@@ -424,6 +448,13 @@ std::optional<double> Perception::surroundDepth(const std::string& object) const
   const Impl::Track* t = impl_->find(object);
   if (!t) return std::nullopt;
   return t->surround;
+}
+
+std::optional<double> Perception::surroundDepth(const std::string& object, double q) const {
+  const Impl::Track* t = impl_->find(object);
+  if (!t || t->around.empty()) return std::nullopt;
+  std::vector<float> d = t->around;
+  return quantile(d, std::clamp(q, 0.0, 1.0));
 }
 
 }  // namespace rkg::perception

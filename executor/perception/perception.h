@@ -39,6 +39,10 @@ struct PerceptionOptions {
   int maxMissedFrames = 6;  ///< frames a target may go unsegmented (KLT-predicted) before Lost
   double maxJump = 90;      ///< px a target may move between frames before it is a mismatch
   bool useKlt = true;
+  /// px an outline-fitted centre may differ from its KLT-predicted position before the
+  /// prediction is used instead, for up to `maxCenterHold` consecutive frames.
+  double maxCenterJump = 12;
+  int maxCenterHold = 12;
 };
 
 /// Per-frame perception. `update` never throws on image content: a target that cannot be found
@@ -75,6 +79,9 @@ class Perception {
                                                            double fraction = 0.2) const;
   /// Median depth of the surface just around the object (e.g. the table it stands on).
   std::optional<double> surroundDepth(const std::string& object) const;
+  /// The given quantile of the depths just around the object: a high one (0.8) is the floor
+  /// the object rests on even when nearer walls (a drawer's, a box's) surround it.
+  std::optional<double> surroundDepth(const std::string& object, double quantile) const;
   /// Models, for adding objects at run time.
   void addObject(const ObjectModel& model);
   bool knows(const std::string& object) const;

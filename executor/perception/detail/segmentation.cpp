@@ -106,6 +106,9 @@ std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
   if (e.center.x < box.x - slack || e.center.x > box.x + box.width + slack ||
       e.center.y < box.y - slack || e.center.y > box.y + box.height + slack)
     return std::nullopt;
+  // A centre outside the image comes from a short arc: no use to a constraint in the image.
+  if (e.center.x < 0 || e.center.y < 0 || e.center.x >= image.width || e.center.y >= image.height)
+    return std::nullopt;
   return Point2{e.center.x, e.center.y};
 }
 

@@ -38,7 +38,8 @@ std::vector<Component> findComponents(const cv::Mat& mask, cv::Point origin, dou
 BlobFeatures describe(const std::vector<const Component*>& parts);
 
 /// Centre of an ellipse fitted to the outline points that are not next to `occluders`
-/// (full-image mask) nor on the image border; nothing when too little outline is visible.
+/// (full-image mask) nor on the image border; nothing when too little outline is visible or
+/// the fitted centre lies outside the image.
 std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
                                        const cv::Mat& occluders, cv::Size image);
 

@@ -117,10 +117,53 @@ TEST(Scenario, PickAndPlacePenIntoBoxParallel) {
 TEST(Scenario, TeabagIntoMugWhenTheMugLeftTheView) {
   // With these seeds the wrist turns so far for the teabag that the mug is out of view after
   // the grasp: the servo searches (sweeps about the tool axis) before it explores.
-  for (const unsigned seed : {1u, 3u}) {
-    const auto r = run("teabag_to_mug", std::nullopt, seed);
-    EXPECT_TRUE(r.success) << "seed " << seed << ": " << r.reason;
+  for (const auto& [seed, mode] : std::vector<std::pair<unsigned, ControlMode>>{
+           {1, ControlMode::Velocity}, {1, ControlMode::Waypoint}, {3, ControlMode::Waypoint}}) {
+    const auto r = run("teabag_to_mug", mode, seed);
+    EXPECT_TRUE(r.success) << "seed " << seed << " " << controlModeName(mode) << ": " << r.reason;
   }
+}
+
+TEST(Scenario, Composition1FruitsAndCandyIntoBasketVelocity) {
+  // Three pick-and-place rounds into one basket; fruit already inside occludes its rim.
+  const auto r = run("composition_1", ControlMode::Velocity);
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "basket");
+}
+
+TEST(Scenario, Composition1FruitsAndCandyIntoBasketWaypoint) {
+  const auto r = run("composition_1", ControlMode::Waypoint);
+  EXPECT_TRUE(r.success) << r.reason;
+}
+
+TEST(Scenario, Composition2DrawerBallBoxVelocity) {
+  // The ball is hidden under the cabinet until the drawer is pulled open on its slide.
+  const auto r = run("composition_2", ControlMode::Velocity);
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.containerOfExpected, "box");
+}
+
+TEST(Scenario, Composition2DrawerBallBoxWaypoint) {
+  const auto r = run("composition_2", ControlMode::Waypoint);
+  EXPECT_TRUE(r.success) << r.reason;
+}
+
+TEST(Scenario, MultipleInsideExpectationsAndPulls) {
+  const Scenario s = Scenario::fromJson(R"({"scene": "x.json", "task": {"sequence": [
+      {"retreat": {"distance": 0.1, "direction": [-2, 0, 0], "frame": "base"}}]},
+      "expect": {"inside": [["a", "b"], ["c", "b"]]}})");
+  EXPECT_EQ(s.expect.insideObject, "a");
+  ASSERT_EQ(s.expect.moreInside.size(), 1u);
+  EXPECT_EQ(s.expect.moreInside[0].first, "c");
+  const TaskNode& pull = s.task.children.at(0);
+  EXPECT_EQ(pull.frame, drivers::ReferenceFrame::Base);
+  EXPECT_DOUBLE_EQ(pull.direction[0], -2);
+  EXPECT_THROW(
+      Scenario::fromJson(R"({"scene": "x.json", "task": {"retreat": {"direction": [0, 0, 0]}}})"),
+      ScenarioError);
+  EXPECT_THROW(
+      Scenario::fromJson(R"({"scene": "x.json", "task": {"retreat": {"frame": "world"}}})"),
+      ScenarioError);
 }
 
 TEST(Scenario, EveryPassingTaskAlsoInWaypointMode) {
