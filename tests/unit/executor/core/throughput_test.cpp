@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Throughput of ticking with conceptualization on (a measurement, not a timed assertion):
 // disabled by default; run with --gtest_also_run_disabled_tests. RKG_BENCH_SECONDS sets the
-// duration of the real-time run (default 5).
+// duration of the real-time run (default 5). The fuller benchmark, with SPARQL clients and the
+// writer's CPU by phase, is tests/bench/executor (rkg_executor_bench).
 #include <gtest/gtest.h>
 
 #include <atomic>
