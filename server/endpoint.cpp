@@ -16,6 +16,7 @@
 #include "query/parse/parser.h"
 #include "query/results/format.h"
 #include "server/detail/chunk_channel.h"
+#include "server/detail/query_pool.h"
 #include "server/update/update.h"
 #include "storage/rdf_syntax.h"
 #include "storage/rdf_writer.h"
@@ -63,18 +64,20 @@ class QuerySlot {
   std::atomic<int>& running_;
 };
 
-/// A query running on its own thread; destroying it stops the query and joins the thread.
+/// A query running on a pool thread. The task holds it until the query has stopped, so the
+/// concurrency slot is released only then.
 struct QueryJob {
   detail::ChunkChannel channel;
   std::unique_ptr<QuerySlot> slot;
-  std::thread thread;
-  void join() {
-    if (thread.joinable()) thread.join();
-  }
-  ~QueryJob() {
-    channel.close();
-    join();
-  }
+};
+
+/// The HTTP side's hold on a job: dropping it (reply sent, client gone) stops the query.
+struct JobHandle {
+  explicit JobHandle(std::shared_ptr<QueryJob> j) : job(std::move(j)) {}
+  ~JobHandle() { job->channel.close(); }
+  JobHandle(const JobHandle&) = delete;
+  JobHandle& operator=(const JobHandle&) = delete;
+  std::shared_ptr<QueryJob> job;
 };
 
 struct ParsedQuad {
@@ -144,7 +147,10 @@ Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store, Writer
       queries_(queries),
       evaluator_(evaluator),
       tokens_(std::move(tokens)),
-      metrics_(metrics) {}
+      metrics_(metrics),
+      pool_(std::make_unique<detail::QueryPool>(config.maxConcurrentQueries + 4, kQueryNice)) {}
+
+Endpoint::~Endpoint() = default;
 
 void Endpoint::authorizeWrite(const HttpRequest& request) const {
   if (config_.readOnly) throw ProtocolError(403, "the server is read-only");
@@ -222,6 +228,7 @@ Reply Endpoint::query(const QueryRequest& request) {
   // waits for the first chunk: a query that fails before producing one (deadline, error)
   // still gets its status, a small answer goes out whole, a large one streams.
   auto job = std::make_shared<QueryJob>();
+  auto handle = std::make_shared<JobHandle>(job);
   auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
   QueryLimits limits;
   if (config_.queryTimeoutMs > 0)
@@ -230,12 +237,11 @@ Reply Endpoint::query(const QueryRequest& request) {
   limits.maxRows = config_.maxResultRows;
   limits.cancel = &job->channel.cancelled();
   job->slot = std::make_unique<QuerySlot>(metrics_.queriesRunning);
-  detail::ChunkChannel* channel = &job->channel;
-  job->thread = std::thread([channel, prepared, snapshot, limits, format, syntax] {
-    // Queries yield the CPU to writes and to the HTTP threads: a heavy query mix must not
-    // starve the writer (raising one's own niceness needs no privilege).
-    setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kQueryNice);
+  // The pool's threads run at kQueryNice: a heavy query mix must not starve the writer.
+  pool_->post([job, prepared, snapshot, limits, format, syntax]() mutable {
+    detail::ChunkChannel* channel = &job->channel;
     auto sink = [channel](std::string_view chunk) { channel->push(chunk); };
+    std::exception_ptr error;
     try {
       if (format) {
         auto writer = query::results::makeWriter(*format, sink);
@@ -247,28 +253,33 @@ Reply Endpoint::query(const QueryRequest& request) {
         prepared->run(*snapshot, limits, nullptr, &triples);
         out.finish();
       }
-      channel->finish(nullptr);
     } catch (const detail::ChannelClosed&) {
-      channel->finish(nullptr);
     } catch (...) {
-      channel->finish(std::current_exception());
+      error = std::current_exception();
     }
+    // The read transaction and the concurrency slot end before the reply can go out: a
+    // client that got its answer may run its next query at once.
+    snapshot.reset();
+    prepared.reset();
+    job->slot.reset();
+    channel->finish(error);
+    job.reset();
   });
-  job->channel.waitForOutput();
-  if (job->channel.done()) {
-    job->join();
-    if (auto error = job->channel.error()) return errorReply(error);
-    r.body = job->channel.drain();
+  handle->job->channel.waitForOutput();
+  if (handle->job->channel.done()) {
+    if (auto error = handle->job->channel.error()) return errorReply(error);
+    r.body = handle->job->channel.drain();
     return r;
   }
-  r.stream = [job](const Reply::Write& write) {
+  r.stream = [handle](const Reply::Write& write) {
+    detail::ChunkChannel& channel = handle->job->channel;
     std::string chunk;
-    while (job->channel.pop(chunk))
+    while (channel.pop(chunk))
       if (!write(chunk)) {
-        job->channel.close();
+        channel.close();
         return;
       }
-    if (auto error = job->channel.error()) std::rethrow_exception(error);
+    if (auto error = channel.error()) std::rethrow_exception(error);
   };
   return r;
 }

@@ -40,6 +40,10 @@ Reply errorReply(std::exception_ptr error);
 /// A JSON error reply.
 Reply errorReply(int status, const std::string& message);
 
+namespace detail {
+class QueryPool;
+}
+
 /// The routes of rkgd over one store. Thread-safe: the HTTP threads call it concurrently.
 class Endpoint {
  public:
@@ -47,6 +51,10 @@ class Endpoint {
   Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
            QueryService& queries, update::PatternEvaluator* evaluator,
            std::vector<std::string> tokens, Metrics& metrics);
+  /// Waits for queries still running (their replies' streams may be gone already).
+  ~Endpoint();
+  Endpoint(const Endpoint&) = delete;
+  Endpoint& operator=(const Endpoint&) = delete;
 
   /// /sparql: SPARQL 1.1 Protocol (query, update, service description).
   Reply sparql(const HttpRequest& request);
@@ -77,6 +85,9 @@ class Endpoint {
   update::PatternEvaluator* evaluator_;
   std::vector<std::string> tokens_;
   Metrics& metrics_;
+  /// Query threads, kept between queries (starting a thread per query cost more than a
+  /// small query itself).
+  std::unique_ptr<detail::QueryPool> pool_;
 };
 
 }  // namespace rkg::server
