@@ -3,7 +3,9 @@
 // through the RobotSession, which alone moves the world.
 #include "executor/robot/robot_actions.h"
 
+#include <array>
 #include <charconv>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -208,13 +210,32 @@ std::unique_ptr<bt::StatefulAction> makeRetreat(RobotSession& session, const bt:
   std::optional<double> distance;
   if (p.has("distance")) distance = positive(p, "distance", 0.1);
   const double speed = positive(p, "speed", 0.1);
+  std::array<double, 3> direction{0, 0, -1};
+  if (auto d = p.getString("direction")) {
+    const std::vector<std::string> xs = split(*d, ' ');
+    if (xs.size() != 3) throw bt::BuildError("parameter 'direction' takes three numbers \"x y z\"");
+    double norm = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      direction[i] = number(xs[i], "parameter 'direction'");
+      norm += direction[i] * direction[i];
+    }
+    if (!(norm > 1e-12)) throw bt::BuildError("parameter 'direction' is zero");
+    for (double& x : direction) x /= std::sqrt(norm);
+  }
+  const std::string frameName = p.getString("frame", "tool");
+  if (frameName != "tool" && frameName != "base")
+    throw bt::BuildError("parameter 'frame' is tool or base");
+  const drivers::ReferenceFrame frame =
+      frameName == "base" ? drivers::ReferenceFrame::Base : drivers::ReferenceFrame::Tool;
   const std::string name = nodeName(spec);
-  return std::make_unique<SessionAction>(session, [&session, name, distance, speed] {
-    return session.startPrimitive(name, "retreat", [&session, distance, speed](const auto& ctx) {
-      const double d = distance ? *distance : (session.holding() ? 0.2 : 0.1);
-      return std::make_unique<control::RetreatAction>(ctx, d, speed);
-    });
-  });
+  return std::make_unique<SessionAction>(
+      session, [&session, name, distance, speed, direction, frame] {
+        return session.startPrimitive(
+            name, "retreat", [&session, distance, speed, direction, frame](const auto& ctx) {
+              const double d = distance ? *distance : (session.holding() ? 0.2 : 0.1);
+              return std::make_unique<control::RetreatAction>(ctx, d, direction, frame, speed);
+            });
+      });
 }
 
 }  // namespace
@@ -265,7 +286,7 @@ void registerRobotActions(bt::NodeRegistry& registry, RobotSession& session) {
       std::vector<std::string>{"object", "targets"});
   registry.addStatefulAction(
       "Retreat", [&session](const bt::NodeSpec& s) { return makeRetreat(session, s); },
-      std::vector<std::string>{"distance", "speed", "targets"});
+      std::vector<std::string>{"distance", "speed", "direction", "frame", "targets"});
 }
 
 }  // namespace rkg::robot

@@ -27,7 +27,9 @@ namespace rkg::robot {
 ///     down: 3.5 cm more than the held object reaches below the finger tips, as a negative
 ///     reach, i.e. above the container's rim), `clearance` m, `speed` m/s, `targets`.
 ///   Grasp, Release: `object`, `targets` (informational).
-///   Retreat: `distance` m (default 0.2 while holding an object, else 0.1), `speed` m/s.
+///   Retreat: `distance` m (default 0.2 while holding an object, else 0.1), `speed` m/s,
+///     `direction` "x y z" (default "0 0 -1": back along the tool axis) in `frame` tool|base
+///     (e.g. pulling a drawer along its slide, known in the base frame).
 /// Servo nodes running at the same time are stacked into one controller (RobotSession). A
 /// failed action's reason (lost features, divergence, time-out, driver fault) is the node's
 /// lastError; halting a node stops the arm.

@@ -2,6 +2,8 @@
 // A scenario script as a behaviour tree, and its run through the executor into the store.
 #include "executor/robot/scenario_task.h"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <sstream>
@@ -90,6 +92,12 @@ bt::NodeSpec convert(const TaskNode& t, int& counter) {
       n.type = "Retreat";
       kind = "retreat";
       n.params.set("distance", number(t.distance));
+      if (t.direction != std::array<double, 3>{0, 0, -1} ||
+          t.frame != drivers::ReferenceFrame::Tool) {
+        n.params.set("direction", number(t.direction[0]) + " " + number(t.direction[1]) + " " +
+                                      number(t.direction[2]));
+        n.params.set("frame", t.frame == drivers::ReferenceFrame::Base ? "base" : "tool");
+      }
       break;
   }
   n.name = "n" + std::to_string(id) + "_" + kind;
@@ -224,10 +232,16 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
     if (ok) r.reason = "expected to hold " + ex.held;
     ok = false;
   }
-  if (!ex.insideObject.empty() && !session.isInside(ex.insideObject, ex.insideContainer)) {
-    if (ok) r.reason = ex.insideObject + " is not inside " + ex.insideContainer;
-    ok = false;
-  }
+  std::vector<std::pair<std::string, std::string>> inside = ex.moreInside;
+  if (!ex.insideObject.empty() &&
+      std::find(inside.begin(), inside.end(), std::pair{ex.insideObject, ex.insideContainer}) ==
+          inside.end())
+    inside.insert(inside.begin(), {ex.insideObject, ex.insideContainer});
+  for (const auto& [object, container] : inside)
+    if (!session.isInside(object, container)) {
+      if (ok) r.reason = object + " is not inside " + container;
+      ok = false;
+    }
   r.success = ok;
   const storage::Snapshot snap = store.read();
   r.historyQuads = countQuads(snap, "", "", "", r.historyGraph);

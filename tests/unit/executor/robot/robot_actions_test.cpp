@@ -149,6 +149,14 @@ TEST(RobotActions, ParametersAreChecked) {
   EXPECT_THROW(build(R"({"constraint": "p2p", "points": "a.b c.d", "speed": 1})"), bt::BuildError);
   EXPECT_NO_THROW(build(R"({"constraint": "p2p", "points": "313,324 basket.center"})"));
   EXPECT_NO_THROW(build(R"({"constraint": "par", "points": "1,2,3,4 pen.axis"})"));
+  auto retreat = [&](const std::string& params) {
+    auto j = rig.task(R"({"tree": {"type": "Retreat", "params": )" + params + "}}");
+    return rig.registry.build(*j.tree);
+  };
+  EXPECT_THROW(retreat(R"({"direction": "0 0 0"})"), bt::BuildError);
+  EXPECT_THROW(retreat(R"({"direction": "1 0"})"), bt::BuildError);
+  EXPECT_THROW(retreat(R"({"direction": "-1 0 0", "frame": "world"})"), bt::BuildError);
+  EXPECT_NO_THROW(retreat(R"({"distance": 0.13, "direction": "-1 0 0", "frame": "base"})"));
   const control::ConstraintSpec c = parseConstraint("p2l", "can.centroid gripper.finger_line");
   EXPECT_EQ(formatPoints(c), "can.centroid gripper.finger_line");
   EXPECT_EQ(formatPoints(parseConstraint("p2p", "313,324.5 box.center")), "313,324.5 box.center");

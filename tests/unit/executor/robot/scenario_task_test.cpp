@@ -42,6 +42,14 @@ TEST(ScenarioTask, TreeOfAScript) {
   EXPECT_EQ(*tree.children[4].params.find("tolerance"), "20");
   EXPECT_EQ(*tree.children[7].params.find("path"), "down");
   EXPECT_EQ(*tree.children[7].params.find("reach"), "-0.05");
+  EXPECT_EQ(tree.children[9].params.find("direction"), nullptr);  // back along the tool axis
+  // A drawer pulled along its slide: a base-frame retreat.
+  const control::Scenario drawer =
+      control::Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/composition_2.json");
+  const bt::NodeSpec pull = scenarioTree(drawer.task).children[3];
+  EXPECT_EQ(pull.type, "Retreat");
+  EXPECT_EQ(*pull.params.find("direction"), "-1 0 0");
+  EXPECT_EQ(*pull.params.find("frame"), "base");
 }
 
 TEST(ScenarioTask, GraspPenRunsThroughTheExecutor) {
