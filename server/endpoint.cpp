@@ -31,6 +31,10 @@ using storage::Term;
 /// outweighed the one writing thread about 3.5 to 1 on the CPU).
 constexpr int kQueryNice = 19;
 
+/// Answers up to this size go out whole (Content-Length, the right status even for a late
+/// error); beyond, the reply streams while the query runs.
+constexpr std::size_t kWholeReplyBytes = 64u << 10;
+
 /// Thrown out of a stream when the client went away, to stop producing.
 struct ClientGone {};
 
@@ -265,7 +269,7 @@ Reply Endpoint::query(const QueryRequest& request) {
     channel->finish(error);
     job.reset();
   });
-  handle->job->channel.waitForOutput();
+  handle->job->channel.waitForOutput(kWholeReplyBytes);
   if (handle->job->channel.done()) {
     if (auto error = handle->job->channel.error()) return errorReply(error);
     r.body = handle->job->channel.drain();

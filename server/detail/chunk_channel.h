@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -29,7 +30,7 @@ class ChunkChannel {
     if (closed_) throw ChannelClosed{};
     chunks_.emplace_back(chunk);
     bytes_ += chunk.size();
-    cv_.notify_all();
+    if (waitingFor_ > 0 && bytes_ >= waitingFor_) cv_.notify_all();
   }
   /// Producer: no more chunks; `error` is the producer's failure, if any.
   void finish(std::exception_ptr error) {
@@ -38,10 +39,20 @@ class ChunkChannel {
     error_ = error;
     cv_.notify_all();
   }
-  /// Consumer: waits until a chunk is queued or the producer finished.
-  void waitForOutput() {
+  /// Consumer: waits until at least `bytes` are queued or the producer finished; after
+  /// `patience`, one queued chunk is enough. Waiting for more than the first chunk lets a
+  /// small answer go out whole, with its status, even when the producer flushes in pieces;
+  /// the patience bounds how long a slow large answer waits for its first bytes.
+  void waitForOutput(std::size_t bytes = 1,
+                     std::chrono::milliseconds patience = std::chrono::milliseconds(50)) {
     std::unique_lock lock(mu_);
-    cv_.wait(lock, [&] { return done_ || !chunks_.empty(); });
+    waitingFor_ = bytes < 1 ? 1 : bytes;
+    if (!cv_.wait_for(lock, patience,
+                      [&] { return done_ || (!chunks_.empty() && bytes_ >= waitingFor_); })) {
+      waitingFor_ = 1;
+      cv_.wait(lock, [&] { return done_ || !chunks_.empty(); });
+    }
+    waitingFor_ = 0;
   }
   /// True when the producer finished (and so everything it made is queued).
   bool done() const {
@@ -55,7 +66,9 @@ class ChunkChannel {
   /// Consumer: the next chunk, waiting for it; false at the end.
   bool pop(std::string& out) {
     std::unique_lock lock(mu_);
+    waitingFor_ = 1;
     cv_.wait(lock, [&] { return done_ || !chunks_.empty(); });
+    waitingFor_ = 0;
     if (chunks_.empty()) return false;
     out = std::move(chunks_.front());
     chunks_.pop_front();
@@ -89,6 +102,8 @@ class ChunkChannel {
   std::condition_variable cv_;
   std::deque<std::string> chunks_;
   std::size_t bytes_ = 0;
+  /// The bytes the consumer waits for (0: not waiting): a push wakes it only then.
+  std::size_t waitingFor_ = 0;
   bool done_ = false;
   bool closed_ = false;
   std::exception_ptr error_;
