@@ -39,6 +39,7 @@ struct Config {
   std::string shape = "sequence";  // sequence | all
   int readers = 4;
   int readerPauseMs = 10;
+  int readerNice = 19;  // rkgd runs its query threads at nice 19 (server/endpoint.cpp)
   bool fullScans = false;
   bool explain = false;
   bool paced = true;           // real time at `rate`; false: a virtual clock, as fast as possible
@@ -58,6 +59,7 @@ void usage() {
       "                     running (every node ticked every tick). Default sequence\n"
       "  --readers K        SPARQL clients (default 4), each: query, pause, repeat\n"
       "  --reader-pause-ms M  pause between a client's queries (default 10)\n"
+      "  --reader-nice N    the clients' niceness (default 19, as rkgd's query threads)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
       "  --explain          print each client query's plan on the final history\n"
       "  --unpaced          virtual clock: tick as fast as possible (throughput)\n"
@@ -90,6 +92,8 @@ Config parse(int argc, char** argv) {
       c.readers = std::stoi(value());
     } else if (a == "--reader-pause-ms") {
       c.readerPauseMs = std::stoi(value());
+    } else if (a == "--reader-nice") {
+      c.readerNice = std::stoi(value());
     } else if (a == "--full-scans") {
       c.fullScans = true;
     } else if (a == "--explain") {
@@ -292,6 +296,7 @@ int main(int argc, char** argv) {
     std::vector<std::thread> clients;
     for (int r = 0; r < config.readers; ++r) {
       clients.emplace_back([&, r] {
+        setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), config.readerNice);
         std::vector<std::uint32_t> mine;
         for (std::size_t k = static_cast<std::size_t>(r); !done; ++k) {
           std::string text = queries[k % queries.size()];
@@ -327,7 +332,8 @@ int main(int argc, char** argv) {
     const executor::WriterStats s = writer.stats();
     const double ticksPerSecond = static_cast<double>(s.batches) / elapsed;
     std::printf(
-        "executor bench: %d-node tree (%s), %s at %.0f Hz, %s commit, %d readers (pause %d ms%s)\n"
+        "executor bench: %d-node tree (%s), %s at %.0f Hz, %s commit, %d readers (pause %d ms, "
+        "nice %d%s)\n"
         "  ticks %llu in %.2f s: %.0f ticks/s, %.0f commits/s (%.1f ticks/commit), %.0f quads/s "
         "(%.1f quads/tick)\n"
         "  tick (with conceptualization) p50 %.1f us, p99 %.1f us, max %.1f us\n"
@@ -340,7 +346,7 @@ int main(int argc, char** argv) {
         "  process CPU %.2f s (%.0f%% of one core); load average %s\n",
         config.nodes, config.shape.c_str(), config.paced ? "real time" : "virtual time (unpaced)",
         config.rate, config.mode == "group" ? "group" : "per-tick", config.readers,
-        config.readerPauseMs, config.fullScans ? ", full scans" : "",
+        config.readerPauseMs, config.readerNice, config.fullScans ? ", full scans" : "",
         static_cast<unsigned long long>(s.batches), elapsed, ticksPerSecond,
         static_cast<double>(s.commits) / elapsed,
         s.commits ? static_cast<double>(s.batches) / static_cast<double>(s.commits) : 0.0,
