@@ -59,7 +59,10 @@ struct Perception::Impl {
     std::optional<Point2> center;
     cv::Rect roi;
     cv::Mat mask;  ///< full-image mask of the blob in the last frame it was seen (may be empty)
+    cv::Rect maskRect;  ///< where `mask` may be non-zero
     std::vector<cv::Point2f> kltPoints;
+    // Depth statistics are measured on first use after a frame (most control steps need none).
+    bool depthPending = false;           ///< seen in a frame with depth not measured yet
     std::vector<float> depths;           ///< sampled depths of the blob
     std::vector<cv::Point> depthPixels;  ///< where each sample was taken
     std::optional<double> surround;
@@ -73,7 +76,22 @@ struct Perception::Impl {
   std::vector<Track> tracks;
   std::optional<detail::GripperFeatures> gripper;
   int gripperMissed = 0;
-  cv::Mat prevGrey;
+  cv::Mat prevGrey, grey;  ///< swapped each frame so their buffers are reused
+  cv::Mat colour;          ///< the current frame's colour image (shared)
+  cv::Mat hsv;             ///< full-size buffer, valid inside `hsvDone` only
+  std::vector<cv::Rect> hsvDone;
+
+  /// `hsv` over `r`, converted from the colour image unless a converted region holds it.
+  cv::Mat hsvRegion(const cv::Rect& r) {
+    for (const cv::Rect& d : hsvDone)
+      if ((d & r) == r) return hsv(r);
+    cv::Mat dst = hsv(r);
+    cv::cvtColor(colour(r), dst, cv::COLOR_BGR2HSV);
+    hsvDone.push_back(r);
+    return dst;
+  }
+  cv::Mat depthFrame;  ///< depth of the last frame (shared with the frame, not copied)
+  cv::Mat occluders;   ///< reused per-blob occluder buffer
   long lastSequence = -1;
 
   Track* find(const std::string& name) {
@@ -90,6 +108,15 @@ struct Perception::Impl {
   void update(const drivers::Frame& frame);
   void segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow, bool hasFlow);
   void measureDepth(Track& t, const cv::Mat& depth);
+  /// The track with its depth statistics brought up to date (they are measured lazily).
+  const Track* withDepth(const std::string& name) {
+    Track* t = find(name);
+    if (t && t->depthPending) {
+      t->depthPending = false;
+      if (!depthFrame.empty()) measureDepth(*t, depthFrame);
+    }
+    return t;
+  }
 };
 
 void Perception::Impl::update(const drivers::Frame& frame) {
@@ -101,13 +128,28 @@ void Perception::Impl::update(const drivers::Frame& frame) {
     }
     return;
   }
-  if (frame.sequence == lastSequence && !prevGrey.empty()) return;
+  if (frame.sequence == lastSequence && !grey.empty()) return;
   lastSequence = frame.sequence;
-  cv::Mat hsv, grey;
-  cv::cvtColor(frame.color, hsv, cv::COLOR_BGR2HSV);
+  // HSV only where something is looked for (the gripper's rows, each track's region), into
+  // buffers reused from frame to frame.
+  colour = frame.color;
+  if (hsv.size() != colour.size()) hsv.create(colour.size(), CV_8UC3);
+  hsvDone.clear();
+  std::swap(grey, prevGrey);
   cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
 
-  gripper = detail::findGripper(hsv);
+  // Near the last tips when they are known (the fingers move only when the gripper does); a
+  // miss there falls back to the whole lower part of the image.
+  const int lowest = detail::gripperTop(hsv.rows);
+  int from = lowest;
+  if (gripper)
+    from = std::max(lowest, static_cast<int>(std::min(gripper->left.v, gripper->right.v)) - 40);
+  hsvRegion(cv::Rect(0, from, hsv.cols, hsv.rows - from));
+  gripper = detail::findGripper(hsv, from);
+  if (!gripper && from > lowest) {
+    hsvRegion(cv::Rect(0, lowest, hsv.cols, hsv.rows - lowest));
+    gripper = detail::findGripper(hsv, lowest);
+  }
   gripperMissed = gripper ? 0 : gripperMissed + 1;
 
   // KLT: one call for all tracks' points, then each track's median flow.
@@ -151,8 +193,11 @@ void Perception::Impl::update(const drivers::Frame& frame) {
     const cv::Rect roi = cv::Rect(t.blob.bbox.x - 4, t.blob.bbox.y - 4, t.blob.bbox.width + 8,
                                   t.blob.bbox.height + 8) &
                          cv::Rect(0, 0, grey.cols, grey.rows);
-    cv::Mat occluders = cv::Mat::zeros(grey.size(), CV_8U);
+    // One reused full-size buffer; only `roi` is cleared and filled, and only the blob's
+    // outline (inside roi) is looked up in it.
+    if (occluders.size() != grey.size()) occluders = cv::Mat::zeros(grey.size(), CV_8U);
     cv::Mat local = occluders(roi);
+    local.setTo(0);
     if (gripper) local |= gripper->mask(roi);
     for (const auto& o : tracks)
       if (&o != &t && o.seenThisFrame && !o.mask.empty()) local |= o.mask(roi);
@@ -175,10 +220,12 @@ void Perception::Impl::update(const drivers::Frame& frame) {
       t.centerHeld = 0;
     }
   }
-  if (!frame.depth.empty() && frame.depth.type() == CV_32F)
+  depthFrame.release();
+  for (auto& t : tracks) t.depthPending = false;
+  if (!frame.depth.empty() && frame.depth.type() == CV_32F) depthFrame = frame.depth;
+  if (!depthFrame.empty())
     for (auto& t : tracks)
-      if (t.seenThisFrame) measureDepth(t, frame.depth);
-  prevGrey = grey;
+      if (t.seenThisFrame) t.depthPending = true;
 }
 
 void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow,
@@ -190,14 +237,19 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
   Point2 predicted = t.blob.centroid;
   if (tracking) {
     if (flowKnown) predicted = shifted(predicted, flow);
-    const int margin = static_cast<int>(options.maxJump);
+    // The search region: the last box moved by the KLT flow, with a margin that grows with
+    // the motion (fewer pixels to convert and threshold than a fixed worst case); without a
+    // flow (KLT lost the points: a large jump) the worst case.
+    const int margin = static_cast<int>(
+        flowKnown ? std::min(options.maxJump, 30.0 + 2.0 * std::hypot(flow.x, flow.y))
+                  : options.maxJump);
     roi = cv::Rect(t.roi.x + static_cast<int>(flow.x) - margin,
                    t.roi.y + static_cast<int>(flow.y) - margin, t.roi.width + 2 * margin,
                    t.roi.height + 2 * margin) &
           image;
     if (roi.area() == 0) roi = image;
   }
-  const cv::Mat mask = detail::colorMask(hsv(roi), t.model.color);
+  const cv::Mat mask = detail::colorMask(hsvRegion(roi), t.model.color);
   const auto comps = detail::findComponents(mask, roi.tl(), t.model.minArea / 4);
   // The object: the component nearest the prediction (or the largest on first sight), pooled
   // with the other pieces close to it, as an occluder may cut an object in two.
@@ -263,7 +315,12 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
   t.state = TrackState::Tracked;
   t.missed = 0;
   t.seenThisFrame = true;
-  t.mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  // The full-size mask is kept between frames; only what was drawn last time is cleared.
+  if (t.mask.size() != hsv.size())
+    t.mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  else
+    t.mask(t.maskRect).setTo(0);
+  t.maskRect = (t.blob.bbox + cv::Size(1, 1)) & cv::Rect(0, 0, hsv.cols, hsv.rows);
   for (const detail::Component* p : parts)
     cv::drawContours(t.mask, std::vector<std::vector<cv::Point>>{p->contour}, 0, cv::Scalar(255),
                      cv::FILLED);
@@ -346,6 +403,7 @@ void Perception::reset() {
   }
   impl_->gripper.reset();
   impl_->prevGrey.release();
+  impl_->grey.release();
   impl_->lastSequence = -1;
 }
 
@@ -415,7 +473,7 @@ bool Perception::mostlyOutOfView(const std::string& object) const {
 }
 
 std::optional<double> Perception::depth(const std::string& object, double q) const {
-  const Impl::Track* t = impl_->find(object);
+  const Impl::Track* t = impl_->withDepth(object);
   if (!t || t->depths.empty()) return std::nullopt;
   std::vector<float> d = t->depths;
   return quantile(d, std::clamp(q, 0.0, 1.0));
@@ -424,7 +482,7 @@ std::optional<double> Perception::depth(const std::string& object, double q) con
 std::optional<std::array<double, 3>> Perception::nearestSurfacePoint(const std::string& object,
                                                                      const drivers::Intrinsics& k,
                                                                      double fraction) const {
-  const Impl::Track* t = impl_->find(object);
+  const Impl::Track* t = impl_->withDepth(object);
   if (!t || t->depths.size() < 5) return std::nullopt;
   std::vector<float> d = t->depths;
   // Everything within 4 mm of the nearest quantile: a flat top is taken whole, not a biased
@@ -445,13 +503,13 @@ std::optional<std::array<double, 3>> Perception::nearestSurfacePoint(const std::
 }
 
 std::optional<double> Perception::surroundDepth(const std::string& object) const {
-  const Impl::Track* t = impl_->find(object);
+  const Impl::Track* t = impl_->withDepth(object);
   if (!t) return std::nullopt;
   return t->surround;
 }
 
 std::optional<double> Perception::surroundDepth(const std::string& object, double q) const {
-  const Impl::Track* t = impl_->find(object);
+  const Impl::Track* t = impl_->withDepth(object);
   if (!t || t->around.empty()) return std::nullopt;
   std::vector<float> d = t->around;
   return quantile(d, std::clamp(q, 0.0, 1.0));

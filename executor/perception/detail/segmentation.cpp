@@ -112,32 +112,52 @@ std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
   return Point2{e.center.x, e.center.y};
 }
 
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv) {
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from) {
   GripperFeatures g;
-  const int top = hsv.rows * 11 / 20;  // the fingers show in the lower part of the image
+  // The fingers show in the lower part of the image.
+  const int top =
+      std::clamp(from < 0 ? gripperTop(hsv.rows) : from, gripperTop(hsv.rows), hsv.rows - 1);
   g.mask = cv::Mat::zeros(hsv.size(), CV_8U);
   cv::Mat lower = g.mask.rowRange(top, hsv.rows);
   cv::inRange(hsv.rowRange(top, hsv.rows), cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), lower);
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
   cv::morphologyEx(lower, lower, cv::MORPH_OPEN, kernel);
-  const cv::Moments m = cv::moments(g.mask, true);
-  if (m.m00 < 400) return std::nullopt;
-  const int mid = static_cast<int>(m.m10 / m.m00);
+  // Column sums of the mask (255 per pixel) give the midline; the tips come from per-side
+  // row sums, all without image-sized moment passes.
+  cv::Mat colSums;
+  cv::reduce(lower, colSums, 0, cv::REDUCE_SUM, CV_32S);
+  double m00 = 0, m10 = 0;
+  for (int c = 0; c < colSums.cols; ++c) {
+    const double n = colSums.at<int>(0, c) / 255.0;
+    m00 += n;
+    m10 += n * c;
+  }
+  if (m00 < 400) return std::nullopt;
+  const int mid = static_cast<int>(m10 / m00);
   // Each finger's tip: its topmost row on its side of the midline, and the mean column of its
   // top 30 rows (many pixels, so edge noise averages out).
   auto tip = [&](int u0, int u1) -> std::optional<Point2> {
     u0 = std::clamp(u0, 0, hsv.cols);
     u1 = std::clamp(u1, 0, hsv.cols);
     if (u1 - u0 < 2) return std::nullopt;
-    const cv::Mat side = g.mask.colRange(u0, u1);
+    const cv::Mat side = lower.colRange(u0, u1);
+    cv::Mat rowSums;
+    cv::reduce(side, rowSums, 1, cv::REDUCE_SUM, CV_32S);
     int minRow = -1;
-    for (int r = top; r < side.rows && minRow < 0; ++r)
-      if (cv::countNonZero(side.row(r)) >= 3) minRow = r;
+    for (int r = 0; r < rowSums.rows && minRow < 0; ++r)
+      if (rowSums.at<int>(r, 0) >= 3 * 255) minRow = r;
     if (minRow < 0) return std::nullopt;
-    const cv::Moments m =
-        cv::moments(side.rowRange(minRow, std::min(side.rows, minRow + 30)), true);
-    if (m.m00 < 10) return std::nullopt;
-    return Point2{m.m10 / m.m00 + u0, static_cast<double>(minRow)};
+    cv::Mat cols;
+    cv::reduce(side.rowRange(minRow, std::min(side.rows, minRow + 30)), cols, 0, cv::REDUCE_SUM,
+               CV_32S);
+    double n = 0, sum = 0;
+    for (int c = 0; c < cols.cols; ++c) {
+      const double k = cols.at<int>(0, c) / 255.0;
+      n += k;
+      sum += k * c;
+    }
+    if (n < 10) return std::nullopt;
+    return Point2{sum / n + u0, static_cast<double>(minRow + top)};
   };
   const auto left = tip(0, mid - 8), right = tip(mid + 8, hsv.cols);
   if (!left || !right || right->u - left->u < 20) return std::nullopt;

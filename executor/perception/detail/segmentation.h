@@ -48,7 +48,11 @@ struct GripperFeatures {
   Point2 left, right;
   cv::Mat mask;  ///< full-image mask of the gripper
 };
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv);
+/// `hsv` is read only from row `top` down (gripperTop(rows) by default; a row above the
+/// previous frame's tips when they are known, as the fingers move little in the image).
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int top = -1);
+/// The first image row where the fingers are looked for.
+inline int gripperTop(int rows) { return rows * 11 / 20; }
 
 /// Swaps the pair when that matches the previous pair better (stable line orientation).
 void keepOrder(Point2& a, Point2& b, const Point2& prevA, const Point2& prevB);

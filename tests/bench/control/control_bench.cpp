@@ -109,7 +109,8 @@ void table3(int attempts) {
       {"Pick-and-Place", "Lemon -> Bowl", "lemon_to_bowl", "100%"},
       {"", "Apple -> Basket", "apple_to_basket", "100%"},
       {"", "Teabag -> Mug", "teabag_to_mug", "100%"},
-      {"", "Marker Pen -> Rectangle Box", "pen_to_box", "100%"},
+      {"", "Marker Pen -> Rectangle Box (box aligned in sequence)", "pen_to_box", "100%"},
+      {"", "Marker Pen -> Rectangle Box (box aligned in parallel)", "pen_to_box_parallel", "100%"},
       {"Composition-1", "2 Fruits & Candy -> Basket", "composition_1", "50%"},
       {"Composition-2", "Open Drawer; Grasp Tennis Ball; Ball -> Box", "composition_2", "100%"},
   };
