@@ -11,6 +11,7 @@
 # ENGINES="rkg virtuoso", DATA=/tmp/bench-data/tasks-1000 (generated when missing),
 # RKG_BUILD_DIR (default build/), RKG_BENCH_DIR (the shared kit, default ../shared/bench),
 # PORT=17990, OUT=/tmp/rkg-http-bench (JSON of every phase, logs, the table as report.md).
+# rkgd gets a 600 s query deadline, as the kit gives Virtuoso (MaxQueryExecutionTime=600).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../../.." && pwd)"
 kit="${RKG_BENCH_DIR:-$root/../shared/bench}"
@@ -79,6 +80,7 @@ for engine in $ENGINES; do
       cp "$db.base" "$db"
       "$build/server/rkgd" --db "$db" --port "$PORT" --union-default-graph --log-level warn \
         --threads $((READERS + WRITERS + 16)) --max-concurrent-queries $((READERS + 8)) \
+        --query-timeout-ms 600000 \
         > "$OUT/rkgd.log" 2>&1 &
       rpid=$!
       pids+=("$rpid")

@@ -2,6 +2,7 @@
 """SIGTERM finishes the writes in flight and stops cleanly; data persists across restarts;
 SIGKILL at random moments during write load loses no acknowledged transaction and leaves a
 store that passes the integrity check."""
+import http.client
 import json
 import os
 import random
@@ -24,7 +25,7 @@ def writer_load(server, acked, stop, k):
         triples = " ".join(f"<http://s/{t}> <http://p> {t} ." for t in range(12))
         try:
             r = server.update(f"INSERT DATA {{ GRAPH <{g}> {{ {triples} }} }}")
-        except OSError:
+        except (OSError, http.client.HTTPException):  # killed mid-request: not acknowledged
             return
         if r.status == 200:
             acked.append(g)
