@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -79,6 +80,7 @@ struct RobotConfig {
   std::string scenesDir;
   double simSpeed = 1;
   bool kb = true;
+  bool loadKbAtStart = false;
   std::string kbDir = RKG_SPECIFY_KB_DIR;
   std::string method = "combined";
 };
@@ -95,8 +97,9 @@ Robot and task specification (the executor's; not config-file keys yet):
                              the CPU allows). Behaviour-tree ticks follow the same clock
   --no-robot                 no robot action nodes (Servo, Approach, Grasp, Release, Retreat);
                              tasks tick in real time
-  --kb DIR                   knowledge base loaded at start-up when its graphs are absent
-                             (default ontology/kb of the source tree)
+  --kb DIR                   knowledge base loaded, when its graphs are absent, as the first
+                             context-only task needs it (default ontology/kb of the source tree)
+  --load-kb                  load it at start-up instead (still only when absent)
   --no-kb                    neither load the knowledge base nor specify tasks from it
   --specify-method M         symbolic, canonical, image or combined (default combined): how a
                              task submitted with only a context is specified (POST /tasks
@@ -133,6 +136,8 @@ std::vector<std::string> takeRobotOptions(std::vector<std::string> args, RobotCo
       out.kbDir = take();
     } else if (name == "--no-kb") {
       out.kb = false;
+    } else if (name == "--load-kb") {
+      out.loadKbAtStart = true;
     } else if (name == "--specify-method") {
       out.method = take();
       if (!rkg::specify::parseMethod(out.method))
@@ -217,10 +222,18 @@ int main(int argc, char** argv) {
         // Algorithm 1's first stage: a task with only a context gets the tree of the most
         // relevant successful experience, at submission (the reply explains it) or, for task
         // graphs written by other means, when the executor pulls it.
-        const std::size_t loaded = rkg::specify::ensureKnowledgeBase(store, robotConfig.kbDir);
-        if (loaded > 0)
-          log(LogLevel::Info, "knowledge base: loaded " + std::to_string(loaded) + " quads from " +
-                                  robotConfig.kbDir);
+        // The knowledge base is loaded when a task first needs it, if its graphs are absent
+        // (a fresh store stays empty until then; --load-kb loads it at start-up).
+        auto kbReady = std::make_shared<std::once_flag>();
+        auto ensureKb = [&store, kbDir = robotConfig.kbDir, kbReady] {
+          std::call_once(*kbReady, [&] {
+            const std::size_t loaded = rkg::specify::ensureKnowledgeBase(store, kbDir);
+            if (loaded > 0)
+              log(LogLevel::Info,
+                  "knowledge base: loaded " + std::to_string(loaded) + " quads from " + kbDir);
+          });
+        };
+        if (robotConfig.loadKbAtStart) ensureKb();
         rkg::specify::SpecifierConfig sc;
         sc.scenesDir = robotConfig.scenesDir.empty() ? std::string(RKG_SPECIFY_SCENES_DIR)
                                                      : robotConfig.scenesDir;
@@ -232,10 +245,18 @@ int main(int argc, char** argv) {
         };
         rkg::specify::HookOptions executorHook = ho;
         executorHook.onSpecified = rkg::specify::explanationWriter(store);
-        executor->setSpecifier(rkg::specify::makeSpecifyHook(specifier, executorHook));
-        tasks->setSpecifier([specifier, ho, robotSession = robot.get()](
-                                rkg::task::TaskDescription& t, const rkg::storage::Snapshot& snap) {
-          rkg::specify::SubmitResult r = rkg::specify::specifyOnSubmit(*specifier, t, snap, ho);
+        auto hook = rkg::specify::makeSpecifyHook(specifier, executorHook);
+        executor->setSpecifier(
+            [hook, ensureKb, &store](rkg::task::TaskDescription& t, const rkg::storage::Snapshot&) {
+              if (t.tree || t.contextLabel.empty()) return;
+              ensureKb();
+              hook(t, store.read());  // a snapshot that sees the knowledge base just loaded
+            });
+        tasks->setSpecifier([specifier, ho, ensureKb, &store, robotSession = robot.get()](
+                                rkg::task::TaskDescription& t, const rkg::storage::Snapshot&) {
+          ensureKb();
+          rkg::specify::SubmitResult r =
+              rkg::specify::specifyOnSubmit(*specifier, t, store.read(), ho);
           // The task graph records the world it will run in.
           if (r.found && t.scene.empty() && robotSession != nullptr)
             t.scene = std::filesystem::path(robotSession->chooseScene(t)).filename().string();
