@@ -240,6 +240,18 @@ std::optional<TermId> Connection::lookup(const TermView& t) {
   return found;
 }
 
+namespace {
+/// How long a restarting checkpoint waits for readers inside the old log (the writer waits
+/// meanwhile).
+constexpr int kRestartWaitMs = 20;
+
+std::int64_t nowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
 Checkpointer::Checkpointer(ConnectionPool& pool, const StoreOptions& options)
     : pool_(pool),
       threshold_(options.backgroundCheckpointPages),
@@ -265,10 +277,12 @@ int Checkpointer::onCommit(void* arg, sqlite3* db, const char* schema, int logPa
   auto* self = static_cast<Checkpointer*>(arg);
   self->lastLogPages_.store(static_cast<std::uint64_t>(logPages), std::memory_order_relaxed);
   self->commits_.fetch_add(1, std::memory_order_relaxed);
-  if (logPages >= self->hardLimit_) {
-    // The background thread falls behind (or readers pin the log): copy what we can here.
+  if (logPages >= self->hardLimit_ && nowMs() - self->lastRunEndMs_.load() > 1000) {
+    // The background thread is stuck: copy what we can here. (A log that only readers keep
+    // from restarting is the background's to retry; copying here would not help.)
     sqlite3_wal_checkpoint_v2(db, schema, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
     self->inlineRuns_.fetch_add(1, std::memory_order_relaxed);
+    self->lastRunEndMs_.store(nowMs());
     return SQLITE_OK;
   }
   // One wake-up per request: commits between the request and the run cost an atomic load.
@@ -284,6 +298,7 @@ int Checkpointer::onCommit(void* arg, sqlite3* db, const char* schema, int logPa
 
 void Checkpointer::loop() {
   std::unique_ptr<Db> db;
+  std::int64_t backoffMs = 0, nextRestartMs = 0;
   for (;;) {
     {
       std::unique_lock lock(mu_);
@@ -296,25 +311,35 @@ void Checkpointer::loop() {
       if (!db) {
         db = std::make_unique<Db>(pool_.path_, false);
         db->exec(synchronousFull_ ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+        sqlite3_busy_timeout(db->get(), kRestartWaitMs);
       }
       int logPages = 0, copied = 0;
       // The bulk of the copy, concurrent with commits and readers.
       sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages, &copied);
-      if (logPages >= restartPages_) {
-        // The tail: with the writer role held no commit lands meanwhile, so the log is copied
-        // to its end and the next commit restarts it (when no reader still reads old frames).
+      if (logPages >= restartPages_ && nowMs() >= nextRestartMs) {
+        // The tail: with the writer role held no commit lands meanwhile, so the log can be
+        // copied to its end; RESTART then waits (briefly) for readers still inside the old
+        // log, so that the next commit starts it over instead of growing it. Long queries
+        // make it fail: back off, so that the writer pauses at most ~2% of the time.
         pool_.acquireWriterFirst();
         struct Release {
           ConnectionPool& p;
           ~Release() { p.releaseWriter(); }
         } release{pool_};
         int copiedAll = 0;
-        sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages,
-                                  &copiedAll);
+        int rc = sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_RESTART, &logPages,
+                                           &copiedAll);
         if (copiedAll > copied) copied = copiedAll;
-        restarts_.fetch_add(1, std::memory_order_relaxed);
+        if (rc == SQLITE_OK) {
+          restarts_.fetch_add(1, std::memory_order_relaxed);
+          backoffMs = 0;
+        } else {
+          backoffMs = std::min<std::int64_t>(std::max<std::int64_t>(2 * backoffMs, 50), 2000);
+          nextRestartMs = nowMs() + backoffMs;
+        }
       }
       runs_.fetch_add(1, std::memory_order_relaxed);
+      lastRunEndMs_.store(nowMs());
       if (copied > 0) pagesCopied_.fetch_add(static_cast<std::uint64_t>(copied));
     } catch (const StorageError&) {
       db.reset();  // retried on the next request; the hard limit still bounds the log

@@ -56,8 +56,8 @@ struct StoreOptions {
   /// writer role for a moment (a few ms: the tail and two fsyncs), so that the next commit
   /// can restart the log from its beginning instead of growing it.
   int checkpointRestartPages = 8000;
-  /// Safety net when background checkpoints cannot keep up: at this many log pages the
-  /// committing call checkpoints itself (passive: it never waits for readers).
+  /// Safety net when the background thread is stuck (no run for 1 s): at this many log pages
+  /// the committing call checkpoints itself (passive: it never waits for readers).
   int checkpointHardLimitPages = 32000;
 };
 
@@ -66,7 +66,7 @@ struct CheckpointStats {
   std::uint64_t runs = 0;          ///< background checkpoints done
   std::uint64_t inlineRuns = 0;    ///< checkpoints the writer did itself (hard limit)
   std::uint64_t pagesCopied = 0;   ///< sum over runs of the log pages backfilled after each
-  std::uint64_t restarts = 0;      ///< runs that copied the log to its end (writer held)
+  std::uint64_t restarts = 0;      ///< runs that copied the whole log and let it restart
   std::uint64_t lastLogPages = 0;  ///< WAL size (pages) the last commit reported
 };
 
