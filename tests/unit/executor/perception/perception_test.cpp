@@ -196,6 +196,32 @@ TEST(Perception, DepthOfObjectAndSurroundings) {
   ASSERT_TRUE(top && around);
   EXPECT_NEAR(*top, cameraHeight - 0.1195, 0.01);  // the can's lid
   EXPECT_NEAR(*around, cameraHeight, 0.01);        // the table
+  const auto floor = p.surroundDepth("can", 0.8);
+  ASSERT_TRUE(floor);
+  EXPECT_GE(*floor, *around - 1e-6);
+  EXPECT_NEAR(*floor, cameraHeight, 0.01);
+}
+
+TEST(Perception, MostlyOutOfViewAtTheImageBorder) {
+  auto w = world("marker_pen.json");
+  Perception p({model(*w, "apple")});
+  p.update(w->camera().grab());
+  ASSERT_EQ(p.state("apple"), TrackState::Tracked);
+  EXPECT_FALSE(p.mostlyOutOfView("apple"));
+  // Put the apple's centre 15 px beyond the left border: a sliver of it stays in view.
+  auto& apple = w->scene().at("apple");
+  const Eigen::Isometry3d t = w->camera().worldFromCamera();
+  Eigen::Vector3d c = t.inverse() * apple.pose.translation();
+  const auto k = w->camera().intrinsics();
+  c.x() = (-15 - k.cx) / k.fx * c.z();
+  apple.pose.translation() = t * c;
+  for (int i = 0; i < 12 && !p.mostlyOutOfView("apple"); ++i) {
+    w->clock().sleepFor(0.034);
+    p.update(w->camera().grab());
+  }
+  EXPECT_EQ(p.state("apple"), TrackState::Tracked);
+  EXPECT_TRUE(p.mostlyOutOfView("apple"));
+  EXPECT_FALSE(p.mostlyOutOfView("nothing"));
 }
 
 }  // namespace rkg::perception
