@@ -377,6 +377,11 @@ std::optional<LiveTask> Executor::live(std::string_view taskId) const {
   return std::nullopt;
 }
 
+std::optional<LiveTask> Executor::current() const {
+  std::lock_guard lock(mutex_);
+  return live_;
+}
+
 void Executor::emit(const TaskEvent& event) {
   if (listener_) listener_(event);
 }

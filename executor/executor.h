@@ -122,6 +122,8 @@ class Executor {
     listener_ = std::move(listener);
   }
   std::optional<LiveTask> live(std::string_view taskId) const;
+  /// The task being run, if any (for /metrics).
+  std::optional<LiveTask> current() const;
 
   bt::NodeRegistry& registry() { return registry_; }
   const bt::NodeRegistry& registry() const { return registry_; }

@@ -31,6 +31,8 @@ target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control rkg_specify)
 
 add_executable(rkgd rkgd_main.cpp)
 target_link_libraries(rkgd PRIVATE rkg_server rkg_specify PkgConfig::SYSTEMD)
+# The schema files rkgd loads into the ontology graph unless --ontology-dir says otherwise.
+target_compile_definitions(rkgd PRIVATE RKG_ONTOLOGY_DIR="${PROJECT_SOURCE_DIR}/ontology")
 
 # The simulated (or real) robot behind the executor's action nodes.
 if(TARGET rkg_robot)

@@ -19,6 +19,7 @@
 #include "executor/bt/clock.h"
 #include "executor/conceptualizer.h"
 #include "executor/executor.h"
+#include "executor/ontology.h"
 #include "executor/robot/robot_actions.h"
 #include "executor/robot/robot_session.h"
 #include "executor/specify/hook.h"
@@ -83,6 +84,8 @@ struct RobotConfig {
   bool loadKbAtStart = false;
   std::string kbDir = RKG_SPECIFY_KB_DIR;
   std::string method = "combined";
+  bool ontology = true;
+  std::string ontologyDir = RKG_ONTOLOGY_DIR;
 };
 
 constexpr const char* kRobotUsage = R"(
@@ -104,6 +107,10 @@ Robot and task specification (the executor's; not config-file keys yet):
   --specify-method M         symbolic, canonical, image or combined (default combined): how a
                              task submitted with only a context is specified (POST /tasks
                              {"context": "grasp the marker pen"}); the reply explains the choice
+  --ontology-dir DIR         sem.ttl, kgs.ttl and prefixes.ttl, loaded at start-up into the
+                             graph https://w3id.org/rkg/graph/ontology when they changed
+                             (default ontology/ of the source tree; installed: share/rkg/ontology)
+  --no-ontology              do not load the schema graph
 )";
 
 /// Removes the robot options from `args` into `out`; throws ConfigError on a bad value.
@@ -138,6 +145,10 @@ std::vector<std::string> takeRobotOptions(std::vector<std::string> args, RobotCo
       out.kb = false;
     } else if (name == "--load-kb") {
       out.loadKbAtStart = true;
+    } else if (name == "--ontology-dir") {
+      out.ontologyDir = take();
+    } else if (name == "--no-ontology") {
+      out.ontology = false;
     } else if (name == "--specify-method") {
       out.method = take();
       if (!rkg::specify::parseMethod(out.method))
@@ -202,6 +213,15 @@ int main(int argc, char** argv) {
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
     if (!config.readOnly) {
+      if (robotConfig.ontology) {
+        // The schema in its own named graph (issue 5): unchanged files write nothing.
+        const auto onto =
+            rkg::executor::loadOntology(store, {.directory = robotConfig.ontologyDir});
+        log(LogLevel::Info,
+            onto.graph + (onto.written ? ": loaded " + std::to_string(onto.triples) +
+                                             " triples from " + robotConfig.ontologyDir
+                                       : ": unchanged"));
+      }
       events = std::make_unique<rkg::executor::StoreEventWriter>(store);
       rkg::bt::NodeRegistry registry = rkg::bt::NodeRegistry::withBuiltins();
       rkg::executor::ExecutorOptions eo;
@@ -217,6 +237,13 @@ int main(int argc, char** argv) {
       }
       executor = std::make_unique<rkg::executor::Executor>(store, std::move(registry), *events, eo);
       if (robot) executor->setEnvironment(robot.get());
+      metrics.addGauge("rkg_executor_running", "1 while the executor runs a task.",
+                       [ex = executor.get()] { return ex->current() ? 1.0 : 0.0; });
+      metrics.addGauge("rkg_executor_task_ticks", "Root ticks of the task being run (0: none).",
+                       [ex = executor.get()] {
+                         const auto live = ex->current();
+                         return live ? static_cast<double>(live->ticks) : 0.0;
+                       });
       tasks = std::make_unique<rkg::executor::TaskService>(store, *executor);
       if (robotConfig.kb) {
         // Algorithm 1's first stage: a task with only a context gets the tree of the most
