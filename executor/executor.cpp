@@ -182,6 +182,14 @@ class TickRecorder final : public bt::TickObserver {
     }
     if (current.empty() && !trace.records().empty()) current = trace.records().back().node->name();
   }
+  /// A cancellation (or a run ended from outside a tick) halted the running nodes: their halt
+  /// events go to the store like a tick's (the abstraction only runs for successful tasks).
+  void onHalt(const bt::TickTrace& trace) override {
+    conceptualizer_.conceptualize(
+        trace,
+        startMillis_ +
+            std::chrono::duration_cast<std::chrono::milliseconds>(trace.time() - start_).count());
+  }
   std::string current;
 
  private:

@@ -297,6 +297,22 @@ TaskSummary TaskService::summarize(const storage::Snapshot& snap, const std::str
         p.p = *sub;
         p.g = *hist;
         out.ticks = snap.count(p);
+        // A halt event of the root (a cancelled run) is a sub-event but not a tick.
+        auto statusP = snap.lookup(Term::iri(v.kgs("hasStatus")));
+        auto halted = snap.lookup(Term::iri(v.revt("Halted")));
+        if (statusP && halted) {
+          storage::QuadPattern h;
+          h.p = *statusP;
+          h.o = *halted;
+          h.g = *hist;
+          auto cursor = snap.scan(h);
+          storage::Quad q;
+          while (cursor.next(q)) {
+            storage::QuadPattern link = p;
+            link.o = q.s;
+            if (out.ticks > 0 && snap.count(link, 1) > 0) --out.ticks;
+          }
+        }
       }
     }
     if (auto status = snap.lookup(Term::iri(v.kgs("hasStatus")))) {

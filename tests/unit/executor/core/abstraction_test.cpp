@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Abstraction and union (repeated identical ticks collapse, status changes stay, only successes
-// enter the knowledge base), raw-tick retention, cancellation, and whole ticks for readers.
+// enter the knowledge base), raw-tick retention, cancellation (halts written as events), and
+// whole ticks for readers.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -120,6 +121,17 @@ TEST(Executor, CancelsARunningTaskAndAQueuedOne) {
   EXPECT_EQ(s.state, "Cancelled");
   EXPECT_EQ(s.message, "cancelled");
   EXPECT_FALSE(graphExists(*rig.store, kVocab.knowledgeGraph("run")));
+  // The cancellation halted the running root and leaf: both halts are events in the history,
+  // and the root's halt is a sub-event that is not counted as a tick.
+  std::size_t halts = 0;
+  for (const auto& [event, status] : pairs(*rig.store, rig.history("run"), kVocab.kgs("hasStatus")))
+    halts += status == kVocab.revt("Halted");
+  EXPECT_EQ(halts, 2u);
+  std::size_t rootSubEvents = 0;
+  for (const auto& [parent, event] :
+       pairs(*rig.store, rig.history("run"), Vocabulary::sem("hasSubEvent")))
+    rootSubEvents += parent == node("run", "root");
+  EXPECT_EQ(s.ticks + 1, rootSubEvents);
   EXPECT_EQ(rig.service->get("waiting").ticks, 0u);
   EXPECT_EQ(rig.service->get("waiting").state, "Cancelled");
   EXPECT_THROW(rig.service->cancel("run"), TaskServiceError);
