@@ -301,6 +301,11 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
     t.mask.release();
     return;
   }
+  // A finger that cuts a ring-shaped outline open (a can's rim) would drop the ring's inside
+  // from the filled outline and move the centroid by a large part of the object's size.
+  const std::optional<detail::Component> pockets =
+      gripper ? detail::enclosedWith(parts, gripper->mask) : std::nullopt;
+  if (pockets) parts.push_back(&*pockets);
   detail::BlobFeatures blob = detail::describe(parts);
   if (tracking) {
     detail::keepOrder(blob.endA, blob.endB, t.blob.endA, t.blob.endB);
@@ -322,8 +327,9 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
     t.mask(t.maskRect).setTo(0);
   t.maskRect = (t.blob.bbox + cv::Size(1, 1)) & cv::Rect(0, 0, hsv.cols, hsv.rows);
   for (const detail::Component* p : parts)
-    cv::drawContours(t.mask, std::vector<std::vector<cv::Point>>{p->contour}, 0, cv::Scalar(255),
-                     cv::FILLED);
+    if (!p->contour.empty())
+      cv::drawContours(t.mask, std::vector<std::vector<cv::Point>>{p->contour}, 0, cv::Scalar(255),
+                       cv::FILLED);
   if (options.useKlt) {
     // Re-seed the corners that KLT follows into the next frame.
     const cv::Rect box = (t.blob.bbox + cv::Size(1, 1)) & cv::Rect(0, 0, hsv.cols, hsv.rows);

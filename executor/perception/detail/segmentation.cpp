@@ -3,6 +3,7 @@
 #include "executor/perception/detail/segmentation.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -87,6 +88,50 @@ BlobFeatures describe(const std::vector<const Component*>& parts) {
   b.shortB = {r.center.x - lv * wid / 2, r.center.y + lu * wid / 2};
   b.bbox = cv::boundingRect(b.contour);
   return b;
+}
+
+std::optional<Component> enclosedWith(const std::vector<const Component*>& parts,
+                                      const cv::Mat& occluder) {
+  if (parts.empty() || occluder.empty()) return std::nullopt;
+  cv::Rect box;
+  std::vector<std::vector<cv::Point>> outlines;
+  for (const Component* p : parts) {
+    box |= cv::boundingRect(p->contour);
+    outlines.push_back(p->contour);
+  }
+  box = cv::Rect(box.x - 2, box.y - 2, box.width + 4, box.height + 4) &
+        cv::Rect(0, 0, occluder.cols, occluder.rows);
+  if (box.area() == 0) return std::nullopt;
+  const cv::Mat occ = occluder(box);
+  if (cv::countNonZero(occ) == 0) return std::nullopt;
+  cv::Mat object = cv::Mat::zeros(box.size(), CV_8U);
+  cv::drawContours(object, outlines, -1, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(),
+                   INT_MAX, -box.tl());
+  // The object's colour fades where it meets the occluder (a few pixels of antialiasing and
+  // noise): a wider occluder and a closing seal those gaps.
+  static const cv::Mat seal = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
+  cv::Mat joined;
+  cv::dilate(occ, joined, seal);
+  joined |= object;
+  cv::morphologyEx(joined, joined, cv::MORPH_CLOSE, seal);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(joined, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::Mat pockets = cv::Mat::zeros(box.size(), CV_8U);
+  cv::drawContours(pockets, contours, -1, cv::Scalar(255), cv::FILLED);
+  pockets.setTo(0, object);
+  pockets.setTo(0, occ);
+  const cv::Moments m = cv::moments(pockets, true);
+  if (m.m00 < 1) return std::nullopt;
+  // Local moments shifted to full-image coordinates.
+  const double x = box.x, y = box.y;
+  Component k;
+  k.moments = m;
+  k.moments.m10 = m.m10 + x * m.m00;
+  k.moments.m01 = m.m01 + y * m.m00;
+  k.moments.m20 = m.m20 + 2 * x * m.m10 + x * x * m.m00;
+  k.moments.m02 = m.m02 + 2 * y * m.m01 + y * y * m.m00;
+  k.moments.m11 = m.m11 + x * m.m01 + y * m.m10 + x * y * m.m00;
+  return k;
 }
 
 std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,

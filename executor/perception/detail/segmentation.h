@@ -37,6 +37,14 @@ std::vector<Component> findComponents(const cv::Mat& mask, cv::Point origin, dou
 /// raw moments add up, outlines are pooled.
 BlobFeatures describe(const std::vector<const Component*>& parts);
 
+/// The background pockets that the union of `parts` encloses only together with `occluder`
+/// (full-image mask): the inside of a ring-shaped outline (a can's rim around its top) that a
+/// finger cuts open. Their moments (full-image pixels; no contour) keep a cut object's
+/// centroid where the whole outline puts it; nothing when the occluder does not touch the parts
+/// or nothing is enclosed.
+std::optional<Component> enclosedWith(const std::vector<const Component*>& parts,
+                                      const cv::Mat& occluder);
+
 /// Centre of an ellipse fitted to the outline points that are not next to `occluders`
 /// (full-image mask) nor on the image border; nothing when too little outline is visible or
 /// the fitted centre lies outside the image.

@@ -187,6 +187,67 @@ TEST(Perception, OccludedBowlKeepsItsRimCentre) {
             std::hypot(center.u - truth.u, center.v - truth.v));
 }
 
+TEST(Perception, FingerCuttingTheCanRimLeavesTheCentroidSmooth) {
+  // The can seen from above is a green ring (its side and rim) around a grey top. When the can
+  // slides under a finger tip, the finger cuts the ring open; the centroid must still follow
+  // the can rather than lose the top's area and jump towards the side.
+  auto w = world("drink_can.json");
+  Perception p({model(*w, "can"), model(*w, "lemon")});
+  p.update(w->camera().grab());
+  const auto tips = p.line({kGripper, "finger_line"});
+  ASSERT_TRUE(tips);
+  auto& can = w->scene().at("can").pose;
+  const double topZ = can.translation().z() + 0.0595;
+  auto topAt = [&](const Eigen::Vector2d& xy) {
+    return project(*w, Eigen::Vector3d(xy.x(), xy.y(), topZ));
+  };
+  // Where the can's top must be for its centre to show at (u, v): Newton on the projection.
+  auto placeAt = [&](double u, double v) {
+    Eigen::Vector2d xy = can.translation().head<2>();
+    for (int i = 0; i < 8; ++i) {
+      const Point2 q = topAt(xy);
+      Eigen::Matrix2d j;
+      for (int k = 0; k < 2; ++k) {
+        Eigen::Vector2d d = xy;
+        d[k] += 1e-4;
+        const Point2 r = topAt(d);
+        j(0, k) = (r.u - q.u) / 1e-4;
+        j(1, k) = (r.v - q.v) / 1e-4;
+      }
+      xy -= j.inverse() * Eigen::Vector2d(q.u - u, q.v - v);
+    }
+    can.translation().head<2>() = xy;
+  };
+  // Just inside the right finger tip, coming down towards the finger line.
+  const double u = tips->b.u - 45;
+  placeAt(u, tips->b.v - 52);
+  w->clock().sleepFor(1.0 / 30);
+  p.update(w->camera().grab());
+  std::optional<Point2> first, last;
+  double firstTop = 0, lastTop = 0;
+  for (double v = tips->b.v - 50; v <= tips->b.v - 5; v += 1.5) {
+    placeAt(u, v);
+    w->clock().sleepFor(1.0 / 30);
+    p.update(w->camera().grab());
+    ASSERT_EQ(p.state("can"), TrackState::Tracked);
+    const Point2 c = *p.point({"can", "centroid"});
+    const double top = topAt(can.translation().head<2>()).v;
+    if (last) {
+      EXPECT_NEAR(c.v - last->v, top - lastTop, 4.0) << "top at v = " << top;
+      EXPECT_NEAR(c.u, last->u, 4.0) << "top at v = " << top;
+    }
+    if (!first) {
+      first = c;
+      firstTop = top;
+    }
+    last = c;
+    lastTop = top;
+  }
+  // Over the whole descent (the rim's lowest point passes the tip row) it kept up with the can.
+  // (The finger hides more of the can as it goes, so a little less than the top's 45 px.)
+  EXPECT_GT(last->v - first->v, 0.8 * (lastTop - firstTop));
+}
+
 TEST(Perception, DepthOfObjectAndSurroundings) {
   auto w = world("drink_can.json");
   Perception p({model(*w, "can")});
