@@ -7,6 +7,22 @@
 
 namespace rkg::control {
 
+std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Point2& tip) {
+  std::optional<double> farthest;
+  int n = 0;
+  for (int dv = 1; dv <= 4; ++dv)
+    for (int du = -2; du <= 2; ++du) {
+      const int u = static_cast<int>(std::lround(tip.u)) + du;
+      const int v = static_cast<int>(std::lround(tip.v)) + dv;
+      if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+      const float z = depth.at<float>(v, u);
+      if (z <= 0 || z >= 0.3f) continue;  // the finger, not the scene behind it
+      ++n;
+      if (!farthest || z > *farthest) farthest = z;
+    }
+  return n >= 3 ? farthest : std::nullopt;
+}
+
 namespace {
 drivers::Pose translation(double x, double y, double z) { return {{x, y, z}, {1, 0, 0, 0}}; }
 
@@ -16,22 +32,6 @@ void stopQuietly(drivers::RobotDriver& robot) {
   } catch (const drivers::DriverError&) {
     // A faulted arm is already stopped.
   }
-}
-
-/// Depth of a fingertip: the farthest finger pixel just below its top edge in the image (the
-/// tip end).
-std::optional<double> tipDepth(const cv::Mat& depth, const Point2& tip) {
-  std::vector<float> d;
-  for (int dv = 1; dv <= 4; ++dv)
-    for (int du = -2; du <= 2; ++du) {
-      const int u = static_cast<int>(std::lround(tip.u)) + du;
-      const int v = static_cast<int>(std::lround(tip.v)) + dv;
-      if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
-      const float z = depth.at<float>(v, u);
-      if (z > 0 && z < 0.3f) d.push_back(z);  // the finger, not the scene behind it
-    }
-  if (d.size() < 3) return std::nullopt;
-  return *std::max_element(d.begin(), d.end());
 }
 }  // namespace
 
@@ -108,7 +108,7 @@ StepStatus ApproachAction::step() {
       reason_ = options_.object + " not seen";
       return StepStatus::Failure;
     }
-    const auto zl = tipDepth(f.depth, *left), zr = tipDepth(f.depth, *right);
+    const auto zl = fingerTipDepth(f.depth, *left), zr = fingerTipDepth(f.depth, *right);
     if (!zl || !zr) {
       reason_ = "finger tips have no depth";
       return StepStatus::Failure;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,10 @@ class ReleaseAction final : public Action {
 /// `reach` metres past the object's nearest surface (negative: above it; for placing over a
 /// container aligned by servoing). The tips never go closer than `clearance` to the surface
 /// around the object. Assumes the camera's axes are parallel to the tool's (eye-in-hand mount).
+/// Depth (m) of a finger tip in a depth image: the farthest finger pixel just below its top
+/// edge in the image (the tip end); none when fewer than three finger pixels are seen there.
+std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Point2& tip);
+
 struct ApproachOptions {
   std::string object;
   enum class Path { Grasp, Down } path = Path::Grasp;

@@ -103,23 +103,6 @@ struct RobotSession::Impl {
     perception->update(f);
   }
 
-  /// Depth (m) of a finger tip: the farthest finger pixel just below its top edge in the image.
-  static std::optional<double> tipDepth(const cv::Mat& depth, const perception::Point2& tip) {
-    std::optional<double> best;
-    int n = 0;
-    for (int dv = 1; dv <= 4; ++dv)
-      for (int du = -2; du <= 2; ++du) {
-        const int u = static_cast<int>(std::lround(tip.u)) + du;
-        const int v = static_cast<int>(std::lround(tip.v)) + dv;
-        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
-        const float z = depth.at<float>(v, u);
-        if (z <= 0 || z >= 0.3f) continue;  // the finger, not the scene behind it
-        ++n;
-        if (!best || z > *best) best = z;
-      }
-    return n >= 3 ? best : std::nullopt;
-  }
-
   /// Remembers where the gripper's features are in the image, and the finger tips' midpoint in
   /// the camera frame (its x, y are the gripper axis: the camera looks along the tool axis).
   void captureGripper() {
@@ -133,7 +116,8 @@ struct RobotSession::Impl {
     const auto left = perception->point({perception::kGripper, "left_tip"});
     const auto right = perception->point({perception::kGripper, "right_tip"});
     if (!grasp || !left || !right || f.depth.empty()) return;
-    const auto zl = tipDepth(f.depth, *left), zr = tipDepth(f.depth, *right);
+    const auto zl = control::fingerTipDepth(f.depth, *left),
+               zr = control::fingerTipDepth(f.depth, *right);
     if (!zl || !zr) return;
     const drivers::Intrinsics k = world->camera().intrinsics();
     const double z = (*zl + *zr) / 2;
