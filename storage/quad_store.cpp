@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <tuple>
 
 #include "storage/detail/connection.h"
 #include "storage/detail/wal_vfs.h"
@@ -35,6 +36,7 @@ CREATE INDEX IF NOT EXISTS q_gspo ON quads(g, s, p, o);
 CREATE TABLE IF NOT EXISTS pstats(p INTEGER PRIMARY KEY, quads INTEGER, subjects INTEGER,
   objects INTEGER);
 INSERT OR IGNORE INTO meta VALUES('schema_version', 1);
+INSERT OR IGNORE INTO meta VALUES('data_version', 0);
 )sql";
 
 constexpr unsigned kS = 1, kP = 2, kO = 4, kG = 8, kNamed = 16, kRange = 32;
@@ -77,6 +79,76 @@ std::string scanSql(unsigned m, IndexOrder order, bool count) {
   if (count) return "SELECT count(*) FROM (SELECT 1 FROM " + from + where + " LIMIT ?7)";
   return "SELECT s, p, o, g FROM " + from + where;
 }
+
+// Which hot array answers a pattern in the order its index gives: 1 (o, s, g) rows, 2 (s, o,
+// g) rows, 0 none. One graph's quads of a predicate stay with SQLite's GSPO seek.
+int hotOrderFor(unsigned m) {
+  if (!(m & kP)) return 0;
+  if (m & kS) return 2;
+  if (m & (kO | kRange)) return 1;
+  return (m & kG) ? 0 : 1;
+}
+
+using I64 = std::int64_t;
+
+// The first row of [b, e) that is not `below`, searched forward from b in doubling steps:
+// cheap when it is near, so probes in ascending key order walk an array about once.
+template <class F>
+const HotRow* gallop(const HotRow* b, const HotRow* e, F below) {
+  const std::size_t n = static_cast<std::size_t>(e - b);
+  if (n == 0 || !below(b[0])) return b;
+  std::size_t lo = 0, step = 1;
+  while (step < n && below(b[step])) {
+    lo = step;
+    step *= 2;
+  }
+  return std::partition_point(b + lo + 1, b + std::min(step, n), below);
+}
+
+// The key the first search of a pattern is on (the array's first column), if any.
+std::optional<I64> hotKey(const HotRun& run, const QuadPattern& q, unsigned m) {
+  if (run.bySubject) return toSql(*q.s);
+  if (m & kO) return toSql(*q.o);
+  if (m & kRange) return toSql(q.objectRange->first);
+  return std::nullopt;
+}
+
+// The rows of `run` matching the bound positions of `q` (graphs are filtered by the cursor).
+// `from`: a position no later than the first row of the key (rows before it are below it).
+std::pair<const HotRow*, const HotRow*> hotBounds(const HotRun& run, const QuadPattern& q,
+                                                  unsigned m, const HotRow* from = nullptr) {
+  const HotRow* b = run.rows.data();
+  const HotRow* e = b + run.rows.size();
+  auto onA = [&](I64 lo, I64 hi) {
+    auto below = [&](const HotRow& r) { return static_cast<I64>(r.a) < lo; };
+    b = from ? gallop(from, e, below) : std::partition_point(b, e, below);
+    e = gallop(b, e, [&](const HotRow& r) { return static_cast<I64>(r.a) <= hi; });
+  };
+  auto onB = [&](I64 lo, I64 hi) {
+    b = gallop(b, e, [&](const HotRow& r) { return static_cast<I64>(r.b) < lo; });
+    e = gallop(b, e, [&](const HotRow& r) { return static_cast<I64>(r.b) <= hi; });
+  };
+  const TermId first = q.objectRange ? q.objectRange->first : 0;
+  const TermId second = q.objectRange ? q.objectRange->second : 0;
+  if (run.bySubject) {
+    onA(toSql(*q.s), toSql(*q.s));
+    if (m & kO)
+      onB(toSql(*q.o), toSql(*q.o));
+    else if (m & kRange)
+      onB(toSql(first), toSql(second));
+  } else if (m & kO) {
+    onA(toSql(*q.o), toSql(*q.o));
+  } else if (m & kRange) {
+    onA(toSql(first), toSql(second));
+  }
+  return {b, e};
+}
+
+// Scans cost this much per index probe (a B-tree descent), in quads read.
+constexpr std::uint64_t kProbeUnits = 3;
+// Scan costs are reported to the shared cache in chunks of this many units (or at the end of
+// the transaction), so that a cursor costs no lock.
+constexpr std::uint64_t kFlushUnits = 4096;
 
 void bindPattern(Stmt& st, const QuadPattern& q) {
   if (q.s) st.bind(1, toSql(*q.s));
@@ -137,13 +209,16 @@ Connection::Connection(const std::string& path, const StoreOptions& options, boo
   begin = Stmt(h, "BEGIN");
   commit = Stmt(h, "COMMIT");
   rollback = Stmt(h, "ROLLBACK");
-  touch = Stmt(h, "SELECT count(*) FROM meta");
+  // A read transaction starts at its first read: this one also tells its data version.
+  touch = Stmt(h, "SELECT value FROM meta WHERE key='data_version'");
+  pstatsQuads = Stmt(h, "SELECT quads FROM pstats WHERE p=?1");
   termByHash = Stmt(h, "SELECT id, lex, dt, lang FROM terms WHERE hash=?1");
   termById = Stmt(h, "SELECT lex, dt, lang FROM terms WHERE id=?1");
   graphExists = Stmt(h, "SELECT 1 FROM graphs WHERE g=?1");
   namedGraphs = Stmt(h, "SELECT g FROM graphs ORDER BY g");
   if (writer) {
     beginImmediate = Stmt(h, "BEGIN IMMEDIATE");
+    bumpVersion = Stmt(h, "UPDATE meta SET value=value+1 WHERE key='data_version'");
     insertTerm = Stmt(h, "INSERT INTO terms(id, hash, lex, dt, lang) VALUES(?1, ?2, ?3, ?4, ?5)");
     maxTermId = Stmt(h, "SELECT coalesce(max(id), 0) FROM terms");
     insertGraph = Stmt(h, "INSERT OR IGNORE INTO graphs(g) VALUES(?1)");
@@ -238,6 +313,195 @@ std::optional<TermId> Connection::lookup(const TermView& t) {
     lookupCache_.emplace(std::move(key), *found);
   }
   return found;
+}
+
+// ---------------------------------------------------------------- hot-range cache
+
+void HotCache::resetTo(std::uint64_t version) {
+  if (view_ && !view_->runs.empty()) ++stats_.resets;
+  auto v = std::make_shared<HotView>();
+  v->version = version;
+  view_ = std::move(v);
+  demand_.clear();
+  epoch_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+std::shared_ptr<const HotView> HotCache::view(std::uint64_t version) {
+  std::lock_guard lock(mu_);
+  if (!view_ || view_->version < version) resetTo(version);
+  return view_->version == version ? view_ : nullptr;
+}
+
+HotCache::Want HotCache::demand(std::uint64_t version, std::uint64_t key, std::uint64_t units,
+                                bool claim) {
+  std::lock_guard lock(mu_);
+  if (!view_ || view_->version < version) resetTo(version);
+  if (view_->version != version || view_->runs.count(key)) return Want::No;
+  Demand& d = demand_[key];
+  d.units += units;
+  if (d.claimed || d.refused || d.units < min_) return Want::No;
+  if (d.size == UINT64_MAX) return Want::Size;
+  if (d.units < d.size || !claim) return Want::No;
+  d.claimed = true;
+  return Want::Build;
+}
+
+void HotCache::setSize(std::uint64_t version, std::uint64_t key, std::uint64_t size) {
+  std::lock_guard lock(mu_);
+  if (view_ && view_->version == version) demand_[key].size = size;
+}
+
+std::size_t HotCache::budget(std::uint64_t version) const {
+  std::lock_guard lock(mu_);
+  if (!view_ || view_->version != version) return 0;
+  return view_->bytes < cap_ ? cap_ - view_->bytes : 0;
+}
+
+std::shared_ptr<const HotView> HotCache::publish(std::uint64_t version, std::uint64_t key,
+                                                 std::shared_ptr<const HotRun> run) {
+  std::lock_guard lock(mu_);
+  if (!view_ || view_->version != version) return nullptr;
+  Demand& d = demand_[key];
+  d.claimed = false;
+  if (!run || view_->bytes + run->bytes() > cap_) {
+    d.refused = true;
+    ++stats_.refused;
+    return nullptr;
+  }
+  auto v = std::make_shared<HotView>(*view_);
+  v->bytes += run->bytes();
+  v->runs[key] = std::move(run);
+  view_ = v;
+  ++stats_.builds;
+  epoch_.fetch_add(1, std::memory_order_acq_rel);
+  return v;
+}
+
+HotCacheStats HotCache::stats() const {
+  std::lock_guard lock(mu_);
+  HotCacheStats s = stats_;
+  if (view_) {
+    s.version = view_->version;
+    s.runs = view_->runs.size();
+    s.bytes = view_->bytes;
+  }
+  return s;
+}
+
+void Connection::beginRead() {
+  version.reset();
+  if (touch.step()) version = static_cast<std::uint64_t>(touch.int64(0));
+  touch.reset();
+  demand_.clear();
+  hot_.reset();
+  if (hotCache && version) {
+    hotEpoch_ = hotCache->epoch();
+    hot_ = hotCache->view(*version);
+  }
+}
+
+void Connection::endRead() {
+  if (hotCache && version) {
+    for (auto& [key, d] : demand_) {
+      if (d.pending == 0) continue;
+      // Reported only: the next transaction that scans the array builds it.
+      if (hotCache->demand(*version, key, d.pending, false) == HotCache::Want::Size)
+        hotCache->setSize(*version, key, predicateSize(key));
+      d.pending = 0;
+    }
+  }
+  demand_.clear();
+  hot_.reset();
+  version.reset();
+}
+
+std::uint64_t Connection::predicateSize(std::uint64_t key) {
+  // From the statistics of the last analyze() (0 when the predicate is not in them: the
+  // minimum demand alone decides). A reverse-order array is sorted from the other one: cheaper.
+  pstatsQuads.bind(1, toSql(key >> 1));
+  std::uint64_t n = pstatsQuads.step() ? static_cast<std::uint64_t>(pstatsQuads.int64(0)) : 0;
+  pstatsQuads.reset();
+  if (hot_ && hot_->runs.count(key ^ 1)) n /= 4;
+  return n;
+}
+
+void Connection::refreshHot() {
+  hotEpoch_ = hotCache->epoch();
+  // Views of one version only grow, so arrays seen once stay (cursors point into them); a
+  // cache that moved on to newer data keeps the arrays this snapshot has.
+  if (auto v = hotCache->view(*version)) hot_ = std::move(v);
+}
+
+bool Connection::hasHot(TermId p, bool bySubject) {
+  if (!hotCache || !version) return false;
+  if (hotCache->epoch() != hotEpoch_) refreshHot();
+  return hot_ && hot_->runs.count(HotCache::key(p, bySubject));
+}
+
+const HotRun* Connection::hotRun(TermId p, bool bySubject) {
+  if (!hotCache || !version) return nullptr;
+  if (hotCache->epoch() != hotEpoch_) refreshHot();
+  const std::uint64_t key = HotCache::key(p, bySubject);
+  if (hot_) {
+    auto it = hot_->runs.find(key);
+    if (it != hot_->runs.end()) return it->second.get();
+  }
+  LocalDemand& d = demand_[key];
+  if (d.checked && d.pending < kFlushUnits) return nullptr;
+  d.checked = true;
+  HotCache::Want w = hotCache->demand(*version, key, d.pending, true);
+  d.pending = 0;
+  if (w == HotCache::Want::Size) {
+    hotCache->setSize(*version, key, predicateSize(key));
+    w = hotCache->demand(*version, key, 0, true);
+  }
+  if (w != HotCache::Want::Build) return nullptr;
+  std::shared_ptr<const HotRun> run;
+  try {
+    run = buildHot(p, bySubject, hotCache->budget(*version));
+  } catch (...) {
+    hotCache->publish(*version, key, nullptr);
+    throw;
+  }
+  std::shared_ptr<const HotView> v = hotCache->publish(*version, key, run);
+  if (!v) return nullptr;  // refused, or the cache moved on to newer data
+  hot_ = std::move(v);
+  return run.get();
+}
+
+std::shared_ptr<const HotRun> Connection::buildHot(TermId p, bool bySubject, std::size_t budget) {
+  auto run = std::make_shared<HotRun>();
+  run->p = p;
+  run->bySubject = bySubject;
+  auto& rows = run->rows;
+  const HotRun* other = nullptr;
+  if (hot_) {
+    auto it = hot_->runs.find(HotCache::key(p, !bySubject));
+    if (it != hot_->runs.end()) other = it->second.get();
+  }
+  if (other) {
+    if (other->rows.size() * sizeof(HotRow) > budget) return nullptr;
+    rows.reserve(other->rows.size());
+    for (const HotRow& r : other->rows) rows.push_back({r.b, r.a, r.g});
+  } else {
+    // One pass over the predicate's POSG range: rows come as (o, s, g) in index order.
+    Stmt st(db.get(), "SELECT o, s, g FROM quads INDEXED BY q_posg WHERE p=?1");
+    st.bind(1, toSql(p));
+    while (st.step()) {
+      if ((rows.size() + 1) * sizeof(HotRow) > budget) return nullptr;
+      rows.push_back({fromSql(st.int64(0)), fromSql(st.int64(1)), fromSql(st.int64(2))});
+    }
+    if (bySubject)
+      for (HotRow& r : rows) std::swap(r.a, r.b);
+  }
+  if (bySubject || other)
+    std::sort(rows.begin(), rows.end(), [](const HotRow& x, const HotRow& y) {
+      if (x.a != y.a) return static_cast<I64>(x.a) < static_cast<I64>(y.a);
+      if (x.b != y.b) return static_cast<I64>(x.b) < static_cast<I64>(y.b);
+      return static_cast<I64>(x.g) < static_cast<I64>(y.g);
+    });
+  rows.shrink_to_fit();
+  return run;
 }
 
 namespace {
@@ -370,6 +634,8 @@ CheckpointStats Checkpointer::stats() const {
 
 ConnectionPool::ConnectionPool(std::string path, StoreOptions options)
     : path_(std::move(path)), options_(options) {
+  if (options_.hotCacheBytes > 0)
+    hot_ = std::make_unique<HotCache>(options_.hotCacheBytes, options_.hotCacheMinDemand);
   if (!options_.readOnly) {
     writer_ = std::make_unique<Connection>(path_, options_, true);
     if (options_.backgroundCheckpointPages > 0) {
@@ -391,6 +657,7 @@ Connection* ConnectionPool::acquireReader() {
     }
     if (static_cast<int>(all_.size()) < options_.maxReaders) {
       all_.push_back(std::make_unique<Connection>(path_, options_, false));
+      all_.back()->hotCache = hot_.get();
       return all_.back().get();
     }
     cv_.wait(lock);
@@ -439,36 +706,76 @@ IndexOrder chooseIndex(const QuadPattern& pattern) {
 
 // ---------------------------------------------------------------- cursor
 
-QuadCursor::QuadCursor(QuadCursor&& o) noexcept : slot_(o.slot_), order_(o.order_), done_(o.done_) {
-  o.slot_ = nullptr;
-}
+QuadCursor::QuadCursor(QuadCursor&& o) noexcept { *this = std::move(o); }
 
 QuadCursor& QuadCursor::operator=(QuadCursor&& o) noexcept {
   if (this != &o) {
-    this->~QuadCursor();
+    release();
     slot_ = o.slot_;
     order_ = o.order_;
     done_ = o.done_;
+    hot_ = o.hot_;
+    graphFilter_ = o.graphFilter_;
+    namedOnly_ = o.namedOnly_;
+    row_ = o.row_;
+    end_ = o.end_;
+    p_ = o.p_;
+    g_ = o.g_;
+    run_ = o.run_;
+    seekPos_ = o.seekPos_;
+    seekKey_ = o.seekKey_;
+    conn_ = o.conn_;
+    demandKey_ = o.demandKey_;
+    read_ = o.read_;
     o.slot_ = nullptr;
+    o.conn_ = nullptr;
+    o.row_ = o.end_ = nullptr;
+    o.hot_ = 0;
+    o.run_ = nullptr;
+    o.seekPos_ = nullptr;
   }
   return *this;
 }
 
-QuadCursor::~QuadCursor() {
+QuadCursor::~QuadCursor() { release(); }
+
+void QuadCursor::release() {
   if (slot_) {
     slot_->stmt.reset();
     sqlite3_clear_bindings(slot_->stmt.get());
     slot_->busy = false;
     slot_ = nullptr;
   }
+  if (conn_) {
+    conn_->addDemand(demandKey_, detail::kProbeUnits + read_);
+    conn_ = nullptr;
+  }
 }
 
 bool QuadCursor::next(Quad& q) {
+  if (hot_) {
+    while (row_ != end_) {
+      const detail::HotRow& r = *row_++;
+      if ((graphFilter_ && r.g != g_) || (namedOnly_ && r.g == kDefaultGraph)) continue;
+      if (hot_ == 1) {
+        q.s = r.b;
+        q.o = r.a;
+      } else {
+        q.s = r.a;
+        q.o = r.b;
+      }
+      q.p = p_;
+      q.g = r.g;
+      return true;
+    }
+    return false;
+  }
   if (done_ || !slot_) return false;
   if (!slot_->stmt.step()) {
     done_ = true;
     return false;
   }
+  ++read_;
   sqlite3_stmt* st = slot_->stmt.get();
   q.s = fromSql(sqlite3_column_int64(st, 0));
   q.p = fromSql(sqlite3_column_int64(st, 1));
@@ -484,20 +791,68 @@ std::optional<TermId> Snapshot::lookup(const TermView& t) const { return conn_->
 Term Snapshot::decode(TermId id) const { return conn_->decode(id); }
 
 QuadCursor Snapshot::scan(const QuadPattern& pattern) const {
+  QuadCursor c;
+  open(c, pattern);
+  return c;
+}
+
+void Snapshot::rescan(QuadCursor& c, const QuadPattern& pattern) const { open(c, pattern); }
+
+void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
   unsigned mask = detail::maskOf(pattern);
   IndexOrder order = detail::indexFor(mask);
+  if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
+    if (const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2)) {
+      auto key = detail::hotKey(*run, pattern, mask);
+      // The same array probed again at a key no lower: search on from the last position.
+      const detail::HotRow* from =
+          c.hot_ && c.run_ == run && key && c.seekPos_ && *key >= c.seekKey_ ? c.seekPos_ : nullptr;
+      if (!c.hot_) c = QuadCursor();
+      std::tie(c.row_, c.end_) = detail::hotBounds(*run, pattern, mask, from);
+      c.order_ = order;
+      c.done_ = false;
+      c.hot_ = static_cast<std::uint8_t>(ho);
+      c.run_ = run;
+      c.seekPos_ = key ? c.row_ : nullptr;
+      c.seekKey_ = key.value_or(0);
+      c.p_ = *pattern.p;
+      c.graphFilter_ = pattern.g.has_value();
+      c.g_ = pattern.g.value_or(0);
+      c.namedOnly_ = (mask & detail::kNamed) != 0;
+      return;
+    }
+  }
+  c = QuadCursor();
+  c.order_ = order;
+  c.done_ = false;
+  if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
+    c.conn_ = conn_;
+    c.demandKey_ = detail::HotCache::key(*pattern.p, ho == 2);
+  }
   auto& slot = conn_->scanStatement(mask, order, false);
   slot.busy = true;
   detail::bindPattern(slot.stmt, pattern);
-  QuadCursor c;
   c.slot_ = &slot;
-  c.order_ = order;
-  c.done_ = false;
-  return c;
+}
+
+bool Snapshot::inMemory(const QuadPattern& pattern) const {
+  unsigned mask = detail::maskOf(pattern);
+  int ho = detail::hotOrderFor(mask);
+  return ho && conn_->version && conn_->hasHot(*pattern.p, ho == 2);
 }
 
 std::uint64_t Snapshot::count(const QuadPattern& pattern, std::uint64_t cap) const {
   unsigned mask = detail::maskOf(pattern);
+  if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
+    if (const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2)) {
+      auto [b, e] = detail::hotBounds(*run, pattern, mask);
+      if (!pattern.g && !(mask & detail::kNamed))
+        return std::min<std::uint64_t>(cap, static_cast<std::uint64_t>(e - b));
+      std::uint64_t n = 0;
+      for (; b != e && n < cap; ++b) n += pattern.g ? b->g == *pattern.g : b->g != kDefaultGraph;
+      return n;
+    }
+  }
   auto& slot = conn_->scanStatement(mask, detail::indexFor(mask), true);
   detail::bindPattern(slot.stmt, pattern);
   slot.stmt.bind(
@@ -506,6 +861,8 @@ std::uint64_t Snapshot::count(const QuadPattern& pattern, std::uint64_t cap) con
   slot.stmt.reset();
   return n;
 }
+
+std::optional<std::uint64_t> Snapshot::dataVersion() const { return conn_->version; }
 
 std::vector<TermId> Snapshot::namedGraphs() const {
   std::vector<TermId> out;
@@ -557,9 +914,9 @@ ReadTxn::ReadTxn(std::shared_ptr<detail::ConnectionPool> pool, Connection* c)
     : Snapshot(c), pool_(std::move(pool)) {
   try {
     conn_->begin.run();
-    // A WAL read transaction starts at the first read: take the snapshot now.
-    conn_->touch.step();
-    conn_->touch.reset();
+    // A WAL read transaction starts at the first read: take the snapshot (and its data
+    // version) now.
+    conn_->beginRead();
   } catch (...) {
     pool_->releaseReader(conn_);
     throw;
@@ -573,6 +930,10 @@ ReadTxn::ReadTxn(ReadTxn&& o) noexcept : Snapshot(o.conn_), pool_(std::move(o.po
 ReadTxn::~ReadTxn() {
   if (!conn_) return;
   try {
+    conn_->endRead();
+  } catch (...) {
+  }
+  try {
     conn_->rollback.run();
   } catch (...) {
   }
@@ -585,6 +946,7 @@ WriteTxn::WriteTxn(std::shared_ptr<detail::ConnectionPool> pool)
   try {
     conn_->beginImmediate.run();
     open_ = true;
+    conn_->changesAtBegin = sqlite3_total_changes64(conn_->db.get());
     // Another process may have written since: trust the graph cache within one transaction.
     conn_->knownGraphs.clear();
     conn_->maxTermId.step();
@@ -703,6 +1065,8 @@ void WriteTxn::analyze() {
 
 void WriteTxn::commit() {
   if (!open_) throw StorageError("commit without an open write transaction");
+  // Inside the transaction, so that a snapshot's version names exactly the data it sees.
+  if (sqlite3_total_changes64(conn_->db.get()) != conn_->changesAtBegin) conn_->bumpVersion.run();
   conn_->commit.run();
   open_ = false;
 }
@@ -728,6 +1092,8 @@ WriteTxn QuadStore::write() { return WriteTxn(pool_); }
 const std::string& QuadStore::path() const { return pool_->path_; }
 
 CheckpointStats QuadStore::checkpointStats() const { return pool_->checkpointStats(); }
+
+HotCacheStats QuadStore::hotCacheStats() const { return pool_->hotCacheStats(); }
 
 void QuadStore::makeDurable() {
   Connection* c = pool_->acquireWriter();

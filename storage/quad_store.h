@@ -2,6 +2,7 @@
 // The SQLite quad store: dictionary-encoded quads, snapshot readers, one writer.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -59,6 +60,26 @@ struct StoreOptions {
   /// Safety net when the background thread is stuck (no run for 1 s): at this many log pages
   /// the committing call checkpoints itself (passive: it never waits for readers).
   int checkpointHardLimitPages = 32000;
+  /// Memory for the hot-range cache, bytes (0: off). Read transactions copy the quads of a
+  /// predicate that scans keep reading into sorted in-memory arrays, which every read
+  /// transaction of the same data version then scans instead of SQLite's B-trees (a quad
+  /// costs a few instructions instead of ~1,000). Arrays are built on demand and dropped when
+  /// the data version moves on; builds that would exceed the cap are refused.
+  std::size_t hotCacheBytes = std::size_t{256} << 20;
+  /// A predicate's array is built once SQLite scans of it (3 units per index probe plus one
+  /// per quad read, summed over transactions of one data version) reach its size from the
+  /// statistics, and at least this many.
+  std::uint64_t hotCacheMinDemand = 16384;
+};
+
+/// What the hot-range cache holds and did (for metrics and tests).
+struct HotCacheStats {
+  std::uint64_t version = 0;  ///< the data version of the arrays held
+  std::uint64_t runs = 0;     ///< arrays held (one predicate in one order each)
+  std::uint64_t bytes = 0;    ///< their memory
+  std::uint64_t builds = 0;   ///< arrays built so far
+  std::uint64_t refused = 0;  ///< builds refused by the memory cap
+  std::uint64_t resets = 0;   ///< times the arrays were dropped for a newer data version
 };
 
 /// Counts of the background checkpointer (for metrics and tests).
@@ -88,6 +109,8 @@ namespace detail {
 class Connection;
 class ConnectionPool;
 struct StatementSlot;
+struct HotRow;
+struct HotRun;
 }  // namespace detail
 
 /// Iterates the quads matching a pattern in the order of its index. Move-only.
@@ -100,12 +123,28 @@ class QuadCursor {
   /// Fills `q` and returns true, or returns false at the end.
   bool next(Quad& q);
   IndexOrder order() const { return order_; }
+  /// Whether the quads come from the hot-range cache (not from SQLite).
+  bool inMemory() const { return hot_ != 0; }
 
  private:
   friend class Snapshot;
+  void release();
   detail::StatementSlot* slot_ = nullptr;
   IndexOrder order_ = IndexOrder::SPOG;
   bool done_ = true;
+  // In memory (hot_ != 0): rows [row_, end_) of a hot array; 1: rows are (o, s, g),
+  // 2: rows are (s, o, g); the graph filters that binary search cannot apply.
+  std::uint8_t hot_ = 0;
+  bool graphFilter_ = false, namedOnly_ = false;
+  const detail::HotRow* row_ = nullptr;
+  const detail::HotRow* end_ = nullptr;
+  TermId p_ = 0, g_ = 0;
+  const detail::HotRun* run_ = nullptr;
+  const detail::HotRow* seekPos_ = nullptr;  // where the last search on the first column ended
+  std::int64_t seekKey_ = 0;                 // for this key
+  // From SQLite: what this scan cost, reported to the hot cache when it ends.
+  detail::Connection* conn_ = nullptr;
+  std::uint64_t demandKey_ = 0, read_ = 0;
 };
 
 /// Read operations over one connection inside a transaction: what the query engine sees.
@@ -117,10 +156,23 @@ class Snapshot {
   /// The term of an id. Throws StorageError for an unknown id.
   Term decode(TermId id) const;
   QuadCursor scan(const QuadPattern& pattern) const;
+  /// `c = scan(pattern)`, reusing `c`: a probe of the same in-memory array at a key no lower
+  /// than the cursor's last one searches on from where that one was (nested loops over
+  /// ordered outer rows walk the inner array once instead of searching it per row).
+  void rescan(QuadCursor& c, const QuadPattern& pattern) const;
+  /// Whether scans of this pattern's shape (which positions are bound, and the predicate)
+  /// are answered from the hot-range cache now. Never builds an array.
+  bool inMemory(const QuadPattern& pattern) const;
   /// The number of matching quads, counting at most `cap` (cheap for small caps).
   std::uint64_t count(const QuadPattern& pattern, std::uint64_t cap = UINT64_MAX) const;
   /// Named graphs that exist (hold quads or were created), in id order.
   std::vector<TermId> namedGraphs() const;
+  /// The version of the committed data a read transaction sees: a counter that every write
+  /// transaction changing the store increments inside itself, so two snapshots with the same
+  /// version see the same quads and terms (a key for caches across queries). Empty inside a
+  /// write transaction (its own uncommitted writes are no committed version) and for files
+  /// written by versions of rkg without the counter.
+  std::optional<std::uint64_t> dataVersion() const;
   bool graphExists(TermId g) const;
   StoreStats stats() const;
   /// SQLite's PRAGMA integrity_check: "ok", or the problems found.
@@ -128,6 +180,7 @@ class Snapshot {
 
  protected:
   explicit Snapshot(detail::Connection* c) : conn_(c) {}
+  void open(QuadCursor& c, const QuadPattern& pattern) const;
   detail::Connection* conn_ = nullptr;
 };
 
@@ -193,6 +246,8 @@ class QuadStore {
   const std::string& path() const;
   /// What the background checkpointer did so far.
   CheckpointStats checkpointStats() const;
+  /// What the hot-range cache holds.
+  HotCacheStats hotCacheStats() const;
 
  private:
   std::shared_ptr<detail::ConnectionPool> pool_;

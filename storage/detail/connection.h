@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -23,6 +24,67 @@ struct StatementSlot {
   bool busy = false;
 };
 
+/// One quad of a hot array without its predicate: (o, s, g) or (s, o, g), by array order.
+struct HotRow {
+  TermId a, b, g;
+};
+
+/// The quads of one predicate in memory, sorted by (a, b, g) in signed id order (SQLite's).
+struct HotRun {
+  TermId p = 0;
+  bool bySubject = false;  ///< rows are (s, o, g); else (o, s, g)
+  std::vector<HotRow> rows;
+  std::size_t bytes() const { return rows.capacity() * sizeof(HotRow) + sizeof(HotRun); }
+};
+
+/// The arrays of one data version (immutable once published; a build publishes a copy).
+struct HotView {
+  std::uint64_t version = 0;
+  std::unordered_map<std::uint64_t, std::shared_ptr<const HotRun>> runs;
+  std::size_t bytes = 0;
+};
+
+/// The cross-transaction cache of hot arrays, shared by the pool's read connections. Holds
+/// arrays of the newest data version it has seen only; older snapshots fall back to SQLite.
+class HotCache {
+ public:
+  HotCache(std::size_t capBytes, std::uint64_t minDemand) : cap_(capBytes), min_(minDemand) {}
+  static std::uint64_t key(TermId p, bool bySubject) { return (p << 1) | (bySubject ? 1 : 0); }
+  /// Changes whenever the published arrays change.
+  std::uint64_t epoch() const { return epoch_.load(std::memory_order_acquire); }
+  /// The arrays for `version` (null when it is older than the cache's). A newer version
+  /// drops the arrays and the demand of the old one.
+  std::shared_ptr<const HotView> view(std::uint64_t version);
+  enum class Want { No, Size, Build };
+  /// Adds scan cost for `key`. Build: the caller should build the array now (it is claimed:
+  /// call publish() with it, or with null to give up; only with `claim`). Size: enough
+  /// demand to matter, but the predicate's size is not known yet: call setSize().
+  Want demand(std::uint64_t version, std::uint64_t key, std::uint64_t units, bool claim);
+  void setSize(std::uint64_t version, std::uint64_t key, std::uint64_t size);
+  /// Bytes still free for `version`.
+  std::size_t budget(std::uint64_t version) const;
+  /// Publishes a built array (null: the build was refused). Returns the new view, or null
+  /// when the cache moved on to a newer version meanwhile.
+  std::shared_ptr<const HotView> publish(std::uint64_t version, std::uint64_t key,
+                                         std::shared_ptr<const HotRun> run);
+  HotCacheStats stats() const;
+
+ private:
+  void resetTo(std::uint64_t version);  // mutex held
+  struct Demand {
+    std::uint64_t units = 0;          // scan cost so far at this version
+    std::uint64_t size = UINT64_MAX;  // the cost of building (about its quads), once known
+    bool claimed = false, refused = false;
+  };
+  const std::size_t cap_;
+  const std::uint64_t min_;
+  mutable std::mutex mu_;
+  std::shared_ptr<const HotView> view_;
+  std::unordered_map<std::uint64_t, Demand> demand_;
+  std::atomic<std::uint64_t> epoch_{0};
+  HotCacheStats stats_;
+};
+
 /// The dictionary key of a term: tag byte, value, separator, datatype or language.
 std::string termKey(const TermView& t, IdTag tag);
 /// Appends the same key to `out` (reusing its buffer on hot paths).
@@ -34,7 +96,7 @@ class Connection {
   Connection(const std::string& path, const StoreOptions& options, bool writer);
 
   Db db;
-  Stmt begin, beginImmediate, commit, rollback, touch;
+  Stmt begin, beginImmediate, commit, rollback, touch, bumpVersion, pstatsQuads;
   Stmt termByHash, termById;
   // Writer only.
   Stmt insertTerm, maxTermId, insertGraph, deleteGraph, graphExists, namedGraphs;
@@ -70,9 +132,37 @@ class Connection {
   bool writer() const { return writer_; }
   /// Next dictionary sequence number (writer, valid inside a write transaction).
   std::int64_t nextSeq = 1;
+  /// Writer: sqlite3_total_changes64 when the transaction began (a commit that changed
+  /// nothing keeps the data version).
+  std::int64_t changesAtBegin = 0;
+
+  // ---- read transactions: the data version seen and the hot arrays usable for it.
+  /// Starts the snapshot: reads the data version and the cache's arrays for it.
+  void beginRead();
+  /// Reports pending scan costs to the cache and forgets the version.
+  void endRead();
+  /// The hot array of `p` in the given order if there is one for this snapshot (building
+  /// it when the cache asks for it); else null and the caller scans SQLite.
+  const HotRun* hotRun(TermId p, bool bySubject);
+  /// Whether that array is there (never builds).
+  bool hasHot(TermId p, bool bySubject);
+  /// Scan cost of a SQLite cursor for the hot array `key`.
+  void addDemand(std::uint64_t key, std::uint64_t units) { demand_[key].pending += units; }
+  HotCache* hotCache = nullptr;
+  std::optional<std::uint64_t> version;
 
  private:
   bool writer_;
+  std::shared_ptr<const HotRun> buildHot(TermId p, bool bySubject, std::size_t budget);
+  std::uint64_t predicateSize(std::uint64_t key);
+  void refreshHot();
+  struct LocalDemand {
+    std::uint64_t pending = 0;  // not yet reported to the cache
+    bool checked = false;       // reported at least once in this transaction
+  };
+  std::unordered_map<std::uint64_t, LocalDemand> demand_;
+  std::shared_ptr<const HotView> hot_;
+  std::uint64_t hotEpoch_ = 0;
   std::unordered_map<unsigned, std::vector<std::unique_ptr<StatementSlot>>> scans_;
   std::unordered_map<TermId, Term> decodeCache_;
   std::unordered_map<std::string, TermId> lookupCache_;
@@ -126,6 +216,7 @@ class ConnectionPool {
   CheckpointStats checkpointStats() const {
     return checkpointer_ ? checkpointer_->stats() : CheckpointStats{};
   }
+  HotCacheStats hotCacheStats() const { return hot_ ? hot_->stats() : HotCacheStats{}; }
 
   const std::string path_;
   const StoreOptions options_;
@@ -140,6 +231,7 @@ class ConnectionPool {
   int firstWaiters_ = 0;
   std::condition_variable writerCv_;
   std::unique_ptr<Checkpointer> checkpointer_;
+  std::unique_ptr<HotCache> hot_;
 };
 
 }  // namespace rkg::storage::detail

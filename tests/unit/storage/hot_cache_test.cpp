@@ -1,0 +1,348 @@
+// SPDX-License-Identifier: MIT
+// Data versions and the hot-range cache: snapshots name the data they see; scans served from
+// in-memory arrays return exactly what SQLite returns, in the same order, for their version
+// only.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "storage/bulk_loader.h"
+#include "storage/quad_store.h"
+#include "test_util.h"
+
+using namespace rkg::storage;
+using rkg::storage::testing::TempDb;
+
+namespace {
+
+Term ex(const std::string& local) { return Term::iri("http://example.org/" + local); }
+
+std::vector<Quad> scanAll(const Snapshot& s, const QuadPattern& p) {
+  std::vector<Quad> out;
+  QuadCursor c = s.scan(p);
+  Quad q;
+  while (c.next(q)) out.push_back(q);
+  return out;
+}
+
+// Options that build an array as soon as a predicate is scanned once.
+StoreOptions eager() {
+  StoreOptions o;
+  o.hotCacheMinDemand = 1;
+  return o;
+}
+
+StoreOptions noCache() {
+  StoreOptions o;
+  o.hotCacheBytes = 0;
+  return o;
+}
+
+// Every pattern shape over the same random data.
+struct RandomData {
+  std::vector<Quad> all;
+  std::vector<TermId> preds;
+};
+
+RandomData fill(QuadStore& store) {
+  RandomData d;
+  std::mt19937 rng(11);
+  std::vector<TermId> subjects, objects, graphs{kDefaultGraph};
+  WriteTxn w = store.write();
+  for (int i = 0; i < 10; ++i) subjects.push_back(w.intern(ex("s" + std::to_string(i))));
+  for (int i = 0; i < 3; ++i) d.preds.push_back(w.intern(ex("p" + std::to_string(i))));
+  for (int i = 0; i < 5; ++i) objects.push_back(w.intern(Term::literal("o" + std::to_string(i))));
+  for (int i = 0; i < 5; ++i)
+    objects.push_back(
+        *inlineId(Term::literal(std::to_string(i * 10 - 20), vocab::kXsdInteger).view()));
+  for (int i = 0; i < 3; ++i) graphs.push_back(w.intern(ex("g" + std::to_string(i))));
+  for (int i = 0; i < 500; ++i) {
+    Quad q{subjects[rng() % subjects.size()], d.preds[rng() % d.preds.size()],
+           objects[rng() % objects.size()], graphs[rng() % graphs.size()]};
+    if (w.insert(q)) d.all.push_back(q);
+  }
+  w.commit();
+  return d;
+}
+
+}  // namespace
+
+TEST(DataVersion, ChangesWithEveryCommitThatWritesAndOnlyThen) {
+  TempDb db;
+  QuadStore store(db.path());
+  auto v0 = store.read().dataVersion();
+  ASSERT_TRUE(v0);
+  TermId s;
+  {
+    WriteTxn w = store.write();
+    EXPECT_FALSE(w.dataVersion());  // uncommitted writes are no version
+    s = w.intern(ex("s"));
+    w.insert({s, s, s, kDefaultGraph});
+    w.commit();
+  }
+  auto v1 = store.read().dataVersion();
+  ASSERT_TRUE(v1);
+  EXPECT_NE(*v1, *v0);
+  {
+    WriteTxn w = store.write();
+    EXPECT_FALSE(w.insert({s, s, s, kDefaultGraph}));  // already there: nothing changes
+    w.commit();
+  }
+  EXPECT_EQ(store.read().dataVersion(), v1);
+  {
+    WriteTxn w = store.write();
+    w.insert({s, s, w.intern(ex("rolled-back")), kDefaultGraph});
+  }
+  EXPECT_EQ(store.read().dataVersion(), v1);
+  ReadTxn before = store.read();
+  {
+    WriteTxn w = store.write();
+    EXPECT_TRUE(w.erase({s, s, s, kDefaultGraph}));
+    w.commit();
+  }
+  EXPECT_EQ(before.dataVersion(), v1);  // the snapshot keeps the version it sees
+  auto v2 = store.read().dataVersion();
+  EXPECT_NE(v2, v1);
+  {
+    WriteTxn w = store.write();
+    BulkLoader loader(w);
+    LoadOptions lo;
+    lo.syntax = RdfSyntax::NTriples;
+    loader.loadString("<http://example.org/a> <http://example.org/b> \"c\" .\n", lo);
+    loader.finish();
+    w.commit();
+  }
+  EXPECT_NE(store.read().dataVersion(), v2);
+}
+
+TEST(DataVersion, SurvivesReopen) {
+  TempDb db;
+  std::optional<std::uint64_t> v;
+  {
+    QuadStore store(db.path());
+    WriteTxn w = store.write();
+    TermId s = w.intern(ex("s"));
+    w.insert({s, s, s, kDefaultGraph});
+    w.commit();
+    v = store.read().dataVersion();
+  }
+  QuadStore store(db.path());
+  EXPECT_EQ(store.read().dataVersion(), v);
+}
+
+TEST(HotCache, ScansFromMemoryEqualSqliteScansForEveryPattern) {
+  TempDb a, b;
+  QuadStore hot(a.path(), eager()), cold(b.path(), noCache());
+  RandomData d = fill(hot);
+  fill(cold);  // same seed, same ids
+  auto range = integerIdRange(-10, 10);
+  // Two rounds: the first builds the arrays (its scans may still come from SQLite).
+  for (int round = 0; round < 2; ++round) {
+    ReadTxn rh = hot.read(), rc = cold.read();
+    for (unsigned mask = 0; mask < 64; ++mask) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Quad& probe = d.all[(mask * 7 + k * 13) % d.all.size()];
+        QuadPattern pat;
+        if (mask & 1) pat.s = probe.s;
+        if (mask & 2) pat.p = probe.p;
+        if (mask & 4) pat.o = probe.o;
+        if (mask & 8) pat.g = probe.g;
+        pat.namedGraphsOnly = mask & 16;
+        if (mask & 32) pat.objectRange = range;
+        QuadCursor ch = rh.scan(pat), cc = rc.scan(pat);
+        EXPECT_EQ(ch.order(), cc.order());
+        EXPECT_EQ(scanAll(rh, pat), scanAll(rc, pat)) << "mask " << mask << " round " << round;
+        EXPECT_EQ(rh.count(pat), rc.count(pat)) << "mask " << mask;
+        EXPECT_EQ(rh.count(pat, 2), rc.count(pat, 2)) << "mask " << mask;
+      }
+    }
+  }
+  HotCacheStats st = hot.hotCacheStats();
+  EXPECT_EQ(st.runs, 6u);  // three predicates in both orders
+  EXPECT_EQ(st.builds, 6u);
+  EXPECT_GT(st.bytes, d.all.size() * 2 * 3 * sizeof(TermId) - 1);
+  EXPECT_EQ(cold.hotCacheStats().runs, 0u);
+}
+
+TEST(HotCache, BuiltOnlyOnceScansReadAboutAsMuchAsThePredicateHolds) {
+  TempDb db;
+  StoreOptions o;
+  o.hotCacheMinDemand = 200;
+  QuadStore store(db.path(), o);
+  TermId p;
+  {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    for (int i = 0; i < 100; ++i) w.insert({w.intern(ex("s" + std::to_string(i))), p, p, 0});
+    w.commit();
+  }
+  EXPECT_EQ(store.hotCacheStats().runs, 0u);  // nothing at start-up
+  QuadPattern pat;
+  pat.p = p;
+  for (int i = 0; i < 2; ++i) {  // 2 x (100 quads + a probe): below 200? no: 206 units
+    ReadTxn r = store.read();
+    EXPECT_EQ(scanAll(r, pat).size(), 100u);
+    EXPECT_EQ(store.hotCacheStats().runs, 0u);
+  }
+  ReadTxn r = store.read();  // demand is reported at transaction ends: this one builds
+  EXPECT_EQ(scanAll(r, pat).size(), 100u);
+  EXPECT_EQ(store.hotCacheStats().runs, 1u);
+}
+
+TEST(HotCache, WritesMoveSnapshotsOffTheOldArraysButOldSnapshotsKeepTheirData) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TermId p, s1, s2, o;
+  {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    s1 = w.intern(ex("s1"));
+    s2 = w.intern(ex("s2"));
+    o = w.intern(ex("o"));
+    w.insert({s1, p, o, kDefaultGraph});
+    w.commit();
+  }
+  QuadPattern pat;
+  pat.p = p;
+  {
+    ReadTxn r = store.read();
+    scanAll(r, pat);  // demand, reported at the end
+  }
+  ReadTxn before = store.read();
+  EXPECT_EQ(scanAll(before, pat).size(), 1u);  // built and served from memory
+  ASSERT_EQ(store.hotCacheStats().runs, 1u);
+  const auto oldVersion = store.hotCacheStats().version;
+  {
+    WriteTxn w = store.write();
+    w.insert({s2, p, o, kDefaultGraph});
+    w.commit();
+  }
+  {
+    ReadTxn r = store.read();
+    EXPECT_EQ(scanAll(r, pat).size(), 2u);  // a write between two queries changes the answer
+    EXPECT_EQ(r.count(pat), 2u);
+  }
+  {
+    ReadTxn r = store.read();
+    EXPECT_EQ(scanAll(r, pat).size(), 2u);  // now from the new version's array
+    HotCacheStats st = store.hotCacheStats();
+    EXPECT_NE(st.version, oldVersion);
+    EXPECT_EQ(st.runs, 1u);
+    EXPECT_EQ(st.resets, 1u);
+  }
+  // The snapshot opened before the write still sees one quad, from memory or from SQLite.
+  EXPECT_EQ(scanAll(before, pat).size(), 1u);
+  EXPECT_EQ(before.count(pat), 1u);
+  pat.s = s2;
+  EXPECT_TRUE(scanAll(before, pat).empty());
+}
+
+TEST(HotCache, RefusesArraysBeyondItsMemoryCap) {
+  TempDb db;
+  StoreOptions o = eager();
+  o.hotCacheBytes = 100 * 3 * sizeof(TermId);  // room for one 100-quad array, not two
+  QuadStore store(db.path(), o);
+  TermId p, q;
+  {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    q = w.intern(ex("q"));
+    for (int i = 0; i < 90; ++i) {
+      TermId s = w.intern(ex("s" + std::to_string(i)));
+      w.insert({s, p, s, 0});
+      w.insert({s, q, s, 0});
+    }
+    w.commit();
+  }
+  QuadPattern pp, pq;
+  pp.p = p;
+  pq.p = q;
+  for (int i = 0; i < 3; ++i) {
+    ReadTxn r = store.read();
+    EXPECT_EQ(scanAll(r, pp).size(), 90u);
+    EXPECT_EQ(scanAll(r, pq).size(), 90u);
+  }
+  HotCacheStats st = store.hotCacheStats();
+  EXPECT_EQ(st.runs, 1u);
+  EXPECT_EQ(st.refused, 1u);
+  EXPECT_LE(st.bytes, o.hotCacheBytes);
+}
+
+TEST(HotCache, WriteTransactionsNeverUseTheArrays) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TermId p, s, o2;
+  {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    s = w.intern(ex("s"));
+    w.insert({s, p, s, kDefaultGraph});
+    w.commit();
+  }
+  QuadPattern pat;
+  pat.p = p;
+  for (int i = 0; i < 2; ++i) {
+    ReadTxn r = store.read();
+    scanAll(r, pat);
+  }
+  ASSERT_EQ(store.hotCacheStats().runs, 1u);
+  WriteTxn w = store.write();
+  o2 = w.intern(ex("o2"));
+  w.insert({s, p, o2, kDefaultGraph});
+  EXPECT_EQ(scanAll(w, pat).size(), 2u);  // sees its own write
+  EXPECT_EQ(w.count(pat), 2u);
+  w.rollback();
+}
+
+TEST(HotCache, RescanFindsWhatAFreshScanFindsInAnyKeyOrder) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  RandomData d = fill(store);
+  for (int i = 0; i < 2; ++i) {  // the first transaction reports demand, the second builds
+    ReadTxn r = store.read();
+    for (TermId p : d.preds) {
+      QuadPattern pat;
+      pat.p = p;
+      pat.s = d.all[0].s;
+      scanAll(r, pat);
+      pat.s.reset();
+      scanAll(r, pat);
+    }
+  }
+  ReadTxn r = store.read();
+  std::vector<Quad> probes = d.all;
+  std::sort(probes.begin(), probes.end(),
+            [](const Quad& a, const Quad& b) { return toSql(a.s) < toSql(b.s); });
+  std::vector<Quad> shuffled = probes;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+  for (const auto* order : {&probes, &shuffled}) {
+    QuadCursor bySubject, byObject;
+    for (const Quad& x : *order) {
+      QuadPattern ps;
+      ps.p = x.p;
+      ps.s = x.s;
+      r.rescan(bySubject, ps);
+      EXPECT_TRUE(bySubject.inMemory());
+      std::vector<Quad> got;
+      Quad q;
+      while (bySubject.next(q)) got.push_back(q);
+      EXPECT_EQ(got, scanAll(r, ps));
+      QuadPattern po;
+      po.p = x.p;
+      po.o = x.o;
+      po.namedGraphsOnly = true;
+      r.rescan(byObject, po);
+      got.clear();
+      while (byObject.next(q)) got.push_back(q);
+      EXPECT_EQ(got, scanAll(r, po));
+    }
+  }
+  QuadPattern shape;
+  shape.p = d.preds[0];
+  shape.s = 1;
+  EXPECT_TRUE(r.inMemory(shape));
+  shape.s.reset();
+  shape.g = 1;
+  EXPECT_FALSE(r.inMemory(shape));  // one graph of a predicate: SQLite's GSPO seek
+}
