@@ -14,6 +14,7 @@
 #include "executor/bt/trace.h"
 #include "storage/quad_store.h"
 #include "storage/term.h"
+#include "storage/writer_queue.h"
 
 namespace rkg::executor {
 
@@ -45,8 +46,8 @@ struct EventBatch {
   }
 };
 
-/// Where tick events go. The default, StoreEventWriter, commits through QuadStore::write();
-/// the server can substitute its single writer queue with group commit.
+/// Where tick events go. The default, StoreEventWriter, writes through the store's one
+/// writer queue (storage::WriterQueue), which group-commits them with every other write.
 class EventWriter {
  public:
   virtual ~EventWriter() = default;
@@ -60,6 +61,7 @@ class EventWriter {
 /// Counts of what a writer committed, and tick-to-commit latencies.
 struct WriterStats {
   std::uint64_t batches = 0;
+  /// Transactions that carried at least one batch (shared with other writes, if any).
   std::uint64_t commits = 0;
   std::uint64_t quads = 0;
   /// Microseconds from EventBatch::created to the commit that made it visible, per batch.
@@ -68,8 +70,9 @@ struct WriterStats {
   std::vector<std::uint32_t> commitMicros;
   /// Of which waiting to open the write transaction (another writer, a checkpoint's tail).
   std::vector<std::uint32_t> openMicros;
-  /// CPU time the committing thread spent in commits, split by phase (seconds): opening the
+  /// CPU time the committing thread spent, split by phase (seconds): opening the
   /// transaction, encoding terms (dictionary), inserting quads, and COMMIT (the WAL write).
+  /// Begin and COMMIT count whole transactions, other writes in them included.
   double cpuBegin = 0, cpuEncode = 0, cpuInsert = 0, cpuCommit = 0;
   /// The q-quantile (0..1) of latencyMicros, 0 when empty.
   double latencyQuantile(double q) const;
@@ -79,15 +82,22 @@ struct WriterStats {
   double openQuantile(double q) const;
 };
 
-/// Writes batches into a QuadStore. `PerTick`: each submit() commits one transaction on the
-/// caller's thread. `GroupCommit`: a writer thread commits whatever batches are pending as soon
-/// as it is free, in one transaction (so a quiet writer commits every tick and a busy one
-/// groups the ticks that waited); each batch is still whole. When the store cannot keep up,
-/// submit() blocks once `maxPendingQuads` wait (memory stays bounded; ticking slows down).
+/// Writes each batch as one write of a storage::WriterQueue: the batch is all-or-nothing and
+/// batches commit in submission order, sharing transactions with whatever else the queue
+/// carries (rkgd's updates and Graph Store writes). `GroupCommit` (default): submit() queues
+/// the batch and returns, so a quiet writer commits every tick and a busy one groups the
+/// ticks that waited. `PerTick`: submit() returns once its batch is committed (on the caller's
+/// thread when the queue is idle). When the store cannot keep up, submit() blocks once
+/// `maxPendingQuads` wait (memory stays bounded; ticking slows down).
 class StoreEventWriter final : public EventWriter {
  public:
   enum class Mode { PerTick, GroupCommit };
   static constexpr std::size_t kDefaultMaxPendingQuads = 2'000'000;
+  /// Writes through `queue`, the one every other write to its store goes through.
+  explicit StoreEventWriter(storage::WriterQueue& queue, Mode mode = Mode::GroupCommit,
+                            std::size_t maxPendingQuads = kDefaultMaxPendingQuads);
+  /// Writes through a queue of its own over `store` (tests and tools where nothing else
+  /// writes, or where other writers use QuadStore::write()).
   explicit StoreEventWriter(storage::QuadStore& store, Mode mode = Mode::GroupCommit,
                             std::size_t maxPendingQuads = kDefaultMaxPendingQuads);
   ~StoreEventWriter() override;
@@ -97,6 +107,7 @@ class StoreEventWriter final : public EventWriter {
   void submit(EventBatch batch) override;
   void flush() override;
   WriterStats stats() const;
+  storage::WriterQueue& queue() const;
 
  private:
   struct Impl;

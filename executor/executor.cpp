@@ -111,42 +111,49 @@ void Executor::execute(Pulled& task) {
 // ------------------------------------------------------------------- the stages
 
 std::optional<Executor::Pulled> Executor::pull() {
-  auto txn = store_.write();
-  auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
-  auto queued = txn.lookup(Term::iri(vocab_.kgs("Queued")));
-  if (!stateP || !queued) return std::nullopt;
-  storage::QuadPattern pattern;
-  pattern.p = *stateP;
-  pattern.o = *queued;
-  pattern.namedGraphsOnly = true;
-  auto cursor = txn.scan(pattern);
-  std::optional<storage::Quad> oldest;  // graphs get ids in the order tasks were stored
-  for (storage::Quad q; cursor.next(q);)
-    if (!oldest || q.g < oldest->g) oldest = q;
-  if (!oldest) return std::nullopt;
+  // The idle thread polls: look first, so that a poll that finds nothing never writes.
+  if (!anyTaskIn("Queued")) return std::nullopt;
+  std::optional<Pulled> pulled;
+  write([&](storage::WriteTxn& txn) {
+    pulled.reset();  // a replay starts over
+    auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
+    auto queued = txn.lookup(Term::iri(vocab_.kgs("Queued")));
+    if (!stateP || !queued) return;
+    storage::QuadPattern pattern;
+    pattern.p = *stateP;
+    pattern.o = *queued;
+    pattern.namedGraphsOnly = true;
+    auto cursor = txn.scan(pattern);
+    std::optional<storage::Quad> oldest;  // graphs get ids in the order tasks were stored
+    for (storage::Quad q; cursor.next(q);)
+      if (!oldest || q.g < oldest->g) oldest = q;
+    if (!oldest) return;
 
-  Pulled task;
-  task.iri = txn.decode(oldest->s).value;
-  task.graph = txn.decode(oldest->g).value;
-  task.id = std::string(task::localName(task.iri));
-  txn.erase(*oldest);
-  txn.insert({oldest->s, *stateP, txn.intern(Term::iri(vocab_.kgs("Executing"))), oldest->g});
-  txn.insert({oldest->s, txn.intern(Term::iri(Vocabulary::sem("hasBeginTimeStamp"))),
-              txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
-              oldest->g});
-  try {
-    task.description = codec_.fromRdf(task::TripleSet::fromGraph(txn, oldest->g));
-  } catch (const task::TaskGraphError& e) {
-    task.invalid = e.what();
-  }
-  txn.commit();
+    Pulled task;
+    task.iri = txn.decode(oldest->s).value;
+    task.graph = txn.decode(oldest->g).value;
+    task.id = std::string(task::localName(task.iri));
+    txn.erase(*oldest);
+    txn.insert({oldest->s, *stateP, txn.intern(Term::iri(vocab_.kgs("Executing"))), oldest->g});
+    txn.insert({oldest->s, txn.intern(Term::iri(Vocabulary::sem("hasBeginTimeStamp"))),
+                txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
+                oldest->g});
+    try {
+      task.description = codec_.fromRdf(task::TripleSet::fromGraph(txn, oldest->g));
+    } catch (const task::TaskGraphError& e) {
+      task.invalid = e.what();
+    }
+    pulled = std::move(task);
+  });
+  if (!pulled) return std::nullopt;
+  Pulled& task = *pulled;
   {
     std::lock_guard lock(mutex_);
     live_ = LiveTask{task.id, 0, bt::Status::Idle, {}};
     cancelCurrent_ = cancelRequests_.erase(task.id) > 0;
   }
   emit({TaskEvent::Kind::State, task.id, "Executing"});
-  return task;
+  return pulled;
 }
 
 void Executor::recordSpecification(Pulled& task) {
@@ -154,11 +161,11 @@ void Executor::recordSpecification(Pulled& task) {
   task::TaskDescription written = task.description;
   written.state.clear();
   const task::TripleSet triples = codec_.toRdf(written);
-  auto txn = store_.write();
-  const TermId g = txn.intern(Term::iri(task.graph));
-  for (const task::Triple& t : triples.triples())
-    txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
-  txn.commit();
+  write([&](storage::WriteTxn& txn) {
+    const TermId g = txn.intern(Term::iri(task.graph));
+    for (const task::Triple& t : triples.triples())
+      txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
+  });
 }
 
 namespace {
@@ -272,8 +279,7 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
   const char* state = outcome == Outcome::Succeeded ? "Succeeded"
                       : outcome == Outcome::Failed  ? "Failed"
                                                     : "Cancelled";
-  {
-    auto txn = store_.write();
+  write([&](storage::WriteTxn& txn) {
     const TermId g = txn.intern(Term::iri(task.graph));
     const TermId t = txn.intern(Term::iri(task.iri));
     const TermId p = txn.intern(Term::iri(vocab_.kgs("hasTaskState")));
@@ -297,8 +303,7 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
       if (!options_.retainRawTicks)
         txn.clearGraph(txn.intern(Term::iri(vocab_.historyGraph(task.id))), true);
     }
-    txn.commit();
-  }
+  });
   {
     std::lock_guard lock(mutex_);
     live_.reset();
@@ -311,21 +316,29 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
 
 // ------------------------------------------------------------------- the thread
 
+bool Executor::anyTaskIn(std::string_view state) const {
+  auto snap = store_.read();
+  auto stateP = snap.lookup(Term::iri(vocab_.kgs("hasTaskState")));
+  auto value = snap.lookup(Term::iri(vocab_.kgs(state)));
+  return stateP && value && snap.count({.p = *stateP, .o = *value, .namedGraphsOnly = true}, 1) > 0;
+}
+
 void Executor::failInterrupted() {
-  auto txn = store_.write();
-  auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
-  auto executing = txn.lookup(Term::iri(vocab_.kgs("Executing")));
-  if (!stateP || !executing) return;
-  std::vector<storage::Quad> stale;
-  auto cursor = txn.scan({.p = *stateP, .o = *executing, .namedGraphsOnly = true});
-  for (storage::Quad q; cursor.next(q);) stale.push_back(q);
-  for (const storage::Quad& q : stale) {
-    txn.erase(q);
-    txn.insert({q.s, q.p, txn.intern(Term::iri(vocab_.kgs("Failed"))), q.g});
-    txn.insert({q.s, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
-                txn.intern(Term::literal("interrupted: the executor restarted")), q.g});
-  }
-  txn.commit();
+  if (!anyTaskIn("Executing")) return;
+  write([&](storage::WriteTxn& txn) {
+    auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
+    auto executing = txn.lookup(Term::iri(vocab_.kgs("Executing")));
+    if (!stateP || !executing) return;
+    std::vector<storage::Quad> stale;
+    auto cursor = txn.scan({.p = *stateP, .o = *executing, .namedGraphsOnly = true});
+    for (storage::Quad q; cursor.next(q);) stale.push_back(q);
+    for (const storage::Quad& q : stale) {
+      txn.erase(q);
+      txn.insert({q.s, q.p, txn.intern(Term::iri(vocab_.kgs("Failed"))), q.g});
+      txn.insert({q.s, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
+                  txn.intern(Term::literal("interrupted: the executor restarted")), q.g});
+    }
+  });
 }
 
 void Executor::start() {
@@ -388,6 +401,16 @@ std::optional<LiveTask> Executor::live(std::string_view taskId) const {
 std::optional<LiveTask> Executor::current() const {
   std::lock_guard lock(mutex_);
   return live_;
+}
+
+void Executor::write(const storage::WriterQueue::Write& fn) {
+  if (options_.writerQueue != nullptr) {
+    options_.writerQueue->run(fn);
+    return;
+  }
+  auto txn = store_.write();
+  fn(txn);
+  txn.commit();
 }
 
 void Executor::emit(const TaskEvent& event) {

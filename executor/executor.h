@@ -21,6 +21,7 @@
 #include "executor/conceptualizer.h"
 #include "executor/task/task_graph.h"
 #include "storage/quad_store.h"
+#include "storage/writer_queue.h"
 
 namespace rkg::executor {
 
@@ -45,6 +46,10 @@ struct ExecutorOptions {
   /// Called after each tick with how long the tick took, conceptualization included (for
   /// measurements; keep it cheap).
   std::function<void(std::chrono::nanoseconds)> tickTimer;
+  /// The store's one writer queue (rkgd's): the executor's own writes (task states, the
+  /// specified tree, the experience) go through it. Null: QuadStore::write() directly. Tick
+  /// events go through the EventWriter (a StoreEventWriter over the same queue in rkgd).
+  storage::WriterQueue* writerQueue = nullptr;
 };
 
 /// Something that happened to a task, for subscribers (SSE).
@@ -129,6 +134,9 @@ class Executor {
   const bt::NodeRegistry& registry() const { return registry_; }
   const task::Vocabulary& vocabulary() const { return vocab_; }
   const ExecutorOptions& options() const { return options_; }
+  /// Runs `fn` in one write transaction and commits it: through options().writerQueue when
+  /// set, else a transaction of its own. Rethrows what `fn` throws (nothing is written then).
+  void write(const storage::WriterQueue::Write& fn);
 
  private:
   struct Pulled;
@@ -138,6 +146,8 @@ class Executor {
   void execute(Pulled& task);
   void recordSpecification(Pulled& task);
   void failInterrupted();
+  /// True when some task graph says kgs:hasTaskState kgs:<state> (a read, no write).
+  bool anyTaskIn(std::string_view state) const;
   Outcome tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer, TickLog& log,
                std::string& message);
   void finish(Pulled& task, Outcome outcome, const std::string& message,

@@ -241,8 +241,7 @@ TaskSummary TaskService::store(task::TripleSet triples, const task::TaskDescript
   const std::string id = description.id();
   const std::string graph = v.taskGraph(id);
   const std::string stateP = v.kgs("hasTaskState");
-  {
-    auto txn = store_.write();
+  executor_.write([&](storage::WriteTxn& txn) {
     if (auto g = txn.lookup(Term::iri(graph)); g && txn.graphExists(*g))
       throw TaskServiceError(Kind::Conflict, "task " + id + " exists already");
     const TermId g = txn.intern(Term::iri(graph));
@@ -261,8 +260,7 @@ TaskSummary TaskService::store(task::TripleSet triples, const task::TaskDescript
                                         .count()),
                     Vocabulary::xsd("dateTime"))),
                 g});
-    txn.commit();
-  }
+  });
   executor_.wake();
   return get(id);
 }
@@ -368,8 +366,7 @@ TaskSummary TaskService::cancel(std::string_view id) {
   const Vocabulary& v = codec_.vocabulary();
   get(id);  // NotFound
   std::string state;
-  {
-    auto txn = store_.write();
+  executor_.write([&](storage::WriteTxn& txn) {
     auto found = findTask(txn, v, id);
     if (!found) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
     const auto [t, g] = *found;
@@ -387,9 +384,8 @@ TaskSummary TaskService::cancel(std::string_view id) {
       txn.insert({t, p, txn.intern(Term::iri(v.kgs("Cancelled"))), g});
       txn.insert({t, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
                   txn.intern(Term::literal("cancelled before it ran")), g});
-      txn.commit();
     }
-  }
+  });
   if (state == "Queued") {
     TaskEvent event{TaskEvent::Kind::State, std::string(id), "Cancelled"};
     std::vector<std::function<void(const TaskEvent&)>> callbacks;

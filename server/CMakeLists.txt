@@ -15,7 +15,6 @@ add_library(rkg_server
   log.cpp
   metrics.cpp
   protocol.cpp
-  writer_queue.cpp
   endpoint.cpp
   parse_only_query_service.cpp
   engine_query_service.cpp

@@ -35,7 +35,21 @@ T parseNumber(std::string_view key, std::string_view v, T min, T max) {
 }
 
 bool isBoolKey(std::string_view key) {
-  return key == "read-only" || key == "union-default-graph" || key == "synchronous-full";
+  return key == "read-only" || key == "union-default-graph" || key == "synchronous-full" ||
+         key == "no-robot" || key == "load-kb" || key == "no-kb" || key == "no-ontology";
+}
+
+double parseSpeed(std::string_view key, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !(x >= 0) || x > 1e6)
+    throw ConfigError(std::string(key) + ": expected a number from 0 to 1000000, got '" + v + "'");
+  return x;
 }
 
 }  // namespace
@@ -80,6 +94,29 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     if (v != "error" && v != "warn" && v != "info" && v != "debug")
       throw ConfigError("log-level: expected error, warn, info or debug, got '" + v + "'");
     c.logLevel = v;
+  } else if (key == "scene") {
+    c.scene = v;
+  } else if (key == "scenes-dir") {
+    c.scenesDir = v;
+  } else if (key == "sim-speed") {
+    c.simSpeed = parseSpeed(key, v);
+  } else if (key == "no-robot") {
+    c.noRobot = parseBool(key, v);
+  } else if (key == "kb") {
+    c.kbDir = v;
+  } else if (key == "load-kb") {
+    c.loadKb = parseBool(key, v);
+  } else if (key == "no-kb") {
+    c.noKb = parseBool(key, v);
+  } else if (key == "specify-method") {
+    if (v != "symbolic" && v != "canonical" && v != "image" && v != "combined")
+      throw ConfigError("specify-method: expected symbolic, canonical, image or combined, got '" +
+                        v + "'");
+    c.specifyMethod = v;
+  } else if (key == "ontology-dir") {
+    c.ontologyDir = v;
+  } else if (key == "no-ontology") {
+    c.noOntology = parseBool(key, v);
   } else {
     throw ConfigError("unknown option '" + std::string(key) + "'");
   }
@@ -170,6 +207,29 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --group-commit-batch N     writes that may share one commit (default 64)
   --synchronous-full         fsync every commit (survives power loss; slower)
   --log-level LEVEL          error, warn, info or debug (default info)
+
+Robot and task specification (the executor's):
+  --scene FILE               default simulator scene of a task that names none, when it has
+                             every object the task's tree names (default marker_pen.json; else
+                             the first scene of --scenes-dir that has them). A JSON task may say
+                             "scene": "lemon_bowl.json", "seed": N
+  --scenes-dir DIR           scene files (default drivers/scenes of the source tree)
+  --sim-speed X              virtual seconds of the simulated world per wall second (default 1:
+                             in step with the wall clock; 10: ten times faster; 0: as fast as
+                             the CPU allows). Behaviour-tree ticks follow the same clock
+  --no-robot                 no robot action nodes (Servo, Approach, Grasp, Release, Retreat);
+                             tasks tick in real time
+  --kb DIR                   knowledge base loaded, when its graphs are absent, as the first
+                             context-only task needs it (default ontology/kb of the source tree)
+  --load-kb                  load it at start-up instead (still only when absent)
+  --no-kb                    neither load the knowledge base nor specify tasks from it
+  --specify-method M         symbolic, canonical, image or combined (default combined): how a
+                             task submitted with only a context is specified (POST /tasks
+                             {"context": "grasp the marker pen"}); the reply explains the choice
+  --ontology-dir DIR         sem.ttl, kgs.ttl and prefixes.ttl, loaded at start-up into the
+                             graph https://w3id.org/rkg/graph/ontology when they changed
+                             (default ontology/ of the source tree; installed: share/rkg/ontology)
+  --no-ontology              do not load the schema graph
 )";
 }
 

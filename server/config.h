@@ -40,6 +40,18 @@ struct ServerConfig {
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
   bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
   std::string logLevel = "info";         ///< log-level: error, warn, info, debug
+  // The executor's robot, knowledge base and schema graph. An empty directory means the
+  // built-in default (the source tree's, or the installed share/rkg one).
+  std::string scene = "marker_pen.json";   ///< scene: default simulator scene of a task
+  std::string scenesDir;                   ///< scenes-dir: scene files
+  double simSpeed = 1;                     ///< sim-speed: virtual seconds per wall second (0: max)
+  bool noRobot = false;                    ///< no-robot: no robot action nodes, real-time ticks
+  std::string kbDir;                       ///< kb: the knowledge base loaded when first needed
+  bool loadKb = false;                     ///< load-kb: load it at start-up instead
+  bool noKb = false;                       ///< no-kb: no knowledge base, no specification
+  std::string specifyMethod = "combined";  ///< specify-method: symbolic|canonical|image|combined
+  std::string ontologyDir;                 ///< ontology-dir: sem.ttl, kgs.ttl, prefixes.ttl
+  bool noOntology = false;                 ///< no-ontology: do not load the schema graph
 };
 
 /// Applies `key = value` lines to `config`. Blank lines and lines starting with '#' are

@@ -129,7 +129,7 @@ Reply errorReply(std::exception_ptr error) {
     return errorReply(501, e.what());
   } catch (const QueryTimeout& e) {
     return errorReply(504, e.what());
-  } catch (const WriterStopped& e) {
+  } catch (const storage::WriterStopped& e) {
     return errorReply(503, e.what());
   } catch (const query::eval::DeadlineExceeded& e) {
     return errorReply(504, e.what());
@@ -142,9 +142,10 @@ Reply errorReply(std::exception_ptr error) {
   }
 }
 
-Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
-                   QueryService& queries, update::PatternEvaluator* evaluator,
-                   std::vector<std::string> tokens, Metrics& metrics)
+Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store,
+                   storage::WriterQueue& writer, QueryService& queries,
+                   update::PatternEvaluator* evaluator, std::vector<std::string> tokens,
+                   Metrics& metrics)
     : config_(config),
       store_(store),
       writer_(writer),
@@ -489,7 +490,7 @@ Reply Endpoint::stats() {
 
 Reply Endpoint::metrics() {
   std::string out = metrics_.render();
-  WriterQueue::Stats w = writer_.stats();
+  storage::WriterQueue::Stats w = writer_.stats();
   auto counter = [&](const char* name, const char* help, std::uint64_t v,
                      const char* type = "counter") {
     out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" +

@@ -13,8 +13,8 @@
 #include "server/metrics.h"
 #include "server/protocol.h"
 #include "server/query_service.h"
-#include "server/writer_queue.h"
 #include "storage/quad_store.h"
+#include "storage/writer_queue.h"
 
 namespace rkg::server::update {
 class PatternEvaluator;
@@ -48,7 +48,7 @@ class QueryPool;
 class Endpoint {
  public:
   /// `tokens` empty: writes need no token. `evaluator` may be null (no WHERE updates).
-  Endpoint(const ServerConfig& config, storage::QuadStore& store, WriterQueue& writer,
+  Endpoint(const ServerConfig& config, storage::QuadStore& store, storage::WriterQueue& writer,
            QueryService& queries, update::PatternEvaluator* evaluator,
            std::vector<std::string> tokens, Metrics& metrics);
   /// Waits for queries still running (their replies' streams may be gone already).
@@ -80,7 +80,7 @@ class Endpoint {
 
   const ServerConfig& config_;
   storage::QuadStore& store_;
-  WriterQueue& writer_;
+  storage::WriterQueue& writer_;
   QueryService& queries_;
   update::PatternEvaluator* evaluator_;
   std::vector<std::string> tokens_;

@@ -32,8 +32,8 @@
 #include "server/query_service.h"
 #include "server/task_routes.h"
 #include "server/update/engine_evaluator.h"
-#include "server/writer_queue.h"
 #include "storage/quad_store.h"
+#include "storage/writer_queue.h"
 
 using namespace rkg::server;
 
@@ -73,111 +73,25 @@ class Watchdog {
   std::thread thread_;
 };
 
-/// The executor's robot and knowledge base (options taken out of the command line before the
-/// server's own parser sees it).
-struct RobotConfig {
-  bool robot = true;
-  std::string scene = "marker_pen.json";
-  std::string scenesDir;
-  double simSpeed = 1;
-  bool kb = true;
-  bool loadKbAtStart = false;
-  std::string kbDir = RKG_SPECIFY_KB_DIR;
-  std::string method = "combined";
-  bool ontology = true;
-  std::string ontologyDir = RKG_ONTOLOGY_DIR;
-};
-
-constexpr const char* kRobotUsage = R"(
-Robot and task specification (the executor's; not config-file keys yet):
-  --scene FILE               default simulator scene of a task that names none, when it has
-                             every object the task's tree names (default marker_pen.json; else
-                             the first scene of --scenes-dir that has them). A JSON task may say
-                             "scene": "lemon_bowl.json", "seed": N
-  --scenes-dir DIR           scene files (default drivers/scenes of the source tree)
-  --sim-speed X              virtual seconds of the simulated world per wall second (default 1:
-                             in step with the wall clock; 10: ten times faster; 0: as fast as
-                             the CPU allows). Behaviour-tree ticks follow the same clock
-  --no-robot                 no robot action nodes (Servo, Approach, Grasp, Release, Retreat);
-                             tasks tick in real time
-  --kb DIR                   knowledge base loaded, when its graphs are absent, as the first
-                             context-only task needs it (default ontology/kb of the source tree)
-  --load-kb                  load it at start-up instead (still only when absent)
-  --no-kb                    neither load the knowledge base nor specify tasks from it
-  --specify-method M         symbolic, canonical, image or combined (default combined): how a
-                             task submitted with only a context is specified (POST /tasks
-                             {"context": "grasp the marker pen"}); the reply explains the choice
-  --ontology-dir DIR         sem.ttl, kgs.ttl and prefixes.ttl, loaded at start-up into the
-                             graph https://w3id.org/rkg/graph/ontology when they changed
-                             (default ontology/ of the source tree; installed: share/rkg/ontology)
-  --no-ontology              do not load the schema graph
-)";
-
-/// Removes the robot options from `args` into `out`; throws ConfigError on a bad value.
-std::vector<std::string> takeRobotOptions(std::vector<std::string> args, RobotConfig& out) {
-  std::vector<std::string> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string a = args[i], value;
-    const auto eq = a.find('=');
-    const std::string name = a.rfind("--", 0) == 0 ? a.substr(0, eq) : a;
-    auto take = [&]() -> std::string {
-      if (eq != std::string::npos) return a.substr(eq + 1);
-      if (i + 1 >= args.size()) throw ConfigError("option " + name + " needs a value");
-      return args[++i];
-    };
-    if (name == "--scene") {
-      out.scene = take();
-    } else if (name == "--scenes-dir") {
-      out.scenesDir = take();
-    } else if (name == "--sim-speed") {
-      const std::string v = take();
-      try {
-        out.simSpeed = std::stod(v);
-      } catch (const std::exception&) {
-        throw ConfigError("--sim-speed: \"" + v + "\" is not a number");
-      }
-      if (!(out.simSpeed >= 0)) throw ConfigError("--sim-speed must be 0 or positive");
-    } else if (name == "--no-robot") {
-      out.robot = false;
-    } else if (name == "--kb") {
-      out.kbDir = take();
-    } else if (name == "--no-kb") {
-      out.kb = false;
-    } else if (name == "--load-kb") {
-      out.loadKbAtStart = true;
-    } else if (name == "--ontology-dir") {
-      out.ontologyDir = take();
-    } else if (name == "--no-ontology") {
-      out.ontology = false;
-    } else if (name == "--specify-method") {
-      out.method = take();
-      if (!rkg::specify::parseMethod(out.method))
-        throw ConfigError("--specify-method is symbolic, canonical, image or combined");
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
-  return rest;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   CommandLine cl;
-  RobotConfig robotConfig;
   try {
-    cl = parseCommandLine(
-        takeRobotOptions(std::vector<std::string>(argv + 1, argv + argc), robotConfig));
+    cl = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "rkgd: %s\n%s%s", e.what(), usage().c_str(), kRobotUsage);
+    std::fprintf(stderr, "rkgd: %s\n%s", e.what(), usage().c_str());
     return 2;
   }
   if (cl.help) {
     std::fputs(usage().c_str(), stdout);
-    std::fputs(kRobotUsage, stdout);
     return 0;
   }
   const ServerConfig& config = cl.config;
+  // Empty directories mean the built-in defaults.
+  const std::string kbDir = config.kbDir.empty() ? std::string(RKG_SPECIFY_KB_DIR) : config.kbDir;
+  const std::string ontologyDir =
+      config.ontologyDir.empty() ? std::string(RKG_ONTOLOGY_DIR) : config.ontologyDir;
   setLogLevel(logLevelFromName(config.logLevel));
   try {
     std::vector<std::string> tokens;
@@ -198,7 +112,7 @@ int main(int argc, char** argv) {
     so.synchronousFull = config.synchronousFull;
     so.maxReaders = std::max(4, config.maxConcurrentQueries + 4);
     rkg::storage::QuadStore store(config.db, so);
-    WriterQueue writer(store, config.groupCommitMaxBatch);
+    rkg::storage::WriterQueue writer(store, config.groupCommitMaxBatch);
     Metrics metrics;
     auto queries = makeEngineQueryService();
     auto evaluator = update::makeEngineEvaluator();
@@ -213,27 +127,29 @@ int main(int argc, char** argv) {
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
     if (!config.readOnly) {
-      if (robotConfig.ontology) {
+      if (!config.noOntology) {
         // The schema in its own named graph (issue 5): unchanged files write nothing.
-        const auto onto =
-            rkg::executor::loadOntology(store, {.directory = robotConfig.ontologyDir});
+        const auto onto = rkg::executor::loadOntology(store, {.directory = ontologyDir});
         log(LogLevel::Info,
             onto.graph + (onto.written ? ": loaded " + std::to_string(onto.triples) +
-                                             " triples from " + robotConfig.ontologyDir
+                                             " triples from " + ontologyDir
                                        : ": unchanged"));
       }
-      events = std::make_unique<rkg::executor::StoreEventWriter>(store);
+      // Tick events and the executor's task-state writes share the one writer queue (and
+      // its group commits) with updates and Graph Store writes.
+      events = std::make_unique<rkg::executor::StoreEventWriter>(writer);
       rkg::bt::NodeRegistry registry = rkg::bt::NodeRegistry::withBuiltins();
       rkg::executor::ExecutorOptions eo;
-      if (robotConfig.robot) {
+      eo.writerQueue = &writer;
+      if (!config.noRobot) {
         // The simulated Gen3 behind the robot action nodes, on the virtual clock.
         rkg::robot::SessionOptions so;
-        so.scenesDir = robotConfig.scenesDir;
-        so.defaultScene = robotConfig.scene;
+        so.scenesDir = config.scenesDir;
+        so.defaultScene = config.scene;
         robot = std::make_unique<rkg::robot::RobotSession>(so);
         rkg::robot::registerRobotActions(registry, *robot);
         eo.virtualClock = &simClock;
-        eo.pace = robotConfig.simSpeed;
+        eo.pace = config.simSpeed;
       }
       executor = std::make_unique<rkg::executor::Executor>(store, std::move(registry), *events, eo);
       if (robot) executor->setEnvironment(robot.get());
@@ -245,14 +161,14 @@ int main(int argc, char** argv) {
                          return live ? static_cast<double>(live->ticks) : 0.0;
                        });
       tasks = std::make_unique<rkg::executor::TaskService>(store, *executor);
-      if (robotConfig.kb) {
+      if (!config.noKb) {
         // Algorithm 1's first stage: a task with only a context gets the tree of the most
         // relevant successful experience, at submission (the reply explains it) or, for task
         // graphs written by other means, when the executor pulls it.
         // The knowledge base is loaded when a task first needs it, if its graphs are absent
         // (a fresh store stays empty until then; --load-kb loads it at start-up).
         auto kbReady = std::make_shared<std::once_flag>();
-        auto ensureKb = [&store, kbDir = robotConfig.kbDir, kbReady] {
+        auto ensureKb = [&store, kbDir, kbReady] {
           std::call_once(*kbReady, [&] {
             const std::size_t loaded = rkg::specify::ensureKnowledgeBase(store, kbDir);
             if (loaded > 0)
@@ -260,13 +176,13 @@ int main(int argc, char** argv) {
                   "knowledge base: loaded " + std::to_string(loaded) + " quads from " + kbDir);
           });
         };
-        if (robotConfig.loadKbAtStart) ensureKb();
+        if (config.loadKb) ensureKb();
         rkg::specify::SpecifierConfig sc;
-        sc.scenesDir = robotConfig.scenesDir.empty() ? std::string(RKG_SPECIFY_SCENES_DIR)
-                                                     : robotConfig.scenesDir;
+        sc.scenesDir =
+            config.scenesDir.empty() ? std::string(RKG_SPECIFY_SCENES_DIR) : config.scenesDir;
         specifier = std::make_shared<rkg::specify::Specifier>(sc);
         rkg::specify::HookOptions ho;
-        ho.method = *rkg::specify::parseMethod(robotConfig.method);
+        ho.method = *rkg::specify::parseMethod(config.specifyMethod);
         ho.firstFrame = [specifier](const rkg::task::TaskDescription& t) {
           return t.scene.empty() ? cv::Mat() : specifier->renderFrame(t.scene, t.sceneSeed);
         };

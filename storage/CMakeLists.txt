@@ -11,5 +11,6 @@ add_library(rkg_storage
   bulk_loader.cpp
   detail/sqlite.cpp
   detail/wal_vfs.cpp
+  writer_queue.cpp
 )
 target_link_libraries(rkg_storage PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::SERD PkgConfig::XXHASH)

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MIT
-// StoreEventWriter: tick batches into the quad store, per tick or group-committed by a
-// writer thread, with term ids of each task's shared terms cached between commits.
+// StoreEventWriter: each tick batch is one write of the store's writer queue, so tick events
+// are group-committed together with every other write and never interleave with them.
 #include <time.h>
 
 #include <algorithm>
 #include <condition_variable>
-#include <deque>
 #include <exception>
+#include <memory>
 #include <mutex>
-#include <thread>
 #include <tuple>
 
 #include "executor/conceptualizer.h"
@@ -17,11 +16,9 @@ namespace rkg::executor {
 
 namespace {
 
-/// A backlog commits in steps of at most this many ticks instead of one ever-growing
-/// transaction (the latency of the ticks behind it is bounded by one step).
-constexpr std::size_t kMaxBatchesPerCommit = 256;
-/// Shared tables of this many tasks keep their ids (one runs at a time; a few may overlap).
-constexpr std::size_t kCachedTables = 8;
+/// A private queue lets this many ticks share a commit (a backlog commits in steps of this
+/// size, so the latency of the ticks behind it is bounded by one step).
+constexpr int kOwnQueueMaxBatch = 256;
 
 double threadCpuSeconds() {
   timespec t{};
@@ -31,206 +28,143 @@ double threadCpuSeconds() {
 
 std::uint32_t micros(std::chrono::steady_clock::duration d) {
   return static_cast<std::uint32_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(d).count());
+      std::max<std::int64_t>(0, std::chrono::duration_cast<std::chrono::microseconds>(d).count()));
 }
 
 }  // namespace
 
 struct StoreEventWriter::Impl {
-  /// The ids of one task's shared terms.
-  struct Table {
-    std::shared_ptr<const SharedTerms> terms;
-    std::vector<storage::TermId> ids;
-  };
-
-  storage::QuadStore& store;
+  std::unique_ptr<storage::WriterQueue> own;  // set when constructed over a store
+  storage::WriterQueue& queue;
   Mode mode;
   std::size_t maxPendingQuads;
+
   mutable std::mutex mutex;
-  std::condition_variable wake, idle, space;
-  std::deque<EventBatch> pending;
-  std::size_t pendingQuads = 0;  // triples in `pending` (not those being committed)
-  bool busy = false;
-  bool stopping = false;
-  std::exception_ptr failure;
+  std::condition_variable changed;
+  std::size_t pendingQuads = 0;  // of batches handed over and not yet done
+  std::size_t pendingBatches = 0;
+  std::exception_ptr failure;    // the first failure not yet reported by flush()
+  std::uint64_t lastCommit = 0;  // the queue's number of the last commit counted
   WriterStats stats;
-  std::thread thread;
 
-  // Touched only by the committing thread (the writer thread, or a PerTick submitter under
-  // the mutex). `cache` holds ids from committed transactions only; `fresh` the ids interned
-  // by the transaction in progress.
-  std::vector<Table> cache, fresh;
-  std::vector<storage::Quad> quads;
-  std::vector<storage::TermId> local;
+  Impl(std::unique_ptr<storage::WriterQueue> o, storage::WriterQueue& q, Mode m, std::size_t max)
+      : own(std::move(o)), queue(q), mode(m), maxPendingQuads(max) {}
 
-  Impl(storage::QuadStore& s, Mode m, std::size_t maxPending)
-      : store(s), mode(m), maxPendingQuads(maxPending) {}
-
-  const std::vector<storage::TermId>& sharedIds(const EventBatch& b, storage::WriteTxn& txn) {
-    for (const Table& t : cache)
-      if (t.terms == b.shared) return t.ids;
-    for (const Table& t : fresh)
-      if (t.terms == b.shared) return t.ids;
-    Table t{b.shared, {}};
-    t.ids.reserve(b.shared->terms.size());
-    for (const storage::Term& term : b.shared->terms) t.ids.push_back(txn.intern(term));
-    fresh.push_back(std::move(t));
-    return fresh.back().ids;
-  }
-
-  /// What one commit did, accounted into `stats` under the mutex.
-  struct Commit {
-    std::uint64_t quads = 0;
-    std::chrono::steady_clock::time_point start, opened, end;
-    double cpu[4] = {};  // begin, encode, insert, commit
-  };
-
-  /// Writes `batches` in one transaction.
-  Commit commit(const std::deque<EventBatch>& batches) {
-    const auto wall0 = std::chrono::steady_clock::now();
+  /// The write of one batch. It runs on the committing thread, possibly twice (a replay after
+  /// another write of its transaction failed): everything it needs is in `batch`.
+  static void write(const EventBatch& batch, storage::WriteTxn& txn, double cpu[2]) {
     const double c0 = threadCpuSeconds();
-    auto txn = store.write();
-    const auto opened = std::chrono::steady_clock::now();
-    const double c1 = threadCpuSeconds();
-    quads.clear();
-    fresh.clear();
-    for (const EventBatch& b : batches) {
-      const std::vector<storage::TermId>& ids = sharedIds(b, txn);
-      local.clear();
-      for (const storage::Term& t : b.local) local.push_back(txn.intern(t));
-      const storage::TermId g = ids[0];
-      auto id = [&](EventBatch::Ref r) {
-        return (r & EventBatch::kLocal) ? local[r & ~EventBatch::kLocal] : ids[r];
-      };
-      for (const auto& t : b.triples) quads.push_back({id(t[0]), id(t[1]), id(t[2]), g});
-    }
+    // The dictionary look-ups go through the connection's term cache, which a rollback
+    // clears, so a replayed batch never sees ids of a transaction that did not commit.
+    std::vector<storage::TermId> shared(batch.shared->terms.size(), 0);
+    std::vector<storage::TermId> local;
+    local.reserve(batch.local.size());
+    for (const storage::Term& t : batch.local) local.push_back(txn.intern(t));
+    auto id = [&](EventBatch::Ref r) {
+      if (r & EventBatch::kLocal) return local[r & ~EventBatch::kLocal];
+      storage::TermId& s = shared[r];
+      if (s == 0) s = txn.intern(batch.shared->terms[r]);
+      return s;
+    };
+    const storage::TermId g = id(0);
+    std::vector<storage::Quad> quads;
+    quads.reserve(batch.triples.size());
+    for (const auto& t : batch.triples) quads.push_back({id(t[0]), id(t[1]), id(t[2]), g});
     // SPOG order: neighbouring inserts touch the same B-tree pages.
     std::sort(quads.begin(), quads.end(), [](const storage::Quad& a, const storage::Quad& b) {
       return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
     });
-    const double c2 = threadCpuSeconds();
+    const double c1 = threadCpuSeconds();
     for (const storage::Quad& q : quads) txn.insert(q);
-    const double c3 = threadCpuSeconds();
-    txn.commit();
-    const double c4 = threadCpuSeconds();
-    for (Table& t : fresh) {
-      if (cache.size() >= kCachedTables) cache.erase(cache.begin());
-      cache.push_back(std::move(t));
+    cpu[0] += c1 - c0;
+    cpu[1] += threadCpuSeconds() - c1;
+  }
+
+  /// The batch is committed or failed: account it, release its room in the backlog.
+  void done(std::size_t quads, std::chrono::steady_clock::time_point created, const double cpu[2],
+            std::exception_ptr error, const storage::CommitInfo& c) {
+    std::lock_guard lock(mutex);
+    pendingQuads -= quads;
+    pendingBatches -= 1;
+    if (error) {
+      // PerTick: submit() rethrows it itself.
+      if (!failure && mode == Mode::GroupCommit) failure = error;
+    } else {
+      if (c.number != lastCommit) {  // the first of our batches in this transaction
+        lastCommit = c.number;
+        stats.commits += 1;
+        stats.commitMicros.push_back(micros(c.committed - c.start));
+        stats.openMicros.push_back(micros(c.opened - c.start));
+        stats.cpuBegin += c.cpuBegin;
+        stats.cpuCommit += c.cpuCommit;
+      }
+      stats.batches += 1;
+      stats.quads += quads;
+      stats.cpuEncode += cpu[0];
+      stats.cpuInsert += cpu[1];
+      stats.latencyMicros.push_back(micros(c.committed - created));
     }
-    fresh.clear();
-    return {quads.size(),
-            wall0,
-            opened,
-            std::chrono::steady_clock::now(),
-            {c1 - c0, c2 - c1, c3 - c2, c4 - c3}};
-  }
-
-  void account(const std::deque<EventBatch>& batches, const Commit& c) {
-    stats.cpuBegin += c.cpu[0];
-    stats.cpuEncode += c.cpu[1];
-    stats.cpuInsert += c.cpu[2];
-    stats.cpuCommit += c.cpu[3];
-    stats.commitMicros.push_back(micros(c.end - c.start));
-    stats.openMicros.push_back(micros(c.opened - c.start));
-    stats.commits += 1;
-    stats.batches += batches.size();
-    stats.quads += c.quads;
-    for (const EventBatch& b : batches) stats.latencyMicros.push_back(micros(c.end - b.created));
-  }
-
-  void forgetIds() {
-    cache.clear();
-    fresh.clear();
-  }
-
-  void run() {
-    std::unique_lock lock(mutex);
-    std::deque<EventBatch> batches;
-    for (;;) {
-      wake.wait(lock, [&] { return stopping || !pending.empty(); });
-      if (pending.empty()) return;
-      // Latency first: whatever is pending when the writer becomes free is committed at once,
-      // so a quiet writer commits every tick and a busy one groups the ticks that waited.
-      batches.clear();
-      if (pending.size() <= kMaxBatchesPerCommit) {
-        batches.swap(pending);
-        pendingQuads = 0;
-      } else {
-        for (std::size_t i = 0; i < kMaxBatchesPerCommit; ++i) {
-          pendingQuads -= pending.front().triples.size();
-          batches.push_back(std::move(pending.front()));
-          pending.pop_front();
-        }
-      }
-      space.notify_all();
-      busy = true;
-      lock.unlock();
-      std::exception_ptr error;
-      Commit done;
-      try {
-        done = commit(batches);
-      } catch (...) {
-        error = std::current_exception();
-        forgetIds();
-      }
-      lock.lock();
-      busy = false;
-      if (error) {
-        if (!failure) failure = error;
-        space.notify_all();
-      } else {
-        account(batches, done);
-      }
-      idle.notify_all();
-    }
+    changed.notify_all();
   }
 };
 
-StoreEventWriter::StoreEventWriter(storage::QuadStore& store, Mode mode,
+StoreEventWriter::StoreEventWriter(storage::WriterQueue& queue, Mode mode,
                                    std::size_t maxPendingQuads)
-    : impl_(std::make_unique<Impl>(store, mode, maxPendingQuads)) {
-  if (mode == Mode::GroupCommit) impl_->thread = std::thread([this] { impl_->run(); });
+    : impl_(std::make_unique<Impl>(nullptr, queue, mode, maxPendingQuads)) {}
+
+StoreEventWriter::StoreEventWriter(storage::QuadStore& store, Mode mode,
+                                   std::size_t maxPendingQuads) {
+  auto own = std::make_unique<storage::WriterQueue>(store, kOwnQueueMaxBatch);
+  storage::WriterQueue& q = *own;
+  impl_ = std::make_unique<Impl>(std::move(own), q, mode, maxPendingQuads);
 }
 
 StoreEventWriter::~StoreEventWriter() {
-  if (impl_->thread.joinable()) {
-    {
-      std::lock_guard lock(impl_->mutex);
-      impl_->stopping = true;
-    }
-    impl_->wake.notify_all();
-    impl_->thread.join();
-  }
+  // Every callback must have run before the state it touches goes away.
+  std::unique_lock lock(impl_->mutex);
+  impl_->changed.wait(lock, [&] { return impl_->pendingBatches == 0; });
 }
 
+storage::WriterQueue& StoreEventWriter::queue() const { return impl_->queue; }
+
 void StoreEventWriter::submit(EventBatch batch) {
+  const std::size_t quads = batch.triples.size();
+  {
+    std::unique_lock lock(impl_->mutex);
+    // Back-pressure: wait while the backlog is full (a batch alone may exceed the bound).
+    impl_->changed.wait(lock, [&] {
+      return impl_->failure || impl_->pendingQuads == 0 ||
+             impl_->pendingQuads + quads <= impl_->maxPendingQuads;
+    });
+    if (impl_->failure) std::rethrow_exception(impl_->failure);
+    impl_->pendingQuads += quads;
+    impl_->pendingBatches += 1;
+  }
+  // The batch and its CPU counters live in the write, which may run twice (a replay).
+  struct State {
+    EventBatch batch;
+    double cpu[2] = {0, 0};
+  };
+  auto state = std::make_shared<State>();
+  state->batch = std::move(batch);
+  Impl* impl = impl_.get();
+  auto write = [state](storage::WriteTxn& txn) {
+    state->cpu[0] = state->cpu[1] = 0;
+    Impl::write(state->batch, txn, state->cpu);
+  };
+  auto done = [impl, state, quads](std::exception_ptr error, const storage::CommitInfo& c) {
+    impl->done(quads, state->batch.created, state->cpu, error, c);
+  };
   if (impl_->mode == Mode::PerTick) {
-    std::deque<EventBatch> one;
-    one.push_back(std::move(batch));
-    std::lock_guard lock(impl_->mutex);  // also serialises concurrent submitters
-    try {
-      impl_->account(one, impl_->commit(one));
-    } catch (...) {
-      impl_->forgetIds();
-      throw;
-    }
+    impl_->queue.run(write, done);  // rethrows the batch's failure
     return;
   }
-  std::unique_lock lock(impl_->mutex);
-  // Back-pressure: wait while the backlog is full (a batch alone may exceed the bound).
-  impl_->space.wait(lock, [&] {
-    return impl_->failure || impl_->pendingQuads == 0 ||
-           impl_->pendingQuads + batch.triples.size() <= impl_->maxPendingQuads;
-  });
-  if (impl_->failure) std::rethrow_exception(impl_->failure);
-  impl_->pendingQuads += batch.triples.size();
-  impl_->pending.push_back(std::move(batch));
-  impl_->wake.notify_one();
+  impl_->queue.post(write, done);
 }
 
 void StoreEventWriter::flush() {
   std::unique_lock lock(impl_->mutex);
-  impl_->idle.wait(lock, [&] { return impl_->pending.empty() && !impl_->busy; });
+  impl_->changed.wait(lock, [&] { return impl_->pendingBatches == 0; });
   if (impl_->failure) {
     auto f = impl_->failure;
     impl_->failure = nullptr;

@@ -91,4 +91,101 @@ TEST(Config, ExampleConfigFileParses) {
   ServerConfig c;
   applyConfigFile(RKG_SOURCE_DIR "/deploy/rkgd.conf.example", c);
   EXPECT_EQ(c.bind, "127.0.0.1");
+  EXPECT_EQ(c.scene, "marker_pen.json");
+  EXPECT_EQ(c.specifyMethod, "combined");
+}
+
+TEST(Config, RobotAndKnowledgeBaseOptionsAreKeysAndFlags) {
+  ServerConfig defaults;
+  EXPECT_EQ(defaults.scene, "marker_pen.json");
+  EXPECT_DOUBLE_EQ(defaults.simSpeed, 1);
+  EXPECT_FALSE(defaults.noRobot || defaults.noKb || defaults.loadKb || defaults.noOntology);
+  EXPECT_EQ(defaults.specifyMethod, "combined");
+
+  ServerConfig c;
+  applyConfigText(
+      "scene = lemon_bowl.json\nscenes-dir = /srv/scenes\nsim-speed = 10\nno-robot = yes\n"
+      "kb = /srv/kb\nload-kb = true\nno-kb = off\nspecify-method = image\n"
+      "ontology-dir = /srv/onto\nno-ontology = 1\n",
+      c, "robot.conf");
+  EXPECT_EQ(c.scene, "lemon_bowl.json");
+  EXPECT_EQ(c.scenesDir, "/srv/scenes");
+  EXPECT_DOUBLE_EQ(c.simSpeed, 10);
+  EXPECT_TRUE(c.noRobot);
+  EXPECT_EQ(c.kbDir, "/srv/kb");
+  EXPECT_TRUE(c.loadKb);
+  EXPECT_FALSE(c.noKb);
+  EXPECT_EQ(c.specifyMethod, "image");
+  EXPECT_EQ(c.ontologyDir, "/srv/onto");
+  EXPECT_TRUE(c.noOntology);
+
+  // The same names as flags (booleans bare), overriding the file.
+  std::string file = tempFile("robot.conf", "sim-speed = 10\nspecify-method = image\n");
+  auto cl =
+      parseCommandLine({"--config", file, "--sim-speed", "0", "--no-kb", "--load-kb", "--no-robot",
+                        "--no-ontology", "--scene=pen_box.json", "--scenes-dir", "/s", "--kb", "/k",
+                        "--ontology-dir", "/o", "--specify-method", "symbolic"});
+  EXPECT_DOUBLE_EQ(cl.config.simSpeed, 0);
+  EXPECT_TRUE(cl.config.noKb);
+  EXPECT_TRUE(cl.config.loadKb);
+  EXPECT_TRUE(cl.config.noRobot);
+  EXPECT_TRUE(cl.config.noOntology);
+  EXPECT_EQ(cl.config.scene, "pen_box.json");
+  EXPECT_EQ(cl.config.scenesDir, "/s");
+  EXPECT_EQ(cl.config.kbDir, "/k");
+  EXPECT_EQ(cl.config.ontologyDir, "/o");
+  EXPECT_EQ(cl.config.specifyMethod, "symbolic");
+  std::filesystem::remove(file);
+
+  EXPECT_THROW(applyConfigText("sim-speed = -1\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("sim-speed = fast\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("sim-speed = 2x\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("specify-method = guess\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("no-kb = perhaps\n", c, "f"), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--scene"}), ConfigError);
+}
+
+TEST(Config, UsageListsEveryKeyAsAFlag) {
+  const std::string text = usage();
+  for (const char* flag : {"--db",
+                           "--bind",
+                           "--port",
+                           "--token-file",
+                           "--read-only",
+                           "--union-default-graph",
+                           "--max-body-bytes",
+                           "--query-timeout-ms",
+                           "--max-result-rows",
+                           "--max-concurrent-queries",
+                           "--retry-after",
+                           "--threads",
+                           "--keep-alive-requests",
+                           "--cors-origin",
+                           "--load-dir",
+                           "--group-commit-batch",
+                           "--synchronous-full",
+                           "--log-level",
+                           "--scene",
+                           "--scenes-dir",
+                           "--sim-speed",
+                           "--no-robot",
+                           "--kb",
+                           "--load-kb",
+                           "--no-kb",
+                           "--specify-method",
+                           "--ontology-dir",
+                           "--no-ontology"}) {
+    EXPECT_NE(text.find(std::string("  ") + flag + " "), std::string::npos) << flag;
+    // ... and each is a key the config format accepts.
+    ServerConfig c;
+    const std::string key = std::string(flag).substr(2);
+    EXPECT_NO_THROW({
+      try {
+        applyOption(key, "1", c);
+      } catch (const ConfigError& e) {
+        // A value of the wrong kind is fine here; an unknown key is not.
+        if (std::string(e.what()).find("unknown option") != std::string::npos) throw;
+      }
+    }) << key;
+  }
 }

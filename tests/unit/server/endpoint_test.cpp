@@ -23,7 +23,7 @@ class EndpointTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     store_ = std::make_unique<rkg::storage::QuadStore>((dir_ / "s.db").string());
-    writer_ = std::make_unique<WriterQueue>(*store_);
+    writer_ = std::make_unique<rkg::storage::WriterQueue>(*store_);
     queries_ = makeEngineQueryService();
     evaluator_ = update::makeEngineEvaluator();
     rebuild({});
@@ -76,7 +76,7 @@ class EndpointTest : public ::testing::Test {
   ServerConfig config_;
   Metrics metrics_;
   std::unique_ptr<rkg::storage::QuadStore> store_;
-  std::unique_ptr<WriterQueue> writer_;
+  std::unique_ptr<rkg::storage::WriterQueue> writer_;
   std::unique_ptr<QueryService> queries_;
   std::unique_ptr<update::PatternEvaluator> evaluator_;
   std::unique_ptr<Endpoint> endpoint_;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The writer queue: group commit, each write all-or-nothing, readers never waiting.
-#include "server/writer_queue.h"
+#include "storage/writer_queue.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <thread>
 
-using namespace rkg::server;
 using namespace rkg::storage;
 
 namespace {

@@ -1,40 +1,57 @@
 // SPDX-License-Identifier: MIT
 // Group commit: the writer thread drains the queue in batches, one transaction per batch.
-#include "server/writer_queue.h"
+#include "storage/writer_queue.h"
 
-#include <exception>
+#include <time.h>
+
+#include <algorithm>
 #include <vector>
 
-namespace rkg::server {
+namespace rkg::storage {
+namespace {
 
-WriterQueue::WriterQueue(storage::QuadStore& store, int maxBatch)
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+}  // namespace
+
+WriterQueue::WriterQueue(QuadStore& store, int maxBatch)
     : store_(store), maxBatch_(maxBatch < 1 ? 1 : maxBatch), thread_([this] { loop(); }) {}
 
 WriterQueue::~WriterQueue() { stop(); }
 
-std::future<void> WriterQueue::submit(Write write) {
-  Item item{std::move(write), {}};
-  std::future<void> f = item.done.get_future();
+bool WriterQueue::enqueue(Item& item) {
   {
     std::lock_guard lock(mu_);
-    if (stopping_) {
-      item.done.set_exception(std::make_exception_ptr(WriterStopped()));
-      return f;
-    }
+    if (stopping_) return false;
     queue_.push_back(std::move(item));
   }
   wake_.notify_one();
+  return true;
+}
+
+std::future<void> WriterQueue::submit(Write write) {
+  Item item{std::move(write), {}, {}, true};
+  std::future<void> f = item.promise.get_future();
+  if (!enqueue(item)) item.promise.set_exception(std::make_exception_ptr(WriterStopped()));
   return f;
 }
 
-void WriterQueue::run(Write write) {
-  std::future<void> f;
+void WriterQueue::post(Write write, Done done) {
+  Item item{std::move(write), std::move(done), {}, false};
+  if (!enqueue(item) && item.done) item.done(std::make_exception_ptr(WriterStopped()), {});
+}
+
+void WriterQueue::run(Write write, Done done) {
+  Item item{std::move(write), std::move(done), {}, true};
+  std::future<void> f = item.promise.get_future();
   {
     std::unique_lock lock(mu_);
     if (stopping_) throw WriterStopped();
     if (busy_ || !queue_.empty()) {
-      Item item{std::move(write), {}};
-      f = item.done.get_future();
       queue_.push_back(std::move(item));
       lock.unlock();
       wake_.notify_one();
@@ -44,8 +61,7 @@ void WriterQueue::run(Write write) {
     busy_ = true;
   }
   std::deque<Item> batch;
-  batch.push_back(Item{std::move(write), {}});
-  f = batch.front().done.get_future();
+  batch.push_back(std::move(item));
   try {
     runBatch(batch);
   } catch (...) {
@@ -106,9 +122,15 @@ void WriterQueue::runBatch(std::deque<Item>& batch) {
   // writes that have not failed, until a pass runs clean.
   std::vector<std::exception_ptr> failed(batch.size());
   std::uint64_t replays = 0;
+  CommitInfo info;
+  bool committed = false;
   try {
     for (;;) {
-      storage::WriteTxn txn = store_.write();
+      info.start = std::chrono::steady_clock::now();
+      const double cpu0 = threadCpuSeconds();
+      WriteTxn txn = store_.write();
+      info.opened = std::chrono::steady_clock::now();
+      info.cpuBegin = threadCpuSeconds() - cpu0;
       bool clean = true;
       for (std::size_t i = 0; i < batch.size() && clean; ++i) {
         if (failed[i]) continue;
@@ -124,7 +146,15 @@ void WriterQueue::runBatch(std::deque<Item>& batch) {
         ++replays;
         continue;
       }
+      if (std::all_of(failed.begin(), failed.end(), [](const auto& f) { return bool(f); })) {
+        txn.rollback();  // nothing left to commit
+        break;
+      }
+      const double cpu1 = threadCpuSeconds();
       txn.commit();
+      info.cpuCommit = threadCpuSeconds() - cpu1;
+      info.committed = std::chrono::steady_clock::now();
+      committed = true;
       break;
     }
   } catch (...) {  // opening or committing the transaction failed: every write failed
@@ -133,23 +163,30 @@ void WriterQueue::runBatch(std::deque<Item>& batch) {
       if (!f) f = ep;
   }
   std::uint64_t ok = 0, bad = 0;
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    if (failed[i]) {
-      ++bad;
-      batch[i].done.set_exception(failed[i]);
-    } else {
-      ++ok;
-    }
-  }
+  for (const auto& f : failed) (f ? bad : ok) += 1;
+  info.writes = static_cast<std::size_t>(ok);
   {
     std::lock_guard lock(mu_);
     stats_.writes += ok;
     stats_.failed += bad;
     stats_.replays += replays;
-    if (ok > 0) ++stats_.commits;
+    if (committed) info.number = ++stats_.commits;
   }
-  for (std::size_t i = 0; i < batch.size(); ++i)
-    if (!failed[i]) batch[i].done.set_value();
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    Item& item = batch[i];
+    if (item.done) {
+      try {
+        item.done(failed[i], info);
+      } catch (...) {  // a callback's failure is its own; the write's outcome stands
+      }
+    }
+    if (item.hasPromise) {
+      if (failed[i])
+        item.promise.set_exception(failed[i]);
+      else
+        item.promise.set_value();
+    }
+  }
 }
 
-}  // namespace rkg::server
+}  // namespace rkg::storage

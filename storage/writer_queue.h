@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// The store's one writer: a thread that owns write transactions and group-commits queued
+// writes (HTTP updates, Graph Store writes and the executor's tick events alike).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "storage/quad_store.h"
+
+namespace rkg::storage {
+
+/// Thrown into the futures of writes submitted after stop().
+class WriterStopped : public std::runtime_error {
+ public:
+  WriterStopped() : std::runtime_error("the store is shutting down") {}
+};
+
+/// How one transaction went, for the callers' measurements.
+struct CommitInfo {
+  std::uint64_t number = 0;  ///< 1, 2, ...: the queue's commits in order (0: none)
+  std::size_t writes = 0;    ///< writes that share the transaction
+  /// Before opening the transaction, once it was open, once committed.
+  std::chrono::steady_clock::time_point start, opened, committed;
+  /// Thread CPU seconds of opening the transaction and of COMMIT (the WAL write).
+  double cpuBegin = 0, cpuCommit = 0;
+};
+
+/// Every write to a store goes through one WriterQueue. Writes queued together share one
+/// transaction and one commit (group commit), in the order they were queued; each write is
+/// still all-or-nothing: when one throws, the batch is rolled back and the others are
+/// replayed without it. So a write function must have no effect outside its transaction that
+/// a replay would repeat harmfully.
+class WriterQueue {
+ public:
+  /// A write: runs inside the batch's transaction and sees the effects of earlier writes.
+  using Write = std::function<void(WriteTxn&)>;
+  /// Told, on the committing thread, that a write is durable (null) or failed (its
+  /// exception, or the commit's). Keep it short: the next batch waits for it.
+  using Done = std::function<void(std::exception_ptr error, const CommitInfo& commit)>;
+
+  struct Stats {
+    std::uint64_t writes = 0;   ///< writes committed
+    std::uint64_t failed = 0;   ///< writes that threw (and so had no effect)
+    std::uint64_t commits = 0;  ///< transactions committed
+    std::uint64_t replays = 0;  ///< batches replayed after a failing write
+    std::uint64_t queued = 0;   ///< writes waiting now
+  };
+
+  /// Starts the writer thread. At most `maxBatch` writes share a commit.
+  explicit WriterQueue(QuadStore& store, int maxBatch = 64);
+  /// Finishes every queued write, then stops (see stop()).
+  ~WriterQueue();
+  WriterQueue(const WriterQueue&) = delete;
+  WriterQueue& operator=(const WriterQueue&) = delete;
+
+  /// Queues a write. The future becomes ready once it is durable (committed) or failed; it
+  /// then holds the write's exception, or a StorageError if the commit failed.
+  std::future<void> submit(Write write);
+  /// Queues a write without a future: `done` says how it went (after stop(): at once, with
+  /// WriterStopped, on the calling thread).
+  void post(Write write, Done done);
+  /// Runs a write and waits until it is durable, rethrowing its exception. When the writer
+  /// is idle the write runs (and commits) on the calling thread: a lone client pays no
+  /// thread hand-off. Otherwise it queues and shares the next group commit. `done`, if set,
+  /// is called as for post() before run() returns.
+  void run(Write write, Done done = {});
+  /// Refuses new writes (WriterStopped), commits what is queued and joins the thread.
+  void stop();
+  Stats stats() const;
+  QuadStore& store() const { return store_; }
+
+ private:
+  struct Item {
+    Write write;
+    Done done;
+    std::promise<void> promise;
+    bool hasPromise = false;
+  };
+  void loop();
+  void runBatch(std::deque<Item>& batch);
+  /// After a batch on a caller's thread: lets the writer thread take what queued meanwhile.
+  void finishBatch();
+  /// Queues `item` (false after stop(): the item was not taken).
+  bool enqueue(Item& item);
+
+  QuadStore& store_;
+  const int maxBatch_;
+  mutable std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<Item> queue_;
+  bool stopping_ = false;
+  bool busy_ = false;  ///< a batch runs (on the writer thread or a caller of run())
+  Stats stats_;
+  std::thread thread_;
+};
+
+}  // namespace rkg::storage
