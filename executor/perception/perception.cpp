@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -52,6 +53,7 @@ double quantile(std::vector<float>& v, double q) {
 struct Perception::Impl {
   struct Track {
     ObjectModel model;
+    int hueBelow = 0, hueAbove = 0;  ///< hue reach of its colour window (detail::hueWindows)
     TrackState state = TrackState::Unseen;
     int missed = 0;
     bool seenThisFrame = false;
@@ -61,6 +63,7 @@ struct Perception::Impl {
     cv::Mat mask;  ///< full-image mask of the blob in the last frame it was seen (may be empty)
     cv::Rect maskRect;  ///< where `mask` may be non-zero
     std::vector<cv::Point2f> kltPoints;
+    cv::Point2f flow;  ///< median KLT flow into the last frame (zero when unknown)
     // Depth statistics are measured on first use after a frame (most control steps need none).
     bool depthPending = false;           ///< seen in a frame with depth not measured yet
     std::vector<float> depths;           ///< sampled depths of the blob
@@ -90,8 +93,13 @@ struct Perception::Impl {
     hsvDone.push_back(r);
     return dst;
   }
-  cv::Mat depthFrame;  ///< depth of the last frame (shared with the frame, not copied)
-  cv::Mat occluders;   ///< reused per-blob occluder buffer
+  cv::Mat depthFrame;   ///< depth of the last frame (shared with the frame, not copied)
+  cv::Mat occluders;    ///< reused per-blob occluder buffer
+  cv::Mat gripperMask;  ///< reused full-size gripper mask (findGripper fills it)
+  // KLT buffers reused from frame to frame.
+  std::vector<cv::Point2f> kltFrom, kltTo;
+  std::vector<std::uint8_t> kltStatus;
+  std::vector<float> kltErr, kltDu, kltDv;
   long lastSequence = -1;
 
   Track* find(const std::string& name) {
@@ -145,42 +153,50 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   if (gripper)
     from = std::max(lowest, static_cast<int>(std::min(gripper->left.v, gripper->right.v)) - 40);
   hsvRegion(cv::Rect(0, from, hsv.cols, hsv.rows - from));
-  gripper = detail::findGripper(hsv, from);
+  gripper = detail::findGripper(hsv, from, gripperMask);
   if (!gripper && from > lowest) {
     hsvRegion(cv::Rect(0, lowest, hsv.cols, hsv.rows - lowest));
-    gripper = detail::findGripper(hsv, lowest);
+    gripper = detail::findGripper(hsv, lowest, gripperMask);
   }
   gripperMissed = gripper ? 0 : gripperMissed + 1;
 
-  // KLT: one call for all tracks' points, then each track's median flow.
+  // KLT per track, on the region around its points only: the pyramids and the derivatives are
+  // built for that region, not for the whole frame. The region starts on a multiple of 4 (the
+  // pyramid's top level is 1/4 scale), so inside it its levels hold the whole frame's pixels
+  // (only a few border pixels differ), and its margin covers the window at every level plus
+  // the motion the last flow suggests.
   std::vector<cv::Point2f> flows(tracks.size());
   std::vector<bool> hasFlow(tracks.size(), false);
   if (options.useKlt && !prevGrey.empty() && prevGrey.size() == grey.size()) {
-    std::vector<cv::Point2f> from, to;
-    std::vector<size_t> owner;
-    for (size_t i = 0; i < tracks.size(); ++i)
-      for (const auto& p : tracks[i].kltPoints) {
-        from.push_back(p);
-        owner.push_back(i);
+    const cv::Rect image(0, 0, grey.cols, grey.rows);
+    for (size_t i = 0; i < tracks.size(); ++i) {
+      Track& t = tracks[i];
+      if (t.kltPoints.size() < 3) continue;
+      const cv::Rect box = cv::boundingRect(t.kltPoints);
+      const int margin = 48 + 4 * static_cast<int>(std::ceil(std::hypot(t.flow.x, t.flow.y)));
+      const int x0 = std::max(0, (box.x - margin) & ~3), y0 = std::max(0, (box.y - margin) & ~3);
+      const cv::Rect region =
+          cv::Rect(x0, y0, box.br().x + margin - x0, box.br().y + margin - y0) & image;
+      const cv::Point2f origin(static_cast<float>(region.x), static_cast<float>(region.y));
+      kltFrom.clear();
+      for (const cv::Point2f& p : t.kltPoints) kltFrom.push_back(p - origin);
+      cv::calcOpticalFlowPyrLK(prevGrey(region), grey(region), kltFrom, kltTo, kltStatus, kltErr,
+                               cv::Size(15, 15), 2);
+      kltDu.clear();
+      kltDv.clear();
+      for (size_t k = 0; k < kltFrom.size(); ++k)
+        if (kltStatus[k]) {
+          kltDu.push_back(kltTo[k].x - kltFrom[k].x);
+          kltDv.push_back(kltTo[k].y - kltFrom[k].y);
+        }
+      if (kltDu.size() >= 3) {
+        flows[i] = {static_cast<float>(quantile(kltDu, 0.5)),
+                    static_cast<float>(quantile(kltDv, 0.5))};
+        hasFlow[i] = true;
       }
-    if (!from.empty()) {
-      std::vector<std::uint8_t> status;
-      std::vector<float> err;
-      cv::calcOpticalFlowPyrLK(prevGrey, grey, from, to, status, err, cv::Size(15, 15), 2);
-      std::vector<std::vector<float>> du(tracks.size()), dv(tracks.size());
-      for (size_t k = 0; k < from.size(); ++k)
-        if (status[k]) {
-          du[owner[k]].push_back(to[k].x - from[k].x);
-          dv[owner[k]].push_back(to[k].y - from[k].y);
-        }
-      for (size_t i = 0; i < tracks.size(); ++i)
-        if (du[i].size() >= 3) {
-          flows[i] = {static_cast<float>(quantile(du[i], 0.5)),
-                      static_cast<float>(quantile(dv[i], 0.5))};
-          hasFlow[i] = true;
-        }
     }
   }
+  for (size_t i = 0; i < tracks.size(); ++i) tracks[i].flow = hasFlow[i] ? flows[i] : cv::Point2f();
   for (size_t i = 0; i < tracks.size(); ++i) segment(tracks[i], hsv, grey, flows[i], hasFlow[i]);
 
   // Outline-fitted centres need every other blob's mask (and the gripper's) as occluders;
@@ -249,7 +265,7 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
           image;
     if (roi.area() == 0) roi = image;
   }
-  const cv::Mat mask = detail::colorMask(hsvRegion(roi), t.model.color);
+  const cv::Mat mask = detail::colorMask(hsvRegion(roi), t.model.color, t.hueBelow, t.hueAbove);
   const auto comps = detail::findComponents(mask, roi.tl(), t.model.minArea / 4);
   // The object: the component nearest the prediction (or the largest on first sight), pooled
   // with the other pieces close to it, as an occluder may cut an object in two.
@@ -393,6 +409,11 @@ void Perception::addObject(const ObjectModel& model) {
   Impl::Track t;
   t.model = model;
   impl_->tracks.push_back(std::move(t));
+  std::vector<ColorModel> colours;
+  for (const auto& k : impl_->tracks) colours.push_back(k.model.color);
+  const auto windows = detail::hueWindows(colours);
+  for (size_t i = 0; i < windows.size(); ++i)
+    std::tie(impl_->tracks[i].hueBelow, impl_->tracks[i].hueAbove) = windows[i];
 }
 
 bool Perception::knows(const std::string& object) const {
@@ -403,9 +424,11 @@ void Perception::update(const drivers::Frame& frame) { impl_->update(frame); }
 
 void Perception::reset() {
   for (auto& t : impl_->tracks) {
-    ObjectModel m = t.model;
-    t = Impl::Track();
-    t.model = std::move(m);
+    Impl::Track fresh;
+    fresh.model = std::move(t.model);
+    fresh.hueBelow = t.hueBelow;
+    fresh.hueAbove = t.hueAbove;
+    t = std::move(fresh);
   }
   impl_->gripper.reset();
   impl_->prevGrey.release();

@@ -14,9 +14,30 @@ namespace {
 double dist(const Point2& a, const Point2& b) { return std::hypot(a.u - b.u, a.v - b.v); }
 }  // namespace
 
-cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& m) {
+std::vector<std::pair<int, int>> hueWindows(const std::vector<ColorModel>& models) {
+  std::vector<std::pair<int, int>> out;
+  for (const ColorModel& a : models) {
+    int below = a.hueTolerance, above = a.hueTolerance;
+    for (const ColorModel& b : models) {
+      if (&a == &b) continue;
+      // Signed hue difference on the 180-step circle, in (-90, 90].
+      int d = ((b.hue - a.hue) % 180 + 180) % 180;
+      if (d > 90) d -= 180;
+      if (d == 0 || std::abs(d) > a.hueTolerance + b.hueTolerance) continue;
+      // A hue exactly halfway stays with both.
+      if (d > 0)
+        above = std::min(above, d / 2);
+      else
+        below = std::min(below, -d / 2);
+    }
+    out.emplace_back(below, above);
+  }
+  return out;
+}
+
+cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& m, int below, int above) {
   cv::Mat mask;
-  const int lo = m.hue - m.hueTolerance, hi = m.hue + m.hueTolerance;
+  const int lo = m.hue - below, hi = m.hue + above;
   if (lo >= 0 && hi <= 179) {
     cv::inRange(hsv, cv::Scalar(lo, m.satMin, m.valMin), cv::Scalar(hi, m.satMax, m.valMax), mask);
   } else {
@@ -157,12 +178,17 @@ std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
   return Point2{e.center.x, e.center.y};
 }
 
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from) {
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from, cv::Mat& mask) {
   GripperFeatures g;
   // The fingers show in the lower part of the image.
-  const int top =
-      std::clamp(from < 0 ? gripperTop(hsv.rows) : from, gripperTop(hsv.rows), hsv.rows - 1);
-  g.mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  const int first = gripperTop(hsv.rows);
+  const int top = std::clamp(from < 0 ? first : from, first, hsv.rows - 1);
+  // Only rows from `first` down are ever written: clear those above `top`, fill the rest.
+  if (mask.size() != hsv.size() || mask.type() != CV_8U)
+    mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  else
+    mask.rowRange(first, top).setTo(0);
+  g.mask = mask;
   cv::Mat lower = g.mask.rowRange(top, hsv.rows);
   cv::inRange(hsv.rowRange(top, hsv.rows), cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), lower);
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});

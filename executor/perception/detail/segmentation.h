@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -11,8 +12,14 @@
 
 namespace rkg::perception::detail {
 
-/// Binary mask (CV_8U, 255 inside) of the pixels of `hsv` inside the colour window.
-cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& model);
+/// Binary mask (CV_8U, 255 inside) of the pixels of `hsv` inside the colour window, its hue
+/// range narrowed to [hue - below, hue + above] (see hueWindows).
+cv::Mat colorMask(const cv::Mat& hsv, const ColorModel& model, int below, int above);
+
+/// Hue reach of each model below and above its nominal hue: its tolerance, cut where another
+/// model's window overlaps it at the hue halfway between the two, so that a pixel whose hue
+/// lies between two objects' belongs to the nearer one (a basket's brown rim is not a lemon).
+std::vector<std::pair<int, int>> hueWindows(const std::vector<ColorModel>& models);
 
 /// Shape features of one segmented blob, in full-image pixels.
 struct BlobFeatures {
@@ -58,7 +65,8 @@ struct GripperFeatures {
 };
 /// `hsv` is read only from row `top` down (gripperTop(rows) by default; a row above the
 /// previous frame's tips when they are known, as the fingers move little in the image).
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int top = -1);
+/// `mask` is the caller's buffer, reused from frame to frame; the result's mask shares it.
+std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int top, cv::Mat& mask);
 /// The first image row where the fingers are looked for.
 inline int gripperTop(int rows) { return rows * 11 / 20; }
 

@@ -168,6 +168,21 @@ TEST(Perception, RedHueWrapsAround) {
   EXPECT_LT(std::hypot(c.u - expected.u, c.v - expected.v), 4);
 }
 
+TEST(Perception, ABrownBasketRimIsNotALemon) {
+  // The lemon's hue window (25 +- 9) reaches into the basket's (16 +- 9); with the lemon out of
+  // view, the basket's rim must not be taken for it: a hue between the two belongs to the
+  // nearer one.
+  auto w = world("composition_fruits.json");
+  w->scene().at("lemon").pose.translation().x() += 5;  // far off the table, out of view
+  Perception p({model(*w, "lemon"), model(*w, "basket")});
+  for (int i = 0; i < 5; ++i) {
+    w->clock().sleepFor(0.034);
+    p.update(w->camera().grab());
+    EXPECT_NE(p.state("lemon"), TrackState::Tracked) << "frame " << i;
+  }
+  EXPECT_EQ(p.state("basket"), TrackState::Tracked);
+}
+
 TEST(Perception, OccludedBowlKeepsItsRimCentre) {
   auto w = world("lemon_bowl.json");
   Perception p({model(*w, "bowl"), model(*w, "lemon")});
@@ -221,8 +236,12 @@ TEST(Perception, FingerCuttingTheCanRimLeavesTheCentroidSmooth) {
   // Just inside the right finger tip, coming down towards the finger line.
   const double u = tips->b.u - 45;
   placeAt(u, tips->b.v - 52);
-  w->clock().sleepFor(1.0 / 30);
+  // The can was put there in one jump, further than a track follows between frames: start
+  // tracking it there, in a frame rendered after the jump.
+  p.reset();
+  w->clock().sleepFor(2.0 / 30);
   p.update(w->camera().grab());
+  ASSERT_EQ(p.state("can"), TrackState::Tracked);
   std::optional<Point2> first, last;
   double firstTop = 0, lastTop = 0;
   for (double v = tips->b.v - 50; v <= tips->b.v - 5; v += 1.5) {
