@@ -35,6 +35,65 @@ void stopQuietly(drivers::RobotDriver& robot) {
 }
 }  // namespace
 
+bool holdingSomething(drivers::RobotDriver& robot) {
+  const double g = robot.gripperPosition();
+  return g > 0.05 && g < 0.97;
+}
+
+void GripperMemory::capture(drivers::Camera& camera, perception::Perception& perception) {
+  const drivers::Frame f = camera.grab();
+  perception.update(f);
+  const perception::FeatureRef grasp{perception::kGripper, "grasp_point"};
+  for (const char* p : {"grasp_point", "left_tip", "right_tip"})
+    if (auto pt = perception.point({perception::kGripper, p})) pixels_[p] = {*pt};
+  for (const char* l : {"finger_line", "slot"})
+    if (auto ln = perception.line({perception::kGripper, l})) pixels_[l] = {ln->a, ln->b};
+  const auto mid = perception.point(grasp);
+  const auto left = perception.point({perception::kGripper, "left_tip"});
+  const auto right = perception.point({perception::kGripper, "right_tip"});
+  if (!mid || !left || !right || f.depth.empty()) return;
+  const auto zl = fingerTipDepth(f.depth, *left), zr = fingerTipDepth(f.depth, *right);
+  if (!zl || !zr) return;
+  const drivers::Intrinsics k = camera.intrinsics();
+  const double z = (*zl + *zr) / 2;
+  axis_ = {(mid->u - k.cx) / k.fx * z, (mid->v - k.cy) / k.fy * z};
+}
+
+void GripperMemory::fixHeld(std::vector<ConstraintSpec>& constraints, drivers::Camera& camera,
+                            perception::Perception& perception) const {
+  const drivers::Intrinsics k = camera.intrinsics();
+  for (ConstraintSpec& c : constraints) {
+    // The depth of the constraint's object, where the held object is to go.
+    std::optional<double> depth;
+    for (const Operand* op : {&c.first, &c.second})
+      if (op->feature && op->feature->object != perception::kGripper) {
+        perception.update(camera.grab());
+        depth = perception.depth(op->feature->object, 0.5);
+        break;
+      }
+    for (Operand* op : {&c.first, &c.second}) {
+      if (!op->feature || op->feature->object != perception::kGripper) continue;
+      const auto it = pixels_.find(op->feature->feature);
+      if (it == pixels_.end() || it->second.size() != (op->isLine ? 2u : 1u)) continue;
+      std::vector<perception::Point2> px = it->second;
+      const auto grasp = pixels_.find("grasp_point");
+      if (axis_ && depth && *depth > 0 && grasp != pixels_.end()) {
+        const double u = k.cx + k.fx * (*axis_)[0] / *depth;
+        const double v = k.cy + k.fy * (*axis_)[1] / *depth;
+        const double du = u - grasp->second[0].u, dv = v - grasp->second[0].v;
+        for (perception::Point2& p : px) p = {p.u + du, p.v + dv};
+      }
+      op->pixels = std::move(px);
+      op->feature.reset();
+    }
+  }
+}
+
+void GripperMemory::clear() {
+  pixels_.clear();
+  axis_.reset();
+}
+
 ServoAction::ServoAction(ActionContext ctx, std::vector<ConstraintSpec> constraints,
                          ControllerOptions options)
     : constraints_(std::move(constraints)),

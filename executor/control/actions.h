@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,32 @@ class Action {
 
  protected:
   std::string reason_;
+};
+
+/// Whether the gripper is closed on something: its fingers stopped between open and closed.
+bool holdingSomething(drivers::RobotDriver& robot);
+
+/// The gripper's image features remembered while it held nothing. Eye-in-hand, the gripper does
+/// not move in the image; once it holds an object, the object hides the fingers and their
+/// perceived features jitter (a finger tip's row can jump by 30 px), so constraints run while
+/// holding use the remembered pixels as fixed operands: the grasp point where the gripper axis
+/// meets the target object's depth, lines through it in their remembered direction. The
+/// executor's robot session and the scenario runner both use it, so both run the same servo.
+class GripperMemory {
+ public:
+  /// Perceives the current frame and remembers the gripper's feature pixels and, when the
+  /// finger tips have depth, the camera-frame x, y of their midpoint (the gripper axis).
+  void capture(drivers::Camera& camera, perception::Perception& perception);
+  /// Replaces the gripper operands of `constraints` by remembered pixels. Each constraint's
+  /// first object operand gives the depth (median, perceived now) the grasp point is moved to;
+  /// without it, or before any capture, the remembered pixels or the operands stay as they are.
+  void fixHeld(std::vector<ConstraintSpec>& constraints, drivers::Camera& camera,
+               perception::Perception& perception) const;
+  void clear();
+
+ private:
+  std::map<std::string, std::vector<perception::Point2>> pixels_;
+  std::optional<std::array<double, 2>> axis_;
 };
 
 /// Servo concurrent constraints (one is a single constraint node; several are a parallel).

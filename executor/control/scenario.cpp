@@ -165,6 +165,12 @@ class ScriptRunner {
         for (const TaskNode& c : n.children) cs.push_back(c.constraint);
         ControllerOptions o = options_;
         if (!n.axes.empty()) o.axes = n.axes;
+        // As the executor's robot session does: remember the gripper while it holds nothing,
+        // use those pixels while it holds something (the held object hides the fingers).
+        if (holdingSomething(ctx_.robot))
+          gripper_.fixHeld(cs, ctx_.camera, ctx_.perception);
+        else
+          gripper_.capture(ctx_.camera, ctx_.perception);
         ServoAction a(ctx_, cs, o);
         return drive(a, [&] { return a.report().error; });
       }
@@ -220,6 +226,7 @@ class ScriptRunner {
   ScenarioResult& result_;
   std::string recordDir_;
   long lastRecorded_ = -1;
+  GripperMemory gripper_;
 };
 }  // namespace
 

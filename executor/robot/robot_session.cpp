@@ -67,9 +67,8 @@ struct RobotSession::Impl {
   std::vector<ActionRecord> records;
   double heldExtent = 0.02;
   long lastRecorded = -1;
-  // Gripper features last perceived while the gripper held nothing (image pixels).
-  std::map<std::string, std::vector<perception::Point2>> gripperPixels;
-  std::optional<std::array<double, 2>> gripperAxis;  ///< camera-frame x, y of the tips' midpoint
+  // Gripper features last perceived while the gripper held nothing.
+  control::GripperMemory gripper;
   // The servo group: members (ids, in start order) and its controller.
   std::vector<ActionId> members;
   std::unique_ptr<control::ServoAction> servo;
@@ -103,39 +102,7 @@ struct RobotSession::Impl {
     perception->update(f);
   }
 
-  /// Remembers where the gripper's features are in the image, and the finger tips' midpoint in
-  /// the camera frame (its x, y are the gripper axis: the camera looks along the tool axis).
-  void captureGripper() {
-    const drivers::Frame f = world->camera().grab();
-    perception->update(f);
-    for (const char* p : {"grasp_point", "left_tip", "right_tip"})
-      if (auto pt = perception->point({perception::kGripper, p})) gripperPixels[p] = {*pt};
-    for (const char* l : {"finger_line", "slot"})
-      if (auto ln = perception->line({perception::kGripper, l})) gripperPixels[l] = {ln->a, ln->b};
-    const auto grasp = perception->point({perception::kGripper, "grasp_point"});
-    const auto left = perception->point({perception::kGripper, "left_tip"});
-    const auto right = perception->point({perception::kGripper, "right_tip"});
-    if (!grasp || !left || !right || f.depth.empty()) return;
-    const auto zl = control::fingerTipDepth(f.depth, *left),
-               zr = control::fingerTipDepth(f.depth, *right);
-    if (!zl || !zr) return;
-    const drivers::Intrinsics k = world->camera().intrinsics();
-    const double z = (*zl + *zr) / 2;
-    gripperAxis = {(grasp->u - k.cx) / k.fx * z, (grasp->v - k.cy) / k.fy * z};
-  }
-
-  /// The pixel where the gripper axis meets depth `z` (the held object hides the fingers).
-  std::optional<perception::Point2> graspPointAt(double z) const {
-    if (!gripperAxis || !(z > 0)) return std::nullopt;
-    const drivers::Intrinsics k = world->camera().intrinsics();
-    return perception::Point2{k.cx + k.fx * (*gripperAxis)[0] / z,
-                              k.cy + k.fy * (*gripperAxis)[1] / z};
-  }
-
-  bool holding() {
-    const double g = world->arm().gripperPosition();
-    return g > 0.05 && g < 0.97;
-  }
+  bool holding() { return control::holdingSomething(world->arm()); }
 
   void finish(Entry& e, StepStatus s, std::string reason, std::vector<double> error = {}) {
     e.status = s;
@@ -287,10 +254,10 @@ void RobotSession::openScene(const std::string& scene, unsigned seed) {
   m.perception = std::make_unique<perception::Perception>(std::vector<perception::ObjectModel>{});
   m.target = m.world->clock().now();
   m.lastRecorded = -1;
-  m.gripperPixels.clear();
+  m.gripper.clear();
   m.heldExtent = 0.02;
   if (!m.options.recordDir.empty()) fs::create_directories(m.options.recordDir);
-  m.captureGripper();
+  m.gripper.capture(m.world->camera(), *m.perception);
 }
 
 bool RobotSession::isOpen() const { return impl_->world != nullptr; }
@@ -436,37 +403,16 @@ RobotSession::ActionId RobotSession::startServo(std::string node,
   Impl& m = *impl_;
   (void)m.context();
   const bool held = m.holding();
-  if (!held) m.captureGripper();
-  std::string description;
-  for (control::ConstraintSpec& c : constraints) {
-    // The depth of the constraint's object, where a held object is to go.
-    std::optional<double> targetDepth;
-    for (control::Operand* op : {&c.first, &c.second})
-      if (op->feature && op->feature->object != perception::kGripper) {
+  if (!held) m.gripper.capture(m.world->camera(), *m.perception);
+  for (const control::ConstraintSpec& c : constraints)
+    for (const control::Operand* op : {&c.first, &c.second})
+      if (op->feature && op->feature->object != perception::kGripper)
         m.addModel(op->feature->object);
-        if (held && !targetDepth) {
-          m.perceive();
-          targetDepth = m.perception->depth(op->feature->object, 0.5);
-        }
-      }
-    for (control::Operand* op : {&c.first, &c.second}) {
-      if (!held || !op->feature || op->feature->object != perception::kGripper) continue;
-      const auto it = m.gripperPixels.find(op->feature->feature);
-      if (it == m.gripperPixels.end() || it->second.size() != (op->isLine ? 2u : 1u)) continue;
-      // Fixed pixels: where the gripper axis meets the target's depth, and lines (slot,
-      // finger line) through that point in their remembered direction.
-      std::vector<perception::Point2> px = it->second;
-      const auto grasp = m.gripperPixels.find("grasp_point");
-      const auto at = targetDepth ? m.graspPointAt(*targetDepth) : std::nullopt;
-      if (at && grasp != m.gripperPixels.end()) {
-        const double du = at->u - grasp->second[0].u, dv = at->v - grasp->second[0].v;
-        for (perception::Point2& p : px) p = {p.u + du, p.v + dv};
-      }
-      op->pixels = std::move(px);
-      op->feature.reset();
-    }
+  // While an object is held it hides the fingers: gripper operands become fixed pixels.
+  if (held) m.gripper.fixHeld(constraints, m.world->camera(), *m.perception);
+  std::string description;
+  for (const control::ConstraintSpec& c : constraints)
     description += (description.empty() ? "" : " || ") + c.describe();
-  }
   Impl::Entry e;
   e.id = m.nextId++;
   e.servo = true;
