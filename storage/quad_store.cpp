@@ -339,11 +339,25 @@ HotCache::Want HotCache::demand(std::uint64_t version, std::uint64_t key, std::u
   if (view_->version != version || view_->runs.count(key)) return Want::No;
   Demand& d = demand_[key];
   d.units += units;
-  if (d.claimed || d.refused || d.units < min_) return Want::No;
+  if (d.claimed || d.refused) return Want::No;
+  if (claim && view_->runs.count(key ^ 1)) {
+    // The other order of the predicate is in memory: this one is a copy and a sort away.
+    d.claimed = true;
+    return Want::Build;
+  }
+  if (d.units < min_) return Want::No;
   if (d.size == UINT64_MAX) return Want::Size;
-  if (d.units < d.size || !claim) return Want::No;
+  // Half the build's cost spent on scans: queries repeat, so build (at worst ~1.5x the work).
+  if (2 * d.units < d.size || !claim) return Want::No;
   d.claimed = true;
   return Want::Build;
+}
+
+bool HotCache::derivable(std::uint64_t version, std::uint64_t key) const {
+  std::lock_guard lock(mu_);
+  if (!view_ || view_->version != version || !view_->runs.count(key ^ 1)) return false;
+  auto it = demand_.find(key);
+  return it == demand_.end() || !it->second.refused;
 }
 
 void HotCache::setSize(std::uint64_t version, std::uint64_t key, std::uint64_t size) {
@@ -417,11 +431,10 @@ void Connection::endRead() {
 
 std::uint64_t Connection::predicateSize(std::uint64_t key) {
   // From the statistics of the last analyze() (0 when the predicate is not in them: the
-  // minimum demand alone decides). A reverse-order array is sorted from the other one: cheaper.
+  // minimum demand alone decides).
   pstatsQuads.bind(1, toSql(key >> 1));
   std::uint64_t n = pstatsQuads.step() ? static_cast<std::uint64_t>(pstatsQuads.int64(0)) : 0;
   pstatsQuads.reset();
-  if (hot_ && hot_->runs.count(key ^ 1)) n /= 4;
   return n;
 }
 
@@ -435,7 +448,10 @@ void Connection::refreshHot() {
 bool Connection::hasHot(TermId p, bool bySubject) {
   if (!hotCache || !version) return false;
   if (hotCache->epoch() != hotEpoch_) refreshHot();
-  return hot_ && hot_->runs.count(HotCache::key(p, bySubject));
+  const std::uint64_t key = HotCache::key(p, bySubject);
+  if (!hot_) return false;
+  if (hot_->runs.count(key)) return true;
+  return hot_->runs.count(key ^ 1) && hotCache->derivable(*version, key);
 }
 
 const HotRun* Connection::hotRun(TermId p, bool bySubject) {
@@ -447,10 +463,13 @@ const HotRun* Connection::hotRun(TermId p, bool bySubject) {
     if (it != hot_->runs.end()) return it->second.get();
   }
   LocalDemand& d = demand_[key];
-  if (d.checked && d.pending < kFlushUnits) return nullptr;
+  // With the other order in memory the cache builds this one on the first ask.
+  const bool derive = !d.noDerive && hot_ && hot_->runs.count(key ^ 1);
+  if (!derive && d.checked && d.pending < kFlushUnits) return nullptr;
   d.checked = true;
   HotCache::Want w = hotCache->demand(*version, key, d.pending, true);
   d.pending = 0;
+  if (derive && w == HotCache::Want::No) d.noDerive = true;
   if (w == HotCache::Want::Size) {
     hotCache->setSize(*version, key, predicateSize(key));
     w = hotCache->demand(*version, key, 0, true);
@@ -715,6 +734,7 @@ QuadCursor& QuadCursor::operator=(QuadCursor&& o) noexcept {
     order_ = o.order_;
     done_ = o.done_;
     hot_ = o.hot_;
+    mask_ = o.mask_;
     graphFilter_ = o.graphFilter_;
     namedOnly_ = o.namedOnly_;
     row_ = o.row_;
@@ -752,24 +772,7 @@ void QuadCursor::release() {
   }
 }
 
-bool QuadCursor::next(Quad& q) {
-  if (hot_) {
-    while (row_ != end_) {
-      const detail::HotRow& r = *row_++;
-      if ((graphFilter_ && r.g != g_) || (namedOnly_ && r.g == kDefaultGraph)) continue;
-      if (hot_ == 1) {
-        q.s = r.b;
-        q.o = r.a;
-      } else {
-        q.s = r.a;
-        q.o = r.b;
-      }
-      q.p = p_;
-      q.g = r.g;
-      return true;
-    }
-    return false;
-  }
+bool QuadCursor::nextSql(Quad& q) {
   if (done_ || !slot_) return false;
   if (!slot_->stmt.step()) {
     done_ = true;
@@ -800,11 +803,23 @@ void Snapshot::rescan(QuadCursor& c, const QuadPattern& pattern) const { open(c,
 
 void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
   unsigned mask = detail::maskOf(pattern);
+  if (c.hot_ && c.mask_ == mask && c.p_ == *pattern.p) {
+    // A probe of the same shape: same array (arrays stay for the snapshot), same order; the
+    // search goes on from the last one when the key did not go down.
+    const detail::HotRun& run = *c.run_;
+    auto key = detail::hotKey(run, pattern, mask);
+    const bool on = key && c.seekPos_ && *key >= c.seekKey_;
+    std::tie(c.row_, c.end_) = detail::hotBounds(run, pattern, mask, on ? c.seekPos_ : nullptr);
+    c.done_ = false;
+    c.seekPos_ = key ? c.row_ : nullptr;
+    c.seekKey_ = key.value_or(0);
+    c.g_ = pattern.g.value_or(0);
+    return;
+  }
   IndexOrder order = detail::indexFor(mask);
   if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
     if (const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2)) {
       auto key = detail::hotKey(*run, pattern, mask);
-      // The same array probed again at a key no lower: search on from the last position.
       const detail::HotRow* from =
           c.hot_ && c.run_ == run && key && c.seekPos_ && *key >= c.seekKey_ ? c.seekPos_ : nullptr;
       if (!c.hot_) c = QuadCursor();
@@ -812,6 +827,7 @@ void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
       c.order_ = order;
       c.done_ = false;
       c.hot_ = static_cast<std::uint8_t>(ho);
+      c.mask_ = static_cast<std::uint8_t>(mask);
       c.run_ = run;
       c.seekPos_ = key ? c.row_ : nullptr;
       c.seekKey_ = key.value_or(0);

@@ -67,8 +67,8 @@ struct StoreOptions {
   /// the data version moves on; builds that would exceed the cap are refused.
   std::size_t hotCacheBytes = std::size_t{256} << 20;
   /// A predicate's array is built once SQLite scans of it (3 units per index probe plus one
-  /// per quad read, summed over transactions of one data version) reach its size from the
-  /// statistics, and at least this many.
+  /// per quad read, summed over transactions of one data version) reach half its size from
+  /// the statistics, and at least this many.
   std::uint64_t hotCacheMinDemand = 16384;
 };
 
@@ -109,7 +109,10 @@ namespace detail {
 class Connection;
 class ConnectionPool;
 struct StatementSlot;
-struct HotRow;
+/// One quad of a hot array without its predicate: (o, s, g) or (s, o, g), by array order.
+struct HotRow {
+  TermId a, b, g;
+};
 struct HotRun;
 }  // namespace detail
 
@@ -121,13 +124,26 @@ class QuadCursor {
   QuadCursor& operator=(QuadCursor&&) noexcept;
   ~QuadCursor();
   /// Fills `q` and returns true, or returns false at the end.
-  bool next(Quad& q);
+  bool next(Quad& q) {
+    if (!hot_) return nextSql(q);
+    while (row_ != end_) {
+      const detail::HotRow& r = *row_++;
+      if ((graphFilter_ && r.g != g_) || (namedOnly_ && r.g == kDefaultGraph)) continue;
+      q.s = hot_ == 1 ? r.b : r.a;
+      q.o = hot_ == 1 ? r.a : r.b;
+      q.p = p_;
+      q.g = r.g;
+      return true;
+    }
+    return false;
+  }
   IndexOrder order() const { return order_; }
   /// Whether the quads come from the hot-range cache (not from SQLite).
   bool inMemory() const { return hot_ != 0; }
 
  private:
   friend class Snapshot;
+  bool nextSql(Quad& q);
   void release();
   detail::StatementSlot* slot_ = nullptr;
   IndexOrder order_ = IndexOrder::SPOG;
@@ -135,6 +151,7 @@ class QuadCursor {
   // In memory (hot_ != 0): rows [row_, end_) of a hot array; 1: rows are (o, s, g),
   // 2: rows are (s, o, g); the graph filters that binary search cannot apply.
   std::uint8_t hot_ = 0;
+  std::uint8_t mask_ = 0;  // the bound positions of the pattern
   bool graphFilter_ = false, namedOnly_ = false;
   const detail::HotRow* row_ = nullptr;
   const detail::HotRow* end_ = nullptr;
@@ -161,7 +178,8 @@ class Snapshot {
   /// ordered outer rows walk the inner array once instead of searching it per row).
   void rescan(QuadCursor& c, const QuadPattern& pattern) const;
   /// Whether scans of this pattern's shape (which positions are bound, and the predicate)
-  /// are answered from the hot-range cache now. Never builds an array.
+  /// are answered from the hot-range cache: its array is there, or the predicate's array in
+  /// the other order is (the first such scan then sorts a copy of it).
   bool inMemory(const QuadPattern& pattern) const;
   /// The number of matching quads, counting at most `cap` (cheap for small caps).
   std::uint64_t count(const QuadPattern& pattern, std::uint64_t cap = UINT64_MAX) const;

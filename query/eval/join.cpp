@@ -144,7 +144,10 @@ bool BindJoinOp::next(Batch& out) {
   while (out.rows() < goal_) {
     if (rightOpen_) {
       if (right_->next(rightRows_)) {
-        for (std::size_t i = 0; i < rightRows_.rows(); ++i) out.push(rightRows_.row(i));
+        if (out.empty())
+          out.swapRows(rightRows_);
+        else
+          out.append(rightRows_);
         continue;
       }
       right_->close();

@@ -296,7 +296,7 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
   results_ = Batch(width);
   pos_ = 0;
   std::unordered_map<std::vector<TermId>, std::size_t, VecHash> index;
-  std::unordered_map<TermId, std::size_t> index1;  // the common case: one group key
+  IdIndex index1;  // the common case: one group key
   std::vector<std::vector<TermId>> groupKeys;
   std::vector<std::vector<AggState>> states;
   auto newState = [&] {
@@ -329,12 +329,12 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
       std::size_t group = 0;
       if (keys_.size() == 1) {
         TermId k = value(keys_[0].expr, r);
-        auto [it, fresh] = index1.try_emplace(k, groupKeys.size());
+        bool fresh;
+        group = index1.findOrAdd(k, static_cast<std::uint32_t>(groupKeys.size()), fresh);
         if (fresh) {
           groupKeys.push_back({k});
           states.push_back(newState());
         }
-        group = it->second;
       } else if (!keys_.empty()) {
         for (std::size_t k = 0; k < keys_.size(); ++k) key[k] = value(keys_[k].expr, r);
         auto it = index.find(key);

@@ -282,6 +282,9 @@ std::optional<RangeBound> rangeOf(const Expr& e) {
 // Index probes cost about this many sequentially scanned quads (measured on the benchmark
 // history: a seek is a few thousand instructions, a scanned quad several hundred).
 constexpr double kProbeCost = 3.0;
+// A probe of the store's in-memory arrays (a galloping search) costs about as much as
+// reading one quad from them into a hash table.
+constexpr double kMemoryProbeCost = 1.0;
 
 // Dictionary ids (sequence << 3 | tag) lie in (0, 2^44); inline values there are skipped.
 constexpr storage::TermId kDictionaryIdLimit = storage::TermId{1} << 44;
@@ -423,7 +426,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
       // An index probe (a B-tree descent plus a statement reset) costs several sequential
       // steps, so reading the triple once wins well before it is smaller than the probes.
       if ((!pending.empty() || chain) && shares && !ranged && rows * opens >= 5000 &&
-          standalone < kProbeCost * rows * opens) {
+          standalone < probeCost(t, seen, g) * rows * opens) {
         // Both read once anyway: when the two come in the same order, merge them.
         if (!chain && pending.size() == 1 && opens <= 1) {
           if (OperatorPtr m = mergeJoin(pending[0], t, op, g, bound, ranges, rows * e)) {
@@ -524,6 +527,25 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return o;
   }
 
+  // What one index probe of `t` costs (in quads read) once the variables in `seen` are bound.
+  double probeCost(const Triple& t, const std::set<std::string>& seen, const GraphSpec& g) {
+    storage::QuadPattern shape;
+    auto pos = [&](const Node& n, std::optional<storage::TermId>& out) {
+      if (!n.isVar() || seen.count(n.value)) out = 1;  // the shape only: any id
+    };
+    if (t.p.isVar()) return kProbeCost;
+    auto p = ctx_.find(t.p.term());
+    if (!p) return kProbeCost;
+    shape.p = *p;
+    pos(t.s, shape.s);
+    pos(t.o, shape.o);
+    if (g.kind == GraphSpec::Kind::Store || g.kind == GraphSpec::Kind::Fixed)
+      shape.g = g.id;
+    else if (g.kind == GraphSpec::Kind::Var)
+      shape.namedGraphsOnly = true;
+    return ctx_.snapshot().inMemory(shape) ? kMemoryProbeCost : kProbeCost;
+  }
+
   // The estimate of `t`, counting the id range of a pushed-down filter on its object.
   double rangeEstimate(const Triple& t, const std::set<std::string>& bound,
                        const std::vector<RangeBound>& ranges) {
@@ -586,12 +608,37 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return o;
   }
 
+  // Whether every predicate `path` follows has at most kSmallPath quads.
+  bool smallPath(const query::Path& path) {
+    constexpr std::uint64_t kSmallPath = 10000;
+    if (path.kind == query::Path::Kind::NegatedSet) return false;
+    if (path.kind == query::Path::Kind::Link) {
+      auto id = ctx_.find(storage::Term::iri(path.iri));
+      if (!id) return true;
+      storage::QuadPattern pat;
+      pat.p = *id;
+      return est_.count(pat, kSmallPath + 1) <= kSmallPath;
+    }
+    for (const auto& c : path.children)
+      if (!smallPath(c)) return false;
+    return true;
+  }
+
   OperatorPtr planNode(const PathPattern& p, const Op& op, const GraphSpec& g,
-                       const std::set<std::string>&) {
+                       const std::set<std::string>& bound) {
     if (g.kind == GraphSpec::Kind::Var) return graphIter(op, g);
     auto o = std::make_unique<detail::PathOp>(scanTerm(p.s, true), p.path, scanTerm(p.o, true), g,
                                               toSse(op));
     annotate(*o, op, 100);
+    // From one constant over small predicates (a class or part-of hierarchy): evaluate it
+    // now for an exact estimate, which decides whether its rows probe or hash what follows.
+    const bool sBound = !p.s.isVar() || bound.count(p.s.value);
+    const bool oBound = !p.o.isVar() || bound.count(p.o.value);
+    if (sBound != oBound && !p.s.isVar() != !p.o.isVar() && smallPath(p.path)) {
+      std::vector<storage::TermId> seed(vars_.size(), 0);
+      o->open(ctx_, seed.data());
+      o->estimate = std::max<double>(1, static_cast<double>(o->rows()));
+    }
     return o;
   }
 

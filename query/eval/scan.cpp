@@ -99,7 +99,8 @@ void BgpScanOp::open(ExecContext& ctx, const TermId* seed) {
   for (auto& l : levels_) {
     l.open = false;
     l.range = 0;
-    l.cursor = storage::QuadCursor();
+    // An in-memory cursor holds nothing and remembers where its last probe ended.
+    if (!l.cursor.inMemory()) l.cursor = storage::QuadCursor();
     l.row.assign(width, 0);
   }
   std::copy(seed, seed + width, levels_[0].row.begin());
@@ -112,7 +113,7 @@ void BgpScanOp::open(ExecContext& ctx, const TermId* seed) {
 
 void BgpScanOp::close() {
   for (auto& l : levels_) {
-    l.cursor = storage::QuadCursor();
+    if (!l.cursor.inMemory()) l.cursor = storage::QuadCursor();
     l.open = false;
   }
 }
@@ -164,7 +165,8 @@ bool BgpScanOp::openLevel(std::size_t i) {
   if (!t.ranges.empty() && !pat.o) {
     if (l.range >= t.ranges.size()) return false;
     pat.objectRange = std::pair(t.ranges[l.range].lo, t.ranges[l.range].hi);
-  } else {
+  } else if (!l.hot) {
+    // (Quads in memory are cheaper to read again than to replay.)
     l.key = {pat.s.value_or(0), pat.p.value_or(0), pat.o.value_or(0), pat.g ? *pat.g : ~TermId{0}};
     auto it = cache_.find(l.key);
     if (it != cache_.end()) {
@@ -176,7 +178,8 @@ bool BgpScanOp::openLevel(std::size_t i) {
     l.recording = cachedQuads_ < kCacheLimit && !seen_.insert(KeyHash{}(l.key));
     l.recorded.clear();
   }
-  l.cursor = ctx_->snapshot().scan(pat);
+  ctx_->snapshot().rescan(l.cursor, pat);
+  l.hot = l.cursor.inMemory();
   return true;
 }
 
@@ -261,21 +264,27 @@ bool BgpScanOp::next(Batch& out) {
   const std::size_t n = triples_.size();
   while (!done_ && out.rows() < goal_) {
     std::size_t i = depth_;
-    TermId* target = i + 1 < n ? levels_[i + 1].row.data() : result_.data();
-    if (advance(i, target)) {
-      if (i + 1 == n) {
-        out.push(result_.data());
-      } else {
-        levels_[i + 1].range = 0;
-        if (openLevel(i + 1)) depth_ = i + 1;
+    if (i + 1 == n) {
+      // The last level writes its rows straight into the batch.
+      TermId* row = out.appendRow();
+      while (advance(i, row)) {
+        if (out.rows() >= goal_) {
+          row = nullptr;
+          break;
+        }
+        row = out.appendRow();
       }
-    } else {
-      if (i == 0) {
-        done_ = true;
-      } else {
-        depth_ = i - 1;
-      }
+      if (!row) break;
+      out.popRow();
+    } else if (advance(i, levels_[i + 1].row.data())) {
+      levels_[i + 1].range = 0;
+      if (openLevel(i + 1)) depth_ = i + 1;
+      continue;
     }
+    if (i == 0)
+      done_ = true;
+    else
+      depth_ = i - 1;
   }
   goal_ = std::min(goal_ * 8, Batch::kTargetRows);
   return !out.empty();

@@ -24,11 +24,6 @@ struct StatementSlot {
   bool busy = false;
 };
 
-/// One quad of a hot array without its predicate: (o, s, g) or (s, o, g), by array order.
-struct HotRow {
-  TermId a, b, g;
-};
-
 /// The quads of one predicate in memory, sorted by (a, b, g) in signed id order (SQLite's).
 struct HotRun {
   TermId p = 0;
@@ -61,6 +56,9 @@ class HotCache {
   /// demand to matter, but the predicate's size is not known yet: call setSize().
   Want demand(std::uint64_t version, std::uint64_t key, std::uint64_t units, bool claim);
   void setSize(std::uint64_t version, std::uint64_t key, std::uint64_t size);
+  /// Whether `key` is not held but its predicate's other order is (so that a scan needing it
+  /// builds it at once from that one).
+  bool derivable(std::uint64_t version, std::uint64_t key) const;
   /// Bytes still free for `version`.
   std::size_t budget(std::uint64_t version) const;
   /// Publishes a built array (null: the build was refused). Returns the new view, or null
@@ -159,6 +157,7 @@ class Connection {
   struct LocalDemand {
     std::uint64_t pending = 0;  // not yet reported to the cache
     bool checked = false;       // reported at least once in this transaction
+    bool noDerive = false;      // the cache would not build it from the other order
   };
   std::unordered_map<std::uint64_t, LocalDemand> demand_;
   std::shared_ptr<const HotView> hot_;

@@ -91,6 +91,59 @@ class HashSet64 {
   std::size_t size_ = 0;
 };
 
+/// Term ids to dense indexes (open addressing, no allocation per element; 0 is a key too).
+class IdIndex {
+ public:
+  /// The index stored for `k`; when there is none, stores and returns `fresh` (`added`).
+  std::uint32_t findOrAdd(TermId k, std::uint32_t fresh, bool& added) {
+    added = false;
+    if (k == 0) {
+      if (!hasZero_) {
+        hasZero_ = added = true;
+        zero_ = fresh;
+      }
+      return zero_;
+    }
+    if ((size_ + 1) * 2 > keys_.size()) grow();
+    const std::size_t mask = keys_.size() - 1;
+    for (std::size_t i = slotOf(k) & mask;; i = (i + 1) & mask) {
+      if (keys_[i] == k) return vals_[i];
+      if (keys_[i] == 0) {
+        keys_[i] = k;
+        vals_[i] = fresh;
+        ++size_;
+        added = true;
+        return fresh;
+      }
+    }
+  }
+
+ private:
+  static std::size_t slotOf(TermId k) {
+    std::uint64_t h = k * 0x9e3779b97f4a7c15ull;
+    return static_cast<std::size_t>(h ^ (h >> 32));
+  }
+  void grow() {
+    std::vector<TermId> keys(std::max<std::size_t>(16, keys_.size() * 2), 0);
+    std::vector<std::uint32_t> vals(keys.size());
+    const std::size_t mask = keys.size() - 1;
+    for (std::size_t j = 0; j < keys_.size(); ++j) {
+      if (!keys_[j]) continue;
+      std::size_t i = slotOf(keys_[j]) & mask;
+      while (keys[i]) i = (i + 1) & mask;
+      keys[i] = keys_[j];
+      vals[i] = vals_[j];
+    }
+    keys_.swap(keys);
+    vals_.swap(vals);
+  }
+  std::vector<TermId> keys_;
+  std::vector<std::uint32_t> vals_;
+  std::size_t size_ = 0;
+  bool hasZero_ = false;
+  std::uint32_t zero_ = 0;
+};
+
 /// Emits the seed once (the empty BGP).
 class SingletonOp final : public Operator {
  public:
@@ -140,6 +193,7 @@ class BgpScanOp final : public Operator {
     bool open = false;
     storage::Quad prev;
     bool hasPrev = false;
+    bool hot = false;  // the last scan came from the store's in-memory arrays
     // Matches of a pattern already scanned in this query are replayed from memory (the same
     // bindings reach inner levels again and again in cross products and repeated probes).
     const std::vector<storage::Quad>* replay = nullptr;
@@ -526,6 +580,8 @@ class PathOp final : public Operator {
  public:
   PathOp(ScanTerm s, query::Path path, ScanTerm o, GraphSpec graph, std::string text);
   void open(ExecContext& ctx, const TermId* seed) override;
+  /// The rows of the last open.
+  std::size_t rows() const { return results_.rows(); }
   bool next(Batch& out) override;
   void explain(std::string& out, int depth) const override;
 

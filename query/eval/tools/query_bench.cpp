@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
   std::string db, loadFile, dumpDir;
   bool unionDefault = false, explain = false, markdown = false;
   int repeat = 15;
+  long hotCacheMiB = -1;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -139,15 +140,19 @@ int main(int argc, char** argv) {
       dumpDir = argv[++i];
     else if (a == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
+    else if (a == "--hot-cache-mib" && i + 1 < argc)
+      hotCacheMiB = std::stol(argv[++i]);
     else
       files.push_back(a);
   }
   if (db.empty()) {
     std::cerr << "usage: rkg_query_bench --db PATH [--load FILE] [--union] [--repeat N] "
-                 "[--explain] [--markdown] [--dump DIR] QUERY.rq...\n";
+                 "[--explain] [--markdown] [--dump DIR] [--hot-cache-mib N] QUERY.rq...\n";
     return 2;
   }
-  storage::QuadStore store(db);
+  storage::StoreOptions storeOptions;
+  if (hotCacheMiB >= 0) storeOptions.hotCacheBytes = static_cast<std::size_t>(hotCacheMiB) << 20;
+  storage::QuadStore store(db, storeOptions);
   if (!loadFile.empty()) {
     auto t0 = std::chrono::steady_clock::now();
     auto txn = store.write();
@@ -186,7 +191,7 @@ int main(int argc, char** argv) {
     std::uint64_t rows = 0;
     std::optional<bool> answer;
     for (int k = 0; k < repeat; ++k) {
-      CountingSink sink(!dumpDir.empty() && k == 0);
+      CountingSink sink(!dumpDir.empty() && k == repeat - 1);  // the warmed-up run
       auto t0 = std::chrono::steady_clock::now();
       double c0 = threadCpuMs();
       auto st = engine.execute(snap, text, options, sink);
@@ -199,7 +204,7 @@ int main(int argc, char** argv) {
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       rows = sink.rows;
       answer = sink.answer;
-      if (!dumpDir.empty() && k == 0) {
+      if (!dumpDir.empty() && k == repeat - 1) {
         std::string base = f.substr(f.find_last_of('/') + 1);
         base = base.substr(0, base.rfind('.'));
         std::ofstream(dumpDir + "/" + base + ".json") << sink.json();

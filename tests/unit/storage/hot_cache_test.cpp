@@ -165,29 +165,38 @@ TEST(HotCache, ScansFromMemoryEqualSqliteScansForEveryPattern) {
   EXPECT_EQ(cold.hotCacheStats().runs, 0u);
 }
 
-TEST(HotCache, BuiltOnlyOnceScansReadAboutAsMuchAsThePredicateHolds) {
+TEST(HotCache, BuiltOnceScansCostHalfOfWhatThePredicateHolds) {
   TempDb db;
   StoreOptions o;
-  o.hotCacheMinDemand = 200;
+  o.hotCacheMinDemand = 1;
   QuadStore store(db.path(), o);
   TermId p;
+  std::vector<TermId> objects;
   {
     WriteTxn w = store.write();
     p = w.intern(ex("p"));
-    for (int i = 0; i < 100; ++i) w.insert({w.intern(ex("s" + std::to_string(i))), p, p, 0});
+    for (int i = 0; i < 10; ++i) objects.push_back(w.intern(ex("o" + std::to_string(i))));
+    for (int i = 0; i < 100; ++i)
+      w.insert({w.intern(ex("s" + std::to_string(i))), p, objects[i % 10], kDefaultGraph});
+    w.analyze();  // the statistics say: 100 quads
     w.commit();
   }
   EXPECT_EQ(store.hotCacheStats().runs, 0u);  // nothing at start-up
   QuadPattern pat;
   pat.p = p;
-  for (int i = 0; i < 2; ++i) {  // 2 x (100 quads + a probe): below 200? no: 206 units
+  pat.o = objects[0];
+  // Each transaction reads 10 quads through one probe: 13 units, reported when it ends. The
+  // array is due at 50 units (half the predicate), so the fifth transaction builds it.
+  for (int i = 0; i < 4; ++i) {
     ReadTxn r = store.read();
-    EXPECT_EQ(scanAll(r, pat).size(), 100u);
-    EXPECT_EQ(store.hotCacheStats().runs, 0u);
+    EXPECT_EQ(scanAll(r, pat).size(), 10u);
+    EXPECT_EQ(store.hotCacheStats().runs, 0u) << i;
   }
-  ReadTxn r = store.read();  // demand is reported at transaction ends: this one builds
-  EXPECT_EQ(scanAll(r, pat).size(), 100u);
+  ReadTxn r = store.read();
+  QuadCursor c = r.scan(pat);
+  EXPECT_TRUE(c.inMemory());
   EXPECT_EQ(store.hotCacheStats().runs, 1u);
+  EXPECT_EQ(scanAll(r, pat).size(), 10u);
 }
 
 TEST(HotCache, WritesMoveSnapshotsOffTheOldArraysButOldSnapshotsKeepTheirData) {
