@@ -385,7 +385,19 @@ class Planner : public std::enable_shared_from_this<Planner> {
       annotate(*s, op, 1);
       return s;
     }
-    std::vector<Triple> ordered = opt::orderTriples(b.triples, bound, est_);
+    // With range filters, a triple whose object the range restricts is ordered by the range's
+    // count: a selective range (the last second of a long history) comes first.
+    struct RangeAware final : opt::Estimator {
+      Planner& p;
+      const std::vector<RangeBound>& r;
+      RangeAware(Planner& planner, const std::vector<RangeBound>& ranges) : p(planner), r(ranges) {}
+      double triple(const Triple& t, const std::set<std::string>& bound) const override {
+        return p.rangeEstimate(t, bound, r);
+      }
+    };
+    std::vector<Triple> ordered =
+        ranges.empty() ? opt::orderTriples(b.triples, bound, est_)
+                       : opt::orderTriples(b.triples, bound, RangeAware(*this, ranges));
     const double opens = outerRows_;
     outerRows_ = 1;
     // Walk the order; a triple whose probes (rows so far times opens of this BGP) cost more
@@ -558,7 +570,11 @@ class Planner : public std::enable_shared_from_this<Planner> {
       storage::QuadPattern pat;
       pat.p = *p;
       pat.objectRange = r.range;
-      e = std::min(e, static_cast<double>(est_.count(pat, 1000)));
+      // Counted up to a cap (exact and cheap when the predicate is in memory); a range that
+      // reaches it leaves the estimate as it was.
+      constexpr std::uint64_t kRangeCap = 10000;
+      const std::uint64_t n = est_.count(pat, kRangeCap);
+      if (n < kRangeCap) e = std::min(e, static_cast<double>(n) + 0.01);
     }
     return e;
   }
