@@ -13,7 +13,7 @@ ExecContext::ExecContext(const storage::Snapshot& snapshot, Dataset dataset, std
       functions_(std::move(baseIri)),
       deadline_(deadline),
       cancel_(cancel) {
-  index_.assign(1024, {0, 0});
+  index_.assign(64, {0, 0});  // grows with the decoded terms; small queries decode a few
 }
 
 void ExecContext::checkNow() {
@@ -21,16 +21,15 @@ void ExecContext::checkNow() {
   if (deadline_ && Clock::now() > *deadline_) throw DeadlineExceeded();
 }
 
-std::string ExecContext::key(const Term& t) {
-  std::string k;
-  k.reserve(t.value.size() + t.datatype.size() + t.lang.size() + 3);
-  k += static_cast<char>('0' + static_cast<int>(t.kind));
-  k += t.value;
-  k += '\0';
-  k += t.datatype;
-  k += '\0';
-  k += t.lang;
-  return k;
+std::string_view ExecContext::key(const storage::TermView& t) {
+  keyBuf_.clear();
+  keyBuf_ += static_cast<char>('0' + static_cast<int>(t.kind));
+  keyBuf_ += t.value;
+  keyBuf_ += '\0';
+  keyBuf_ += t.datatype;
+  keyBuf_ += '\0';
+  keyBuf_ += t.lang;
+  return keyBuf_;
 }
 
 const Term& ExecContext::decodeSlow(TermId id) {
@@ -54,20 +53,19 @@ const Term& ExecContext::decodeSlow(TermId id) {
   return terms_.back();
 }
 
-std::optional<TermId> ExecContext::find(const Term& t) {
-  if (auto id = storage::inlineId(t.view())) return id;
-  std::string k = key(t);
+std::optional<TermId> ExecContext::find(const storage::TermView& t) {
+  if (auto id = storage::inlineId(t)) return id;
+  std::string_view k = key(t);
   auto it = ids_.find(k);
   if (it != ids_.end()) return it->second;
-  auto id = snap_.lookup(t.view());
-  if (id) ids_.emplace(std::move(k), *id);
+  auto id = snap_.lookup(t);
+  if (id) ids_.emplace(std::string(key(t)), *id);  // (lookup may not touch keyBuf_; rebuilt)
   return id;
 }
 
 TermId ExecContext::intern(const Term& t) {
   if (auto id = storage::inlineId(t.view())) return *id;
-  std::string k = key(t);
-  auto it = ids_.find(k);
+  auto it = ids_.find(key(t.view()));
   if (it != ids_.end()) return it->second;
   TermId id;
   if (auto stored = snap_.lookup(t.view())) {
@@ -76,7 +74,7 @@ TermId ExecContext::intern(const Term& t) {
     id = (static_cast<TermId>(locals_.size()) << 3) | kLocalTag;
     locals_.push_back(t);
   }
-  ids_.emplace(std::move(k), id);
+  ids_.emplace(std::string(key(t.view())), id);
   return id;
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -81,7 +82,8 @@ class ExecContext {
   /// the same id, so joins and DISTINCT stay comparisons of ids.
   TermId intern(const Term& t);
   /// The id of a term known to the store or to this query, without creating one.
-  std::optional<TermId> find(const Term& t);
+  std::optional<TermId> find(const storage::TermView& t);
+  std::optional<TermId> find(const Term& t) { return find(t.view()); }
 
   /// Throws DeadlineExceeded / QueryCancelled; cheap enough to call per row.
   void check() {
@@ -90,7 +92,12 @@ class ExecContext {
   void checkNow();
 
  private:
-  static std::string key(const Term& t);
+  // The key of `t` in ids_, built in keyBuf_ (no allocation per look-up).
+  std::string_view key(const storage::TermView& t);
+  struct KeyHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
   const Term& decodeSlow(TermId id);
   const storage::Snapshot& snap_;
   Dataset dataset_;
@@ -103,7 +110,8 @@ class ExecContext {
   std::vector<std::pair<TermId, std::uint32_t>> index_;
   std::deque<Term> terms_;
   std::deque<Term> locals_;
-  std::unordered_map<std::string, TermId> ids_;
+  std::unordered_map<std::string, TermId, KeyHash, std::equal_to<>> ids_;
+  std::string keyBuf_;
 };
 
 /// ORDER BY comparison of two ids (0 = unbound) in SPARQL's term order; inline numbers and

@@ -67,8 +67,17 @@ class StoreEstimator final : public opt::Estimator {
   ExecContext& ctx_;
   const storage::StoreStats* stats_;
   CountCache* counts_;
-  std::unordered_map<storage::TermId, const storage::StoreStats::Predicate*> byPredicate_;
-  mutable std::unordered_map<std::string, double> memo_;
+  mutable std::vector<std::pair<storage::TermId, const storage::StoreStats::Predicate*>>
+      byPredicate_;  // sorted by id
+  using MemoKey = std::array<storage::TermId, 6>;
+  struct MemoHash {
+    std::size_t operator()(const MemoKey& k) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (auto x : k) h = (h ^ x) * 0xff51afd7ed558ccdull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  mutable std::unordered_map<MemoKey, double, MemoHash> memo_;
 };
 
 /// An executable plan: the operator tree, its variable layout, and the algebra it came from.

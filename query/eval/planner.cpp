@@ -72,10 +72,7 @@ void CountCache::clear() {
 
 StoreEstimator::StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats,
                                CountCache* counts)
-    : ctx_(ctx), stats_(stats), counts_(counts) {
-  if (stats_)
-    for (const auto& p : stats_->predicates) byPredicate_[p.p] = &p;
-}
+    : ctx_(ctx), stats_(stats), counts_(counts) {}
 
 std::uint64_t StoreEstimator::count(const storage::QuadPattern& pattern, std::uint64_t cap) const {
   return counts_ ? counts_->count(ctx_.snapshot(), pattern, cap)
@@ -83,25 +80,36 @@ std::uint64_t StoreEstimator::count(const storage::QuadPattern& pattern, std::ui
 }
 
 const storage::StoreStats::Predicate* StoreEstimator::predicate(storage::TermId p) const {
-  auto it = byPredicate_.find(p);
-  return it == byPredicate_.end() ? nullptr : it->second;
+  if (!stats_) return nullptr;
+  if (byPredicate_.empty() && !stats_->predicates.empty()) {
+    // Sorted once per query, on the first look-up (small queries make a few).
+    byPredicate_.reserve(stats_->predicates.size());
+    for (const auto& s : stats_->predicates) byPredicate_.push_back({s.p, &s});
+    std::sort(byPredicate_.begin(), byPredicate_.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  auto it = std::lower_bound(byPredicate_.begin(), byPredicate_.end(), p,
+                             [](const auto& e, storage::TermId v) { return e.first < v; });
+  return it != byPredicate_.end() && it->first == p ? it->second : nullptr;
 }
 
 double StoreEstimator::triple(const Triple& t, const std::set<std::string>& bound) const {
   storage::QuadPattern pat;
-  std::string key;
+  MemoKey key{};  // per position: 0 and the constant's id, or 1 (bound variable) / 2 (free)
+  std::optional<storage::TermId>* spo[3] = {&pat.s, &pat.p, &pat.o};
+  int k = 0;
   for (const Node* n : {&t.s, &t.p, &t.o}) {
+    std::optional<storage::TermId>& pos = *spo[k];
     if (n->isVar()) {
-      key += bound.count(n->value) ? "B|" : "V|";
+      key[2 * k] = bound.count(n->value) ? 1 : 2;
+      ++k;
       continue;
     }
-    auto id = ctx_.find(n->term());
-    if (!id) return 0;
-    key += std::to_string(*id) + "|";
+    pos = ctx_.find(n->termView());
+    if (!pos) return 0;
+    key[2 * k + 1] = *pos;
+    ++k;
   }
-  if (!t.s.isVar()) pat.s = *ctx_.find(t.s.term());
-  if (!t.p.isVar()) pat.p = *ctx_.find(t.p.term());
-  if (!t.o.isVar()) pat.o = *ctx_.find(t.o.term());
   auto it = memo_.find(key);
   if (it != memo_.end()) return it->second;
   const double total = stats_ && stats_->quads ? static_cast<double>(stats_->quads) : 1e6;
@@ -137,7 +145,7 @@ double StoreEstimator::triple(const Triple& t, const std::set<std::string>& boun
   int free = 0;
   for (const Node* n : {&t.s, &t.p, &t.o}) free += n->isVar() && !bound.count(n->value);
   c = std::max(c, 0.0) + 0.01 * free;
-  memo_.emplace(std::move(key), c);
+  memo_.emplace(key, c);
   return c;
 }
 
@@ -345,7 +353,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
     if (internMissing) {
       t.id = ctx_.intern(n.term());
     } else {
-      auto id = ctx_.find(n.term());
+      auto id = ctx_.find(n.termView());
       t.id = id ? *id : 0;
     }
     return t;
@@ -546,7 +554,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
       if (!n.isVar() || seen.count(n.value)) out = 1;  // the shape only: any id
     };
     if (t.p.isVar()) return kProbeCost;
-    auto p = ctx_.find(t.p.term());
+    auto p = ctx_.find(t.p.termView());
     if (!p) return kProbeCost;
     shape.p = *p;
     pos(t.s, shape.s);
@@ -565,7 +573,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
     if (!t.o.isVar() || bound.count(t.o.value) || t.s.isVar() == false || t.p.isVar()) return e;
     for (const auto& r : ranges) {
       if (r.var != t.o.value || !r.range) continue;
-      auto p = ctx_.find(t.p.term());
+      auto p = ctx_.find(t.p.termView());
       if (!p) return 0;
       storage::QuadPattern pat;
       pat.p = *p;
@@ -805,7 +813,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
                        const std::set<std::string>& bound) {
     GraphSpec inner;
     if (!gr.name.isVar()) {
-      auto id = ctx_.find(gr.name.term());
+      auto id = ctx_.find(gr.name.termView());
       auto named = namedSet();
       if (!id || *id == storage::kDefaultGraph || isLocalId(*id) ||
           (named ? !std::binary_search(named->begin(), named->end(), *id)

@@ -90,7 +90,8 @@ bool isLiteral(TermView t) { return t.kind == TermKind::Literal; }
 
 /// A simple literal or an xsd:string literal.
 bool isPlainString(TermView t) {
-  return t.kind == TermKind::Literal && t.lang.empty() && (t.datatype.empty() || t.datatype == vocab::kXsdString);
+  return t.kind == TermKind::Literal && t.lang.empty() &&
+         (t.datatype.empty() || t.datatype == vocab::kXsdString);
 }
 
 /// A string literal: simple, xsd:string or language-tagged.
@@ -103,7 +104,8 @@ bool isStringLiteral(TermView t) {
 /// A literal shaped like `src` (same language tag, or a simple literal).
 Term likeSource(TermView src, std::string lexical) {
   if (!src.lang.empty())
-    return Term{TermKind::Literal, std::move(lexical), std::string(vocab::kRdfLangString), std::string(src.lang)};
+    return Term{TermKind::Literal, std::move(lexical), std::string(vocab::kRdfLangString),
+                std::string(src.lang)};
   return Term{TermKind::Literal, std::move(lexical), std::string(vocab::kXsdString), {}};
 }
 
@@ -132,20 +134,32 @@ std::optional<Term> numericFunction(NumFn fn, TermView arg) {
       return integerTerm(fn == NumFn::Abs ? v.dec.abs() : v.dec);
     case NumType::Decimal:
       switch (fn) {
-        case NumFn::Abs: return decimalTerm(v.dec.abs(), true);
-        case NumFn::Ceil: return decimalTerm(v.dec.ceil(), false);
-        case NumFn::Floor: return decimalTerm(v.dec.floor(), false);
-        case NumFn::Round: return decimalTerm(v.dec.round(), false);
+        case NumFn::Abs:
+          return decimalTerm(v.dec.abs(), true);
+        case NumFn::Ceil:
+          return decimalTerm(v.dec.ceil(), false);
+        case NumFn::Floor:
+          return decimalTerm(v.dec.floor(), false);
+        case NumFn::Round:
+          return decimalTerm(v.dec.round(), false);
       }
       break;
     case NumType::Float:
     case NumType::Double: {
       double x = v.dbl, r = x;
       switch (fn) {
-        case NumFn::Abs: r = std::fabs(x); break;
-        case NumFn::Ceil: r = std::ceil(x); break;
-        case NumFn::Floor: r = std::floor(x); break;
-        case NumFn::Round: r = xpathRoundDouble(x); break;
+        case NumFn::Abs:
+          r = std::fabs(x);
+          break;
+        case NumFn::Ceil:
+          r = std::ceil(x);
+          break;
+        case NumFn::Floor:
+          r = std::floor(x);
+          break;
+        case NumFn::Round:
+          r = xpathRoundDouble(x);
+          break;
       }
       return v.num == NumType::Float ? floatTerm(static_cast<float>(r)) : doubleTerm(r);
     }
@@ -163,11 +177,14 @@ std::optional<Term> concat(std::span<const TermView> args) {
     const TermView& a = args[i];
     if (!isStringLiteral(a)) return std::nullopt;
     out += a.value;
-    if (i == 0) lang = a.lang;
-    else if (!asciiEqualsIgnoreCase(lang, a.lang)) sameLang = false;
+    if (i == 0)
+      lang = a.lang;
+    else if (!asciiEqualsIgnoreCase(lang, a.lang))
+      sameLang = false;
   }
   if (sameLang && !lang.empty())
-    return Term{TermKind::Literal, std::move(out), std::string(vocab::kRdfLangString), std::string(lang)};
+    return Term{TermKind::Literal, std::move(out), std::string(vocab::kRdfLangString),
+                std::string(lang)};
   return stringTerm(out);
 }
 
@@ -221,7 +238,8 @@ bool validLangTag(std::string_view s) {
     n = 0;
     while (i < s.size() && s[i] != '-') {
       char c = s[i];
-      if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) return false;
+      if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9')))
+        return false;
       ++i, ++n;
     }
     if (n < 1 || n > 8) return false;
@@ -233,7 +251,8 @@ std::optional<Term> hash(const EVP_MD* md, TermView arg) {
   if (!isPlainString(arg)) return std::nullopt;
   unsigned char out[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
-  if (EVP_Digest(arg.value.data(), arg.value.size(), out, &len, md, nullptr) != 1) return std::nullopt;
+  if (EVP_Digest(arg.value.data(), arg.value.size(), out, &len, md, nullptr) != 1)
+    return std::nullopt;
   return stringTerm(toHex(out, len));
 }
 
@@ -270,7 +289,8 @@ Term temporalTerm(const DateTime& d) {
 std::optional<Term> castFromString(CastTarget target, std::string_view lex) {
   std::string_view s = trimXmlSpace(lex);
   switch (target) {
-    case CastTarget::String: return stringTerm(lex);
+    case CastTarget::String:
+      return stringTerm(lex);
     case CastTarget::Boolean: {
       auto b = parseXsdBoolean(s);
       if (!b) return std::nullopt;
@@ -330,15 +350,18 @@ std::optional<Term> castFromNumeric(CastTarget target, const Value& v) {
     }
     case CastTarget::Decimal: {
       if (!floating) return decimalTerm(v.dec, true);
-      auto d = v.num == NumType::Float ? Decimal::fromFloat(static_cast<float>(v.dbl)) : Decimal::fromDouble(v.dbl);
+      auto d = v.num == NumType::Float ? Decimal::fromFloat(static_cast<float>(v.dbl))
+                                       : Decimal::fromDouble(v.dbl);
       if (!d) return std::nullopt;
       return decimalTerm(*d, true);
     }
     case CastTarget::Float:
       if (floating) return floatTerm(static_cast<float>(v.dbl));
       return floatTerm(v.dec.toFloat());
-    case CastTarget::Double: return doubleTerm(v.asDouble());
-    default: return std::nullopt;
+    case CastTarget::Double:
+      return doubleTerm(v.asDouble());
+    default:
+      return std::nullopt;
   }
 }
 
@@ -356,8 +379,8 @@ std::string_view builtinName(Builtin b) { return info(b).name; }
 Arity builtinArity(Builtin b) { return info(b).arity; }
 
 bool isSpecialForm(Builtin b) {
-  return b == Builtin::Bound || b == Builtin::If || b == Builtin::Coalesce || b == Builtin::Exists ||
-         b == Builtin::NotExists;
+  return b == Builtin::Bound || b == Builtin::If || b == Builtin::Coalesce ||
+         b == Builtin::Exists || b == Builtin::NotExists;
 }
 
 bool isNonDeterministic(Builtin b) {
@@ -381,7 +404,8 @@ std::optional<bool> langMatches(TermView tag, TermView range) {
   return t.size() == r.size() || t[r.size()] == '-';
 }
 
-std::optional<bool> regexMatch(TermView text, TermView pattern, const TermView* flags, FunctionContext& ctx) {
+std::optional<bool> regexMatch(TermView text, TermView pattern, const TermView* flags,
+                               FunctionContext& ctx) {
   if (!isStringLiteral(text) || !isPlainString(pattern)) return std::nullopt;
   std::string_view f;
   if (flags) {
@@ -391,50 +415,70 @@ std::optional<bool> regexMatch(TermView text, TermView pattern, const TermView* 
   return ctx.regexes().matches(text.value, pattern.value, f);
 }
 
-FunctionContext::FunctionContext(std::string base, std::uint64_t seed) : baseIri(std::move(base)) {
-  if (seed == 0) {
-    std::random_device rd;
-    seed = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+FunctionContext::FunctionContext(std::string base, std::uint64_t seed)
+    : baseIri(std::move(base)), nowTime_(std::chrono::system_clock::now()), seed_(seed) {}
+
+std::mt19937_64& FunctionContext::rng() {
+  if (!rng_) {
+    if (seed_ == 0) {
+      std::random_device rd;
+      seed_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+    }
+    rng_.emplace(seed_);
   }
-  rng_.seed(seed);
-  static const char* hex = "0123456789abcdef";
-  blankPrefix_ = "g";
-  std::uint64_t r = rng_();
-  for (int i = 0; i < 8; ++i) blankPrefix_ += hex[(r >> (4 * i)) & 15];
-  blankPrefix_ += 'n';
-  setNow(std::chrono::system_clock::now());
+  return *rng_;
 }
 
-void FunctionContext::setNow(std::chrono::system_clock::time_point t) {
-  auto us = std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()).count();
-  std::int64_t secs = us / 1000000, rem = us % 1000000;
-  if (rem < 0) rem += 1000000, secs -= 1;
-  DateTime d = DateTime::fromInstant({secs, static_cast<std::uint64_t>(rem) * 1000000000000ULL},
-                                     TemporalKind::DateTime, true, 0);
-  now_ = temporalTerm(d);
+const std::string& FunctionContext::blankPrefix() {
+  if (blankPrefix_.empty()) {
+    static const char* hex = "0123456789abcdef";
+    blankPrefix_ = "g";
+    std::uint64_t r = rng()();
+    for (int i = 0; i < 8; ++i) blankPrefix_ += hex[(r >> (4 * i)) & 15];
+    blankPrefix_ += 'n';
+  }
+  return blankPrefix_;
 }
 
-Term FunctionContext::freshBlank() { return Term::blank(blankPrefix_ + std::to_string(++blankCounter_)); }
+const Term& FunctionContext::now() const {
+  if (!now_) {
+    auto us =
+        std::chrono::duration_cast<std::chrono::microseconds>(nowTime_.time_since_epoch()).count();
+    std::int64_t secs = us / 1000000, rem = us % 1000000;
+    if (rem < 0) rem += 1000000, secs -= 1;
+    DateTime d = DateTime::fromInstant({secs, static_cast<std::uint64_t>(rem) * 1000000000000ULL},
+                                       TemporalKind::DateTime, true, 0);
+    now_ = temporalTerm(d);
+  }
+  return *now_;
+}
+
+Term FunctionContext::freshBlank() {
+  return Term::blank(blankPrefix() + std::to_string(++blankCounter_));
+}
 
 Term FunctionContext::blankFor(std::string_view label) {
   auto it = bnodeScope_.find(std::string(label));
   if (it != bnodeScope_.end()) return Term::blank(it->second);
-  std::string l = blankPrefix_ + std::to_string(++blankCounter_);
+  std::string l = blankPrefix() + std::to_string(++blankCounter_);
   bnodeScope_.emplace(std::string(label), l);
   return Term::blank(l);
 }
 
-double FunctionContext::random() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }  // [0, 1)
+double FunctionContext::random() {
+  return static_cast<double>(rng()() >> 11) * 0x1.0p-53;
+}  // [0, 1)
 
 std::string FunctionContext::randomUuid() {
-  std::uint64_t hi = rng_(), lo = rng_();
+  std::uint64_t hi = rng()(), lo = rng()();
   hi = (hi & 0xFFFFFFFFFFFF0FFFULL) | 0x0000000000004000ULL;  // version 4
   lo = (lo & 0x3FFFFFFFFFFFFFFFULL) | 0x8000000000000000ULL;  // variant 10
   unsigned char b[16];
   for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(hi >> (56 - 8 * i));
   for (int i = 0; i < 8; ++i) b[8 + i] = static_cast<unsigned char>(lo >> (56 - 8 * i));
   std::string h = toHex(b, 16);
-  return h.substr(0, 8) + "-" + h.substr(8, 4) + "-" + h.substr(12, 4) + "-" + h.substr(16, 4) + "-" + h.substr(20);
+  return h.substr(0, 8) + "-" + h.substr(8, 4) + "-" + h.substr(12, 4) + "-" + h.substr(16, 4) +
+         "-" + h.substr(20);
 }
 
 std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, FunctionContext& ctx) {
@@ -445,7 +489,8 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
     case Builtin::If:
     case Builtin::Coalesce:
     case Builtin::Exists:
-    case Builtin::NotExists: return std::nullopt;
+    case Builtin::NotExists:
+      return std::nullopt;
 
     case Builtin::Str:
       if (args[0].kind == TermKind::Blank) return std::nullopt;
@@ -453,7 +498,8 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
     case Builtin::Lang:
       if (!isLiteral(args[0])) return std::nullopt;
       return stringTerm(args[0].lang);
-    case Builtin::LangMatches: return boolResult(langMatches(args[0], args[1]));
+    case Builtin::LangMatches:
+      return boolResult(langMatches(args[0], args[1]));
     case Builtin::Datatype: {
       const TermView& t = args[0];
       if (!isLiteral(t)) return std::nullopt;
@@ -478,12 +524,18 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
       if (args.empty()) return ctx.freshBlank();
       if (!isPlainString(args[0])) return std::nullopt;
       return ctx.blankFor(args[0].value);
-    case Builtin::Rand: return doubleTerm(ctx.random());
-    case Builtin::Abs: return numericFunction(NumFn::Abs, args[0]);
-    case Builtin::Ceil: return numericFunction(NumFn::Ceil, args[0]);
-    case Builtin::Floor: return numericFunction(NumFn::Floor, args[0]);
-    case Builtin::Round: return numericFunction(NumFn::Round, args[0]);
-    case Builtin::Concat: return concat(args);
+    case Builtin::Rand:
+      return doubleTerm(ctx.random());
+    case Builtin::Abs:
+      return numericFunction(NumFn::Abs, args[0]);
+    case Builtin::Ceil:
+      return numericFunction(NumFn::Ceil, args[0]);
+    case Builtin::Floor:
+      return numericFunction(NumFn::Floor, args[0]);
+    case Builtin::Round:
+      return numericFunction(NumFn::Round, args[0]);
+    case Builtin::Concat:
+      return concat(args);
     case Builtin::Strlen:
       if (!isStringLiteral(args[0])) return std::nullopt;
       return integerTerm(static_cast<std::int64_t>(utf8Length(args[0].value)));
@@ -505,9 +557,12 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
     case Builtin::StrEnds:
       if (!argCompatible(args[0], args[1])) return std::nullopt;
       return booleanTerm(args[0].value.size() >= args[1].value.size() &&
-                         args[0].value.substr(args[0].value.size() - args[1].value.size()) == args[1].value);
-    case Builtin::StrBefore: return strAffix(Affix::Before, args[0], args[1]);
-    case Builtin::StrAfter: return strAffix(Affix::After, args[0], args[1]);
+                         args[0].value.substr(args[0].value.size() - args[1].value.size()) ==
+                             args[1].value);
+    case Builtin::StrBefore:
+      return strAffix(Affix::Before, args[0], args[1]);
+    case Builtin::StrAfter:
+      return strAffix(Affix::After, args[0], args[1]);
     case Builtin::Year: {
       auto d = temporalArg(args[0], true, false);
       if (!d) return std::nullopt;
@@ -555,31 +610,48 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
       appendTimezone(s, *d);
       return stringTerm(s);
     }
-    case Builtin::Now: return ctx.now();
-    case Builtin::Uuid: return Term::iri("urn:uuid:" + ctx.randomUuid());
-    case Builtin::StrUuid: return stringTerm(ctx.randomUuid());
-    case Builtin::Md5: return hash(EVP_md5(), args[0]);
-    case Builtin::Sha1: return hash(EVP_sha1(), args[0]);
-    case Builtin::Sha256: return hash(EVP_sha256(), args[0]);
-    case Builtin::Sha384: return hash(EVP_sha384(), args[0]);
-    case Builtin::Sha512: return hash(EVP_sha512(), args[0]);
+    case Builtin::Now:
+      return ctx.now();
+    case Builtin::Uuid:
+      return Term::iri("urn:uuid:" + ctx.randomUuid());
+    case Builtin::StrUuid:
+      return stringTerm(ctx.randomUuid());
+    case Builtin::Md5:
+      return hash(EVP_md5(), args[0]);
+    case Builtin::Sha1:
+      return hash(EVP_sha1(), args[0]);
+    case Builtin::Sha256:
+      return hash(EVP_sha256(), args[0]);
+    case Builtin::Sha384:
+      return hash(EVP_sha384(), args[0]);
+    case Builtin::Sha512:
+      return hash(EVP_sha512(), args[0]);
     case Builtin::StrLang:
-      if (!isPlainString(args[0]) || !isPlainString(args[1]) || !validLangTag(args[1].value)) return std::nullopt;
+      if (!isPlainString(args[0]) || !isPlainString(args[1]) || !validLangTag(args[1].value))
+        return std::nullopt;
       return Term::langLiteral(args[0].value, asciiLower(args[1].value));
     case Builtin::StrDt:
       if (!isPlainString(args[0]) || args[1].kind != TermKind::Iri) return std::nullopt;
       if (args[1].value == vocab::kRdfLangString) return std::nullopt;
       return Term::literal(args[0].value, args[1].value);
-    case Builtin::SameTerm: return booleanTerm(sameTerm(args[0], args[1]));
+    case Builtin::SameTerm:
+      return booleanTerm(sameTerm(args[0], args[1]));
     case Builtin::IsIri:
-    case Builtin::IsUri: return booleanTerm(args[0].kind == TermKind::Iri);
-    case Builtin::IsBlank: return booleanTerm(args[0].kind == TermKind::Blank);
-    case Builtin::IsLiteral: return booleanTerm(args[0].kind == TermKind::Literal);
-    case Builtin::IsNumeric: return booleanTerm(readValue(args[0]).kind == ValueKind::Numeric);
-    case Builtin::Regex: return boolResult(regexMatch(args[0], args[1], args.size() > 2 ? &args[2] : nullptr, ctx));
-    case Builtin::Substr: return substr(args);
+    case Builtin::IsUri:
+      return booleanTerm(args[0].kind == TermKind::Iri);
+    case Builtin::IsBlank:
+      return booleanTerm(args[0].kind == TermKind::Blank);
+    case Builtin::IsLiteral:
+      return booleanTerm(args[0].kind == TermKind::Literal);
+    case Builtin::IsNumeric:
+      return booleanTerm(readValue(args[0]).kind == ValueKind::Numeric);
+    case Builtin::Regex:
+      return boolResult(regexMatch(args[0], args[1], args.size() > 2 ? &args[2] : nullptr, ctx));
+    case Builtin::Substr:
+      return substr(args);
     case Builtin::Replace: {
-      if (!isStringLiteral(args[0]) || !isPlainString(args[1]) || !isPlainString(args[2])) return std::nullopt;
+      if (!isStringLiteral(args[0]) || !isPlainString(args[1]) || !isPlainString(args[2]))
+        return std::nullopt;
       std::string_view flags;
       if (args.size() > 3) {
         if (!isPlainString(args[3])) return std::nullopt;
@@ -595,16 +667,26 @@ std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, Funct
 
 std::optional<CastTarget> lookupCast(std::string_view iri) {
   switch (xsdTypeOf(iri)) {
-    case XsdType::String: return CastTarget::String;
-    case XsdType::Boolean: return CastTarget::Boolean;
-    case XsdType::Integer: return CastTarget::Integer;
-    case XsdType::Decimal: return CastTarget::Decimal;
-    case XsdType::Float: return CastTarget::Float;
-    case XsdType::Double: return CastTarget::Double;
-    case XsdType::DateTime: return CastTarget::DateTime;
-    case XsdType::Date: return CastTarget::Date;
-    case XsdType::Time: return CastTarget::Time;
-    default: return std::nullopt;
+    case XsdType::String:
+      return CastTarget::String;
+    case XsdType::Boolean:
+      return CastTarget::Boolean;
+    case XsdType::Integer:
+      return CastTarget::Integer;
+    case XsdType::Decimal:
+      return CastTarget::Decimal;
+    case XsdType::Float:
+      return CastTarget::Float;
+    case XsdType::Double:
+      return CastTarget::Double;
+    case XsdType::DateTime:
+      return CastTarget::DateTime;
+    case XsdType::Date:
+      return CastTarget::Date;
+    case XsdType::Time:
+      return CastTarget::Time;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -621,16 +703,24 @@ std::optional<Term> castTo(CastTarget target, TermView arg) {
     return stringTerm(*s);
   }
   switch (v.kind) {
-    case ValueKind::String: return castFromString(target, arg.value);
-    case ValueKind::Numeric: return castFromNumeric(target, v);
+    case ValueKind::String:
+      return castFromString(target, arg.value);
+    case ValueKind::Numeric:
+      return castFromNumeric(target, v);
     case ValueKind::Boolean:
       switch (target) {
-        case CastTarget::Boolean: return booleanTerm(v.boolean);
-        case CastTarget::Integer: return integerTerm(v.boolean ? 1 : 0);
-        case CastTarget::Decimal: return decimalTerm(Decimal(v.boolean ? 1 : 0), true);
-        case CastTarget::Float: return floatTerm(v.boolean ? 1.0f : 0.0f);
-        case CastTarget::Double: return doubleTerm(v.boolean ? 1.0 : 0.0);
-        default: return std::nullopt;
+        case CastTarget::Boolean:
+          return booleanTerm(v.boolean);
+        case CastTarget::Integer:
+          return integerTerm(v.boolean ? 1 : 0);
+        case CastTarget::Decimal:
+          return decimalTerm(Decimal(v.boolean ? 1 : 0), true);
+        case CastTarget::Float:
+          return floatTerm(v.boolean ? 1.0f : 0.0f);
+        case CastTarget::Double:
+          return doubleTerm(v.boolean ? 1.0 : 0.0);
+        default:
+          return std::nullopt;
       }
     case ValueKind::Temporal: {
       const DateTime& d = v.dt;
@@ -661,10 +751,12 @@ std::optional<Term> castTo(CastTarget target, TermView arg) {
             r.day = 31;
             return temporalTerm(r);
           }
-        default: return std::nullopt;
+        default:
+          return std::nullopt;
       }
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 

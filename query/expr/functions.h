@@ -102,9 +102,12 @@ class FunctionContext {
   /// The base IRI for IRI()/URI() of a relative reference.
   std::string baseIri;
   /// Fixes NOW(); by default it is the time the context was made.
-  void setNow(std::chrono::system_clock::time_point t);
-  const Term& now() const { return now_; }
-  /// Prefix of generated blank-node labels (default "b" + random hex + "_").
+  void setNow(std::chrono::system_clock::time_point t) {
+    nowTime_ = t;
+    now_.reset();
+  }
+  const Term& now() const;
+  /// Prefix of generated blank-node labels (default "g" + random hex + "n").
   void setBlankPrefix(std::string prefix) { blankPrefix_ = std::move(prefix); }
   /// Starts a new solution: BNODE("x") gives a new node again.
   void beginSolution() { bnodeScope_.clear(); }
@@ -116,8 +119,14 @@ class FunctionContext {
   RegexCache& regexes() { return regexes_; }
 
  private:
-  Term now_;
-  std::mt19937_64 rng_;
+  // Made on first use: most queries never call NOW(), RAND() or BNODE(), and seeding the
+  // generator and formatting the time cost more than a small query's evaluation.
+  std::mt19937_64& rng();
+  const std::string& blankPrefix();
+  std::chrono::system_clock::time_point nowTime_;
+  mutable std::optional<Term> now_;
+  std::uint64_t seed_;
+  std::optional<std::mt19937_64> rng_;
   std::string blankPrefix_;
   std::uint64_t blankCounter_ = 0;
   std::unordered_map<std::string, std::string> bnodeScope_;
@@ -126,19 +135,31 @@ class FunctionContext {
 
 /// Calls a (non-special-form) built-in. Argument count is checked against builtinArity.
 std::optional<Term> callBuiltin(Builtin b, std::span<const TermView> args, FunctionContext& ctx);
-inline std::optional<Term> callBuiltin(Builtin b, std::initializer_list<TermView> args, FunctionContext& ctx) {
+inline std::optional<Term> callBuiltin(Builtin b, std::initializer_list<TermView> args,
+                                       FunctionContext& ctx) {
   return callBuiltin(b, std::span<const TermView>(args.begin(), args.size()), ctx);
 }
 
 /// A few built-ins with direct entry points for hot paths.
-std::optional<bool> regexMatch(TermView text, TermView pattern, const TermView* flags, FunctionContext& ctx);
+std::optional<bool> regexMatch(TermView text, TermView pattern, const TermView* flags,
+                               FunctionContext& ctx);
 std::optional<bool> langMatches(TermView tag, TermView range);
 /// Argument compatibility of §17.4.3.1 (both simple/xsd:string, both same-language
 /// strings, or a language-tagged string and a simple/xsd:string one).
 bool argCompatible(TermView a, TermView b);
 
 /// XSD constructor functions (casts), named by datatype IRI.
-enum class CastTarget : std::uint8_t { String, Boolean, Integer, Decimal, Float, Double, DateTime, Date, Time };
+enum class CastTarget : std::uint8_t {
+  String,
+  Boolean,
+  Integer,
+  Decimal,
+  Float,
+  Double,
+  DateTime,
+  Date,
+  Time
+};
 std::optional<CastTarget> lookupCast(std::string_view datatypeIri);
 std::optional<Term> castTo(CastTarget target, TermView arg);
 

@@ -120,7 +120,7 @@ class CountingSink final : public query::ResultSink {
 
 int main(int argc, char** argv) {
   std::string db, loadFile, dumpDir;
-  bool unionDefault = false, explain = false, markdown = false;
+  bool unionDefault = false, explain = false, markdown = false, txnPerRun = false;
   int repeat = 15;
   long hotCacheMiB = -1;
   std::vector<std::string> files;
@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
       dumpDir = argv[++i];
     else if (a == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
+    else if (a == "--txn-per-run")
+      txnPerRun = true;  // a read transaction per run, as the server does (timed with it)
     else if (a == "--hot-cache-mib" && i + 1 < argc)
       hotCacheMiB = std::stol(argv[++i]);
     else
@@ -147,7 +149,8 @@ int main(int argc, char** argv) {
   }
   if (db.empty()) {
     std::cerr << "usage: rkg_query_bench --db PATH [--load FILE] [--union] [--repeat N] "
-                 "[--explain] [--markdown] [--dump DIR] [--hot-cache-mib N] QUERY.rq...\n";
+                 "[--explain] [--markdown] [--dump DIR] [--hot-cache-mib N] [--txn-per-run] "
+                 "QUERY.rq...\n";
     return 2;
   }
   storage::StoreOptions storeOptions;
@@ -185,8 +188,12 @@ int main(int argc, char** argv) {
     std::stringstream ss;
     ss << in.rdbuf();
     std::string text = ss.str();
-    auto snap = store.read();
-    if (explain) std::cout << engine.explain(snap, text, options) << "\n";
+    std::optional<storage::ReadTxn> shared;
+    if (!txnPerRun) shared.emplace(store.read());
+    if (explain) {
+      auto snap = store.read();
+      std::cout << engine.explain(snap, text, options) << "\n";
+    }
     std::vector<double> times, cpu;
     std::uint64_t rows = 0;
     std::optional<bool> answer;
@@ -194,7 +201,10 @@ int main(int argc, char** argv) {
       CountingSink sink(!dumpDir.empty() && k == repeat - 1);  // the warmed-up run
       auto t0 = std::chrono::steady_clock::now();
       double c0 = threadCpuMs();
-      auto st = engine.execute(snap, text, options, sink);
+      std::optional<storage::ReadTxn> own;
+      if (!shared) own.emplace(store.read());
+      auto st = engine.execute(shared ? *shared : *own, text, options, sink);
+      own.reset();
       if (k == repeat - 1 && explain)
         std::printf("  parse %.3f ms, optimize %.3f ms, plan %.3f ms, eval %.3f ms\n",
                     st.parseMicros / 1e3, st.optimizeMicros / 1e3, st.planMicros / 1e3,
