@@ -2,6 +2,8 @@
 // The executor: pull -> specify -> tick -> conceptualize -> abstract -> union.
 #include "executor/executor.h"
 
+#include <pthread.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -346,6 +348,7 @@ void Executor::start() {
   stopping_ = false;
   failInterrupted();
   thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "rkg-executor");
     while (!stopping_) {
       bool ran = false;
       try {

@@ -76,6 +76,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.maxResultRows = parseNumber<std::uint64_t>(key, v, 0, UINT64_MAX);
   } else if (key == "max-concurrent-queries") {
     c.maxConcurrentQueries = parseNumber<int>(key, v, 1, 4096);
+  } else if (key == "query-threads") {
+    c.queryThreads = parseNumber<int>(key, v, 0, 4096);
   } else if (key == "retry-after") {
     c.retryAfterSeconds = parseNumber<int>(key, v, 0, 3600);
   } else if (key == "threads") {
@@ -88,6 +90,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.loadDir = v;
   } else if (key == "group-commit-batch") {
     c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
+  } else if (key == "wal-cap-mib") {
+    c.walCapMiB = parseNumber<int>(key, v, 0, 1 << 20);
   } else if (key == "synchronous-full") {
     c.synchronousFull = parseBool(key, v);
   } else if (key == "log-level") {
@@ -199,6 +203,8 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --query-timeout-ms N       query deadline, then 504 (default 30000; 0: none)
   --max-result-rows N        rows per answer, then the answer is cut (default 0: no limit)
   --max-concurrent-queries N beyond this many running queries, 503 + Retry-After (default 16)
+  --query-threads N          queries that execute at once, the others wait their turn in
+                             order (default 0: one per core); each runs at SCHED_IDLE
   --retry-after S            the Retry-After of a 503 (default 1)
   --threads N                HTTP worker threads; each open connection holds one (default 64)
   --keep-alive-requests N    requests on one connection before it is closed (default 1000)
@@ -206,6 +212,9 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
   --group-commit-batch N     writes that may share one commit (default 64)
   --synchronous-full         fsync every commit (survives power loss; slower)
+  --wal-cap-mib N            once the write-ahead log is this large, new queries wait (at most
+                             250 ms) for the running ones to end so that it can start over
+                             (default 256; 0: never wait, the log grows while queries overlap)
   --log-level LEVEL          error, warn, info or debug (default info)
 
 Robot and task specification (the executor's):

@@ -32,6 +32,7 @@ struct ServerConfig {
   std::uint32_t queryTimeoutMs = 30000;  ///< query-timeout-ms: deadline, then 504 (0: none)
   std::uint64_t maxResultRows = 0;       ///< max-result-rows: rows per answer (0: no limit)
   int maxConcurrentQueries = 16;         ///< max-concurrent-queries: beyond, 503
+  int queryThreads = 0;                  ///< query-threads: queries executing at once (0: cores)
   int retryAfterSeconds = 1;             ///< retry-after: Retry-After of a 503
   int threads = 64;                      ///< threads: HTTP worker threads (one per connection)
   int keepAliveRequests = 1000;          ///< keep-alive-requests: requests per connection
@@ -39,6 +40,7 @@ struct ServerConfig {
   std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
   bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
+  int walCapMiB = 256;                   ///< wal-cap-mib: the log gate's cap (0: no gate)
   std::string logLevel = "info";         ///< log-level: error, warn, info, debug
   // The executor's robot, knowledge base and schema graph. An empty directory means the
   // built-in default (the source tree's, or the installed share/rkg one).

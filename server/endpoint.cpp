@@ -153,7 +153,11 @@ Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store,
       evaluator_(evaluator),
       tokens_(std::move(tokens)),
       metrics_(metrics),
-      pool_(std::make_unique<detail::QueryPool>(config.maxConcurrentQueries + 4, kQueryNice)) {}
+      pool_(std::make_unique<detail::QueryPool>(
+          config.queryThreads > 0
+              ? config.queryThreads
+              : std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
+          kQueryNice)) {}
 
 Endpoint::~Endpoint() = default;
 
@@ -234,7 +238,6 @@ Reply Endpoint::query(const QueryRequest& request) {
   // still gets its status, a small answer goes out whole, a large one streams.
   auto job = std::make_shared<QueryJob>();
   auto handle = std::make_shared<JobHandle>(job);
-  auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
   QueryLimits limits;
   if (config_.queryTimeoutMs > 0)
     limits.deadline =
@@ -242,20 +245,25 @@ Reply Endpoint::query(const QueryRequest& request) {
   limits.maxRows = config_.maxResultRows;
   limits.cancel = &job->channel.cancelled();
   job->slot = std::make_unique<QuerySlot>(metrics_.queriesRunning);
-  // The pool's threads run at kQueryNice: a heavy query mix must not starve the writer.
-  pool_->post([job, prepared, snapshot, limits, format, syntax]() mutable {
+  // The pool's threads run at SCHED_IDLE: a heavy query mix must not starve the writer.
+  pool_->post([this, job, prepared, limits, format, syntax]() mutable {
     detail::ChunkChannel* channel = &job->channel;
     auto sink = [channel](std::string_view chunk) { channel->push(chunk); };
     std::exception_ptr error;
+    // The snapshot starts when the query does, not while it waits its turn: snapshots stay
+    // short, so old log frames are released early.
+    std::optional<storage::WriterQueue::Read> snapshot;
     try {
+      if (job->channel.cancelled()) throw detail::ChannelClosed{};
+      snapshot.emplace(writer_.read());  // waits while the log gate is closed
       if (format) {
         auto writer = query::results::makeWriter(*format, sink);
-        prepared->run(*snapshot, limits, writer.get(), nullptr);
+        prepared->run(**snapshot, limits, writer.get(), nullptr);
       } else {
         storage::RdfWriter out(*syntax, sink);
         TripleSink triples = [&](const storage::TermView& s, const storage::TermView& p,
                                  const storage::TermView& o) { out.write(s, p, o); };
-        prepared->run(*snapshot, limits, nullptr, &triples);
+        prepared->run(**snapshot, limits, nullptr, &triples);
         out.finish();
       }
     } catch (const detail::ChannelClosed&) {
@@ -358,11 +366,11 @@ Reply Endpoint::graphRead(const GraphStoreRequest& req) {
   auto syntax = negotiateRdf(req.accept, "");
   if (!syntax)
     throw ProtocolError(406, "no acceptable RDF syntax (offer: Turtle, N-Triples, N-Quads, TriG)");
-  auto snapshot = std::make_shared<storage::ReadTxn>(store_.read());
+  auto snapshot = std::make_shared<storage::WriterQueue::Read>(writer_.read());
   storage::TermId g = storage::kDefaultGraph;
   if (req.graph) {
-    auto id = snapshot->lookup(Term::iri(*req.graph));
-    if (!id || !snapshot->graphExists(*id))
+    auto id = (*snapshot)->lookup(Term::iri(*req.graph));
+    if (!id || !(*snapshot)->graphExists(*id))
       throw ProtocolError(404, "no graph <" + *req.graph + ">");
     g = *id;
   }
@@ -378,13 +386,13 @@ Reply Endpoint::graphRead(const GraphStoreRequest& req) {
       });
       storage::QuadPattern pat;
       pat.g = g;
-      auto cursor = snapshot->scan(pat);
+      auto cursor = (*snapshot)->scan(pat);
       std::unordered_map<storage::TermId, Term> cache;
       auto term = [&](storage::TermId id) -> const Term& {
         auto it = cache.find(id);
         if (it == cache.end()) {
           if (cache.size() > 100000) cache.clear();
-          it = cache.emplace(id, snapshot->decode(id)).first;
+          it = cache.emplace(id, (*snapshot)->decode(id)).first;
         }
         return it->second;
       };
@@ -516,6 +524,18 @@ Reply Endpoint::metrics() {
           ck.restarts);
   counter("rkg_checkpoints_inline_total",
           "WAL checkpoints a commit had to run itself (background behind).", ck.inlineRuns);
+  const storage::WriterQueue::GateStats gate = writer_.gateStats();
+  counter("rkg_wal_gate_closes_total",
+          "Times new queries were held back so that the write-ahead log could restart.",
+          gate.closes);
+  counter("rkg_wal_gate_restarts_total", "Times the log was copied back whole and restarted.",
+          gate.restarts);
+  counter("rkg_wal_gate_timeouts_total",
+          "Times the gate opened again because a query ran past its patience.", gate.timeouts);
+  out +=
+      "# HELP rkg_wal_gate_paused_seconds_total Time new queries were held back.\n"
+      "# TYPE rkg_wal_gate_paused_seconds_total counter\nrkg_wal_gate_paused_seconds_total " +
+      std::to_string(gate.pausedSeconds) + "\n";
   if (!metrics_.hasFamily("rkg_executor_running"))
     counter("rkg_executor_running", "1 while the task executor runs a task (not wired: 0).", 0,
             "gauge");

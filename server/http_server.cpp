@@ -7,6 +7,7 @@
 #include <httplib.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <pthread.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -70,13 +71,33 @@ void raiseListenBacklog(int port) {
   }
 }
 
+/// httplib's pool with its threads named (per-thread CPU figures then say which are HTTP's).
+class NamedThreadPool final : public httplib::TaskQueue {
+ public:
+  explicit NamedThreadPool(size_t n) : pool_(n) {}
+  void enqueue(std::function<void()> fn) override {
+    pool_.enqueue([fn = std::move(fn)] {
+      thread_local bool named = false;
+      if (!named) {
+        pthread_setname_np(pthread_self(), "rkg-http");
+        named = true;
+      }
+      fn();
+    });
+  }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  httplib::ThreadPool pool_;
+};
+
 }  // namespace
 
 HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
     : config_(config), endpoint_(endpoint), http_(std::make_unique<httplib::Server>()) {
   auto& s = *http_;
   int threads = config_.threads;
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  s.new_task_queue = [threads] { return new NamedThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(config_.maxBodyBytes);
   // cpp-httplib closes a keep-alive connection after 5 requests by default: a client then
   // pays a new TCP handshake (and a hand-over to another worker thread) every fifth request.

@@ -2,10 +2,14 @@
 // Group commit: the writer thread drains the queue in batches, one transaction per batch.
 #include "storage/writer_queue.h"
 
+#include <pthread.h>
 #include <time.h>
 
 #include <algorithm>
+#include <thread>
 #include <vector>
+
+#include "storage/detail/sqlite.h"
 
 namespace rkg::storage {
 namespace {
@@ -18,10 +22,106 @@ double threadCpuSeconds() {
 
 }  // namespace
 
+/// A connection of its own for copying the log back (any connection may checkpoint).
+struct WriterQueue::LogCopier {
+  explicit LogCopier(const std::string& path) : db(path, false) {
+    db.exec("PRAGMA synchronous=NORMAL");  // the log is synced before, the file after copying
+  }
+  detail::Db db;
+};
+
 WriterQueue::WriterQueue(QuadStore& store, int maxBatch)
-    : store_(store), maxBatch_(maxBatch < 1 ? 1 : maxBatch), thread_([this] { loop(); }) {}
+    : WriterQueue(store, Options{.maxBatch = maxBatch}) {}
+
+WriterQueue::WriterQueue(QuadStore& store, Options options)
+    : store_(store),
+      options_(options),
+      maxBatch_(options.maxBatch < 1 ? 1 : options.maxBatch),
+      thread_([this] { loop(); }) {}
 
 WriterQueue::~WriterQueue() { stop(); }
+
+WriterQueue::Read::~Read() {
+  txn_.reset();  // the snapshot ends before the gate hears of it
+  if (queue_ != nullptr) queue_->endRead(epoch_);
+}
+
+WriterQueue::Read WriterQueue::read() {
+  std::uint64_t epoch;
+  {
+    std::unique_lock lock(mu_);
+    // Bounded: the writer thread opens the gate after at most maxPause.
+    opened_.wait(lock, [&] { return !closed_; });
+    ++reads_;
+    epoch = epoch_;
+  }
+  try {
+    return Read(this, epoch, store_.read());
+  } catch (...) {
+    endRead(epoch);
+    throw;
+  }
+}
+
+void WriterQueue::endRead(std::uint64_t epoch) {
+  bool due;
+  {
+    std::lock_guard lock(mu_);
+    --(epoch == epoch_ ? reads_ : oldReads_);
+    due = restartDue();
+  }
+  if (due) wake_.notify_all();
+}
+
+void WriterQueue::checkLog() {
+  if (options_.logCapPages == 0 || closed_ || oldReads_ > 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < nextClose_ || store_.checkpointStats().lastLogPages < options_.logCapPages) return;
+  closed_ = true;
+  closedAt_ = now;
+  ++gate_.closes;
+}
+
+void WriterQueue::restartLog() {
+  bool copied = false;
+  try {
+    if (!copier_) copier_ = std::make_unique<LogCopier>(store_.path());
+    // Holding the writer role: nothing commits while the tail is copied, so the log can be
+    // copied to its end; the next write transaction then starts it over. Most of it was
+    // copied already by the store's background checkpoints while earlier snapshots ended.
+    WriteTxn hold = store_.write();
+    for (int attempt = 0; attempt < 20 && !copied; ++attempt) {
+      int logPages = 0, copiedPages = 0;
+      const int rc = sqlite3_wal_checkpoint_v2(copier_->db.get(), nullptr,
+                                               SQLITE_CHECKPOINT_PASSIVE, &logPages, &copiedPages);
+      if (rc == SQLITE_OK) {
+        copied = copiedPages == logPages;
+        break;  // a snapshot not taken through read() still pins the log: try later
+      }
+      if ((rc & 0xff) != SQLITE_BUSY) break;
+      // The background checkpointer is copying: it ends soon.
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    hold.rollback();
+  } catch (const StorageError&) {
+    copier_.reset();
+  }
+  std::lock_guard lock(mu_);
+  closed_ = false;
+  gate_.pausedSeconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
+  if (copied) {
+    ++gate_.restarts;
+  } else {
+    nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
+  }
+  opened_.notify_all();
+}
+
+WriterQueue::GateStats WriterQueue::gateStats() const {
+  std::lock_guard lock(mu_);
+  return gate_;
+}
 
 bool WriterQueue::enqueue(Item& item) {
   {
@@ -77,7 +177,7 @@ void WriterQueue::finishBatch() {
   {
     std::lock_guard lock(mu_);
     busy_ = false;
-    more = !queue_.empty() || stopping_;
+    more = !queue_.empty() || stopping_ || closed_;
   }
   if (more) wake_.notify_all();
 }
@@ -89,6 +189,9 @@ void WriterQueue::stop() {
   }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(mu_);
+  closed_ = false;  // no restart will come: nobody may wait for one
+  opened_.notify_all();
 }
 
 WriterQueue::Stats WriterQueue::stats() const {
@@ -99,12 +202,50 @@ WriterQueue::Stats WriterQueue::stats() const {
 }
 
 void WriterQueue::loop() {
+  pthread_setname_np(pthread_self(), "rkg-writer");
   for (;;) {
     std::deque<Item> batch;
     {
       std::unique_lock lock(mu_);
-      wake_.wait(lock, [&] { return !busy_ && (stopping_ || !queue_.empty()); });
-      if (queue_.empty()) return;  // stopping and drained
+      for (;;) {
+        const bool free = !busy_;
+        if (free && closed_ &&
+            (restartDue() || std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause))
+          break;
+        if (free && (stopping_ || !queue_.empty())) break;
+        if (closed_)
+          wake_.wait_until(lock, closedAt_ + options_.maxPause);
+        else
+          wake_.wait(lock);
+      }
+      if (closed_ && !restartDue() &&
+          std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause) {
+        // A long snapshot: open again, let the log grow meanwhile, and try again once the
+        // snapshots open now have ended.
+        closed_ = false;
+        ++gate_.timeouts;
+        oldReads_ += reads_;
+        reads_ = 0;
+        ++epoch_;
+        gate_.pausedSeconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
+        nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
+        opened_.notify_all();
+        continue;
+      }
+      if (restartDue()) {
+        busy_ = true;
+        lock.unlock();
+        restartLog();
+        lock.lock();
+        busy_ = false;
+        continue;
+      }
+      if (queue_.empty()) {  // stopping and drained
+        closed_ = false;
+        opened_.notify_all();
+        return;
+      }
       busy_ = true;
       while (!queue_.empty() && static_cast<int>(batch.size()) < maxBatch_) {
         batch.push_back(std::move(queue_.front()));
@@ -171,6 +312,7 @@ void WriterQueue::runBatch(std::deque<Item>& batch) {
     stats_.failed += bad;
     stats_.replays += replays;
     if (committed) info.number = ++stats_.commits;
+    if (committed) checkLog();
   }
   for (std::size_t i = 0; i < batch.size(); ++i) {
     Item& item = batch[i];

@@ -11,7 +11,9 @@
 #include <exception>
 #include <functional>
 #include <future>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -56,8 +58,52 @@ class WriterQueue {
     std::uint64_t queued = 0;   ///< writes waiting now
   };
 
+  struct Options {
+    /// At most this many writes share a commit.
+    int maxBatch = 64;
+    /// The log gate (0: off). Readers that never pause keep SQLite from ever starting the
+    /// write-ahead log over, so it grows with every commit and every reader's page look-up
+    /// gets slower. Once the log holds this many pages, snapshots taken through read() wait
+    /// until the ones before them end; the writer thread then copies the log back (holding
+    /// the writer role for the tail only) so that the next commit starts it over.
+    std::uint64_t logCapPages = 0;
+    /// The longest the gate stays closed waiting for earlier snapshots to end; then it opens
+    /// again and tries anew after `retryAfter`.
+    std::chrono::milliseconds maxPause{2000};
+    std::chrono::milliseconds retryAfter{200};
+  };
+
+  /// How the log gate went (see Options::logCapPages).
+  struct GateStats {
+    std::uint64_t closes = 0;    ///< times new snapshots were held back
+    std::uint64_t restarts = 0;  ///< times the log was copied back whole (it restarts)
+    std::uint64_t timeouts = 0;  ///< closes that gave up on a long snapshot
+    double pausedSeconds = 0;    ///< wall time the gate was closed, summed
+  };
+
+  /// A snapshot taken through read(): a ReadTxn that the log gate waits for. Move-only.
+  class Read {
+   public:
+    Read(Read&& o) noexcept : queue_(o.queue_), epoch_(o.epoch_), txn_(std::move(o.txn_)) {
+      o.queue_ = nullptr;
+    }
+    Read& operator=(Read&&) = delete;
+    ~Read();
+    const ReadTxn& operator*() const { return *txn_; }
+    const ReadTxn* operator->() const { return &*txn_; }
+
+   private:
+    friend class WriterQueue;
+    Read(WriterQueue* q, std::uint64_t epoch, ReadTxn txn)
+        : queue_(q), epoch_(epoch), txn_(std::move(txn)) {}
+    WriterQueue* queue_;
+    std::uint64_t epoch_;
+    std::optional<ReadTxn> txn_;
+  };
+
   /// Starts the writer thread. At most `maxBatch` writes share a commit.
   explicit WriterQueue(QuadStore& store, int maxBatch = 64);
+  WriterQueue(QuadStore& store, Options options);
   /// Finishes every queued write, then stops (see stop()).
   ~WriterQueue();
   WriterQueue(const WriterQueue&) = delete;
@@ -77,7 +123,13 @@ class WriterQueue {
   /// Refuses new writes (WriterStopped), commits what is queued and joins the thread.
   void stop();
   Stats stats() const;
+  GateStats gateStats() const;
   QuadStore& store() const { return store_; }
+
+  /// A read snapshot of the store that lets the log restart: it waits while the gate is
+  /// closed (see Options::logCapPages; at most about maxPause). Snapshots taken with
+  /// QuadStore::read() directly are not waited for: a long one only delays a restart.
+  Read read();
 
  private:
   struct Item {
@@ -92,11 +144,29 @@ class WriterQueue {
   void finishBatch();
   /// Queues `item` (false after stop(): the item was not taken).
   bool enqueue(Item& item);
+  /// After a commit: closes the gate when the log is past its cap (mu_ held).
+  void checkLog();
+  /// True when the gate is closed and every counted snapshot has ended (mu_ held).
+  bool restartDue() const { return closed_ && reads_ == 0 && oldReads_ == 0; }
+  /// Copies the log back while no write can commit, then opens the gate (writer thread).
+  void restartLog();
+  void endRead(std::uint64_t epoch);
 
   QuadStore& store_;
+  const Options options_;
   const int maxBatch_;
   mutable std::mutex mu_;
   std::condition_variable wake_;
+  // The log gate (under mu_): closed_ holds new snapshots back; reads_ counts those open
+  // that began in the current epoch, oldReads_ those from before the last timeout (a long
+  // query: no close is tried again until they are gone).
+  bool closed_ = false;
+  std::uint64_t reads_ = 0, oldReads_ = 0, epoch_ = 0;
+  std::chrono::steady_clock::time_point closedAt_, nextClose_;
+  std::condition_variable opened_;
+  GateStats gate_;
+  struct LogCopier;
+  std::unique_ptr<LogCopier> copier_;  ///< the connection that copies the log back
   std::deque<Item> queue_;
   bool stopping_ = false;
   bool busy_ = false;  ///< a batch runs (on the writer thread or a caller of run())

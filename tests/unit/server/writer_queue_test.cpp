@@ -7,6 +7,7 @@
 #include <atomic>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 using namespace rkg::storage;
 
@@ -14,11 +15,11 @@ namespace {
 struct TempStore {
   std::filesystem::path dir;
   std::unique_ptr<QuadStore> store;
-  TempStore() {
+  explicit TempStore(StoreOptions options = {}) {
     dir = std::filesystem::temp_directory_path() /
           ("rkg_wq_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++));
     std::filesystem::create_directories(dir);
-    store = std::make_unique<QuadStore>((dir / "s.db").string());
+    store = std::make_unique<QuadStore>((dir / "s.db").string(), options);
   }
   ~TempStore() {
     store.reset();
@@ -171,4 +172,43 @@ TEST(WriterQueue, ManyThreadsRunningWritesAllLand) {
   EXPECT_EQ(q.stats().writes, 400u);
   q.stop();
   EXPECT_THROW(q.run(insertOne(9999)), WriterStopped);
+}
+
+namespace {
+/// Writes `n` small transactions while two readers keep overlapping snapshots open through
+/// the queue's read(); returns the log's size in pages after the last commit.
+std::uint64_t logPagesAfterWritesUnderReaders(QuadStore& store, WriterQueue& q, int n) {
+  std::atomic<bool> done{false};
+  std::vector<std::thread> readers;
+  for (int r = 0; r < 2; ++r)
+    readers.emplace_back([&, r] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(r));
+      while (!done) {
+        auto snap = q.read();
+        (void)snap->count(QuadPattern{});
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));  // overlaps the other
+      }
+    });
+  for (int i = 0; i < n; ++i) q.run(insertOne(i));
+  done = true;
+  for (auto& t : readers) t.join();
+  return store.checkpointStats().lastLogPages;
+}
+}  // namespace
+
+TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
+  StoreOptions so;
+  so.checkpointRestartPages = 1 << 30;  // the store's own restarts off: the gate's alone
+  TempStore ts(so);
+  WriterQueue::Options o;
+  o.logCapPages = 300;
+  o.retryAfter = std::chrono::milliseconds(1);
+  WriterQueue q(*ts.store, o);
+  const std::uint64_t pages = logPagesAfterWritesUnderReaders(*ts.store, q, 3000);
+  const WriterQueue::GateStats g = q.gateStats();
+  EXPECT_GT(g.restarts, 0u);
+  EXPECT_GT(g.closes, 0u);
+  // The log started over at least once: it holds fewer pages than 3000 commits wrote.
+  EXPECT_LT(pages, 3000u);
+  EXPECT_EQ(ts.store->read().count(QuadPattern{}), 3000u);
 }
