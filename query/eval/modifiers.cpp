@@ -321,8 +321,33 @@ void GroupOp::open(ExecContext& ctx, const TermId* seed) {
   };
   Batch b(width);
   std::vector<TermId> key(keys_.size());
+  // One variable key and plain COUNTs (a histogram): counted on ids in a tight loop.
+  bool countsOnly = keys_.size() == 1 && keys_[0].expr.kind == ExprKind::Variable;
+  std::vector<int> countSlots;  // -1: COUNT(*)
+  for (const auto& ag : aggs_) {
+    countsOnly &= ag.kind == K::Count && !ag.distinct &&
+                  (ag.star || (ag.arg && ag.arg->kind == ExprKind::Variable));
+    countSlots.push_back(ag.star || !ag.arg ? -1 : ag.arg->slot);
+  }
   input_->open(ctx, seed);
-  while (input_->next(b)) {
+  while (countsOnly && input_->next(b)) {
+    const int keySlot = keys_[0].expr.slot;
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      const TermId* r = b.row(i);
+      ctx.check();
+      bool fresh;
+      const std::size_t group =
+          index1.findOrAdd(r[keySlot], static_cast<std::uint32_t>(groupKeys.size()), fresh);
+      if (fresh) {
+        groupKeys.push_back({r[keySlot]});
+        states.push_back(newState());
+      }
+      AggState* st = states[group].data();
+      for (std::size_t a = 0; a < countSlots.size(); ++a)
+        st[a].count += countSlots[a] < 0 || r[countSlots[a]] != 0;
+    }
+  }
+  while (!countsOnly && input_->next(b)) {
     for (std::size_t i = 0; i < b.rows(); ++i) {
       const TermId* r = b.row(i);
       ctx.check();

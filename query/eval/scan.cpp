@@ -91,6 +91,8 @@ void ValuesOp::explain(std::string& out, int depth) const {
 BgpScanOp::BgpScanOp(std::vector<TriplePlan> triples, GraphSpec graph)
     : triples_(std::move(triples)), graph_(std::move(graph)) {
   seedSafe = true;
+  dedupe_ = graph_.kind == GraphSpec::Kind::Union ||
+            (graph_.kind == GraphSpec::Kind::Set && graph_.set->size() > 1);
 }
 
 void BgpScanOp::open(ExecContext& ctx, const TermId* seed) {
@@ -187,10 +189,26 @@ bool BgpScanOp::openLevel(std::size_t i) {
 bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
   Level& l = levels_[i];
   const TriplePlan& t = triples_[i];
-  const bool dedupe = graph_.kind == GraphSpec::Kind::Union ||
-                      (graph_.kind == GraphSpec::Kind::Set && graph_.set->size() > 1);
-  const bool ranged = !t.ranges.empty() && !(t.o.isVar ? l.row[t.o.slot] != 0 : true);
   storage::Quad q;
+  if (l.hot && t.ranges.empty() && graph_.kind != GraphSpec::Kind::Set) {
+    // From memory without ranges or graph sets: no replay, no recording, fewer cases.
+    while (l.open) {
+      if (!l.cursor.next(q)) {
+        l.open = false;
+        return false;
+      }
+      ctx_->check();
+      if (dedupe_) {
+        if (l.hasPrev && l.prev.s == q.s && l.prev.p == q.p && l.prev.o == q.o) continue;
+        l.prev = q;
+        l.hasPrev = true;
+      }
+      if (match(t, q, l.row.data(), outRow)) return true;
+    }
+    return false;
+  }
+  const bool dedupe = dedupe_;
+  const bool ranged = !t.ranges.empty() && !(t.o.isVar ? l.row[t.o.slot] != 0 : true);
   for (;;) {
     if (!l.open) return false;
     if (l.replay) {
@@ -239,8 +257,8 @@ bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
 }
 
 // Extends `in` with the quad's values; false when they clash with bindings.
-bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q, const TermId* in,
-                      TermId* outRow) const {
+[[gnu::always_inline]] inline bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q,
+                                                    const TermId* in, TermId* outRow) const {
   std::copy(in, in + width, outRow);
   auto put = [&](const ScanTerm& st, TermId v) {
     if (!st.isVar) return true;

@@ -217,6 +217,7 @@ class BgpScanOp final : public Operator {
   std::size_t depth_ = 0;
   std::size_t goal_ = 1;  // rows per batch: grows from 1 so ASK and LIMIT stop early
   bool done_ = true;
+  bool dedupe_ = false;  // copies of a triple in several graphs count once
 };
 
 /// VALUES: rows compatible with the seed, merged with it.
