@@ -72,6 +72,11 @@ struct Perception::Impl {
     std::vector<float> around;  ///< depths of the ring around the blob
     double peakArea = 0;        ///< largest segmented area so far
     int centerHeld = 0;         ///< consecutive frames the centre was carried by the flow
+    // The outline-fitted centre is fitted on first use after a frame (fitCenter).
+    bool centerPending = false;             ///< seen in the last frame, centre not fitted yet
+    long centerFrame = -1;                  ///< `frames` when `center` was last settled
+    std::optional<Point2> centerBefore;     ///< the centre of the frame before, when fitted
+    std::optional<cv::Point2f> centerFlow;  ///< this frame's KLT flow, when known
     bool atBorder = false;
   };
 
@@ -93,6 +98,32 @@ struct Perception::Impl {
     hsvDone.push_back(r);
     return dst;
   }
+  std::vector<cv::Rect> greyDone;  ///< where `grey` holds this frame (greyRegion)
+  /// Pixels around a region that KLT's pyramid and windows may read (its window plus one).
+  static constexpr int kKltBorder = 16;
+
+  /// Converts `grey` over `r` grown by `border` (clipped to the image) from the colour image,
+  /// unless a converted region holds it.
+  void greyRegion(const cv::Rect& region, int border) {
+    const cv::Rect r = cv::Rect(region.x - border, region.y - border, region.width + 2 * border,
+                                region.height + 2 * border) &
+                       cv::Rect(0, 0, grey.cols, grey.rows);
+    for (const cv::Rect& d : greyDone)
+      if ((d & r) == r) return;
+    cv::Mat dst = grey(r);
+    cv::cvtColor(colour(r), dst, cv::COLOR_BGR2GRAY);
+    greyDone.push_back(r);
+  }
+
+  /// Where KLT follows a track's points into the next frame: around the points, on a multiple
+  /// of 4 (see update), with a margin for the window at every level and for the last flow.
+  cv::Rect kltRegion(const Track& t) const {
+    const cv::Rect box = cv::boundingRect(t.kltPoints);
+    const int margin = 48 + 4 * static_cast<int>(std::ceil(std::hypot(t.flow.x, t.flow.y)));
+    const int x0 = std::max(0, (box.x - margin) & ~3), y0 = std::max(0, (box.y - margin) & ~3);
+    return cv::Rect(x0, y0, box.br().x + margin - x0, box.br().y + margin - y0) &
+           cv::Rect(0, 0, grey.cols, grey.rows);
+  }
   cv::Mat depthFrame;   ///< depth of the last frame (shared with the frame, not copied)
   cv::Mat occluders;    ///< reused per-blob occluder buffer
   cv::Mat gripperMask;  ///< reused full-size gripper mask (findGripper fills it)
@@ -101,6 +132,7 @@ struct Perception::Impl {
   std::vector<std::uint8_t> kltStatus;
   std::vector<float> kltErr, kltDu, kltDv;
   long lastSequence = -1;
+  long frames = 0;  ///< frames processed
 
   Track* find(const std::string& name) {
     for (auto& t : tracks)
@@ -116,6 +148,13 @@ struct Perception::Impl {
   void update(const drivers::Frame& frame);
   void segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow, bool hasFlow);
   void measureDepth(Track& t, const cv::Mat& depth);
+  void fitCenter(Track& t);
+  /// The track with its outline-fitted centre brought up to date (it is fitted lazily).
+  const Track* withCenter(const std::string& name) {
+    Track* t = find(name);
+    if (t && t->centerPending) fitCenter(*t);
+    return t;
+  }
   /// The track with its depth statistics brought up to date (they are measured lazily).
   const Track* withDepth(const std::string& name) {
     Track* t = find(name);
@@ -138,13 +177,16 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   }
   if (frame.sequence == lastSequence && !grey.empty()) return;
   lastSequence = frame.sequence;
-  // HSV only where something is looked for (the gripper's rows, each track's region), into
-  // buffers reused from frame to frame.
+  // HSV only where an object is looked for (each track's region), into buffers reused from
+  // frame to frame; the gripper's dark pixels are found in the colour image directly.
   colour = frame.color;
   if (hsv.size() != colour.size()) hsv.create(colour.size(), CV_8UC3);
   hsvDone.clear();
+  // Grey likewise only where it is used: KLT regions (this frame's, and the next frame's,
+  // which this frame is the previous image of) and the boxes corners are seeded in.
   std::swap(grey, prevGrey);
-  cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
+  if (grey.size() != colour.size()) grey.create(colour.size(), CV_8U);
+  greyDone.clear();
 
   // Near the last tips when they are known (the fingers move only when the gripper does); a
   // miss there falls back to the whole lower part of the image.
@@ -152,12 +194,8 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   int from = lowest;
   if (gripper)
     from = std::max(lowest, static_cast<int>(std::min(gripper->left.v, gripper->right.v)) - 40);
-  hsvRegion(cv::Rect(0, from, hsv.cols, hsv.rows - from));
-  gripper = detail::findGripper(hsv, from, gripperMask);
-  if (!gripper && from > lowest) {
-    hsvRegion(cv::Rect(0, lowest, hsv.cols, hsv.rows - lowest));
-    gripper = detail::findGripper(hsv, lowest, gripperMask);
-  }
+  gripper = detail::findGripper(colour, from, gripperMask);
+  if (!gripper && from > lowest) gripper = detail::findGripper(colour, lowest, gripperMask);
   gripperMissed = gripper ? 0 : gripperMissed + 1;
 
   // KLT per track, on the region around its points only: the pyramids and the derivatives are
@@ -168,15 +206,11 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   std::vector<cv::Point2f> flows(tracks.size());
   std::vector<bool> hasFlow(tracks.size(), false);
   if (options.useKlt && !prevGrey.empty() && prevGrey.size() == grey.size()) {
-    const cv::Rect image(0, 0, grey.cols, grey.rows);
     for (size_t i = 0; i < tracks.size(); ++i) {
       Track& t = tracks[i];
       if (t.kltPoints.size() < 3) continue;
-      const cv::Rect box = cv::boundingRect(t.kltPoints);
-      const int margin = 48 + 4 * static_cast<int>(std::ceil(std::hypot(t.flow.x, t.flow.y)));
-      const int x0 = std::max(0, (box.x - margin) & ~3), y0 = std::max(0, (box.y - margin) & ~3);
-      const cv::Rect region =
-          cv::Rect(x0, y0, box.br().x + margin - x0, box.br().y + margin - y0) & image;
+      const cv::Rect region = kltRegion(t);
+      greyRegion(region, kKltBorder);
       const cv::Point2f origin(static_cast<float>(region.x), static_cast<float>(region.y));
       kltFrom.clear();
       for (const cv::Point2f& p : t.kltPoints) kltFrom.push_back(p - origin);
@@ -199,49 +233,64 @@ void Perception::Impl::update(const drivers::Frame& frame) {
   for (size_t i = 0; i < tracks.size(); ++i) tracks[i].flow = hasFlow[i] ? flows[i] : cv::Point2f();
   for (size_t i = 0; i < tracks.size(); ++i) segment(tracks[i], hsv, grey, flows[i], hasFlow[i]);
 
-  // Outline-fitted centres need every other blob's mask (and the gripper's) as occluders;
-  // only the region around the blob matters.
+  // Outline-fitted centres are fitted on first use after a frame (most constraints use other
+  // features); what the fit is checked against is kept now: the centre of the frame before,
+  // when one was fitted then, carried by this frame's flow.
+  ++frames;
   for (size_t i = 0; i < tracks.size(); ++i) {
     Track& t = tracks[i];
-    const std::optional<Point2> previous = t.center;
+    t.centerBefore = t.centerFrame == frames - 1 ? t.center : std::nullopt;
+    t.centerFlow = hasFlow[i] ? std::optional<cv::Point2f>(flows[i]) : std::nullopt;
     t.center.reset();
-    if (!t.seenThisFrame) continue;
-    const cv::Rect roi = cv::Rect(t.blob.bbox.x - 4, t.blob.bbox.y - 4, t.blob.bbox.width + 8,
-                                  t.blob.bbox.height + 8) &
-                         cv::Rect(0, 0, grey.cols, grey.rows);
-    // One reused full-size buffer; only `roi` is cleared and filled, and only the blob's
-    // outline (inside roi) is looked up in it.
-    if (occluders.size() != grey.size()) occluders = cv::Mat::zeros(grey.size(), CV_8U);
-    cv::Mat local = occluders(roi);
-    local.setTo(0);
-    if (gripper) local |= gripper->mask(roi);
-    for (const auto& o : tracks)
-      if (&o != &t && o.seenThisFrame && !o.mask.empty()) local |= o.mask(roi);
-    cv::dilate(local, local, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-    const auto fitted = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
-    // An ellipse fitted to a partly hidden outline can flip between solutions from one frame
-    // to the next; a rigid object's centre moves with the object's KLT flow. A fit that
-    // disagrees with that prediction is replaced by it (for up to maxCenterHold frames: the
-    // flow drifts slowly); a fit that agrees again re-anchors it.
-    std::optional<Point2> predicted;
-    if (previous && hasFlow[i]) predicted = shifted(*previous, flows[i]);
-    const bool agrees =
-        fitted && predicted &&
-        std::hypot(fitted->u - predicted->u, fitted->v - predicted->v) <= options.maxCenterJump;
-    if (predicted && !agrees && t.centerHeld < options.maxCenterHold) {
-      t.center = predicted;
-      ++t.centerHeld;
-    } else {
-      t.center = fitted;
-      t.centerHeld = 0;
-    }
+    t.centerPending = t.seenThisFrame;
+    if (!t.seenThisFrame) t.centerFrame = frames;
   }
+  // The next frame's KLT regions in this frame's grey (its previous image then).
+  if (options.useKlt)
+    for (const Track& t : tracks)
+      if (t.kltPoints.size() >= 3) greyRegion(kltRegion(t), kKltBorder);
   depthFrame.release();
   for (auto& t : tracks) t.depthPending = false;
   if (!frame.depth.empty() && frame.depth.type() == CV_32F) depthFrame = frame.depth;
   if (!depthFrame.empty())
     for (auto& t : tracks)
       if (t.seenThisFrame) t.depthPending = true;
+}
+
+void Perception::Impl::fitCenter(Track& t) {
+  t.centerPending = false;
+  t.centerFrame = frames;
+  // The fit needs every other blob's mask (and the gripper's) as occluders; only the region
+  // around the blob matters.
+  const cv::Rect roi = cv::Rect(t.blob.bbox.x - 4, t.blob.bbox.y - 4, t.blob.bbox.width + 8,
+                                t.blob.bbox.height + 8) &
+                       cv::Rect(0, 0, grey.cols, grey.rows);
+  // One reused full-size buffer; only `roi` is cleared and filled, and only the blob's
+  // outline (inside roi) is looked up in it.
+  if (occluders.size() != grey.size()) occluders = cv::Mat::zeros(grey.size(), CV_8U);
+  cv::Mat local = occluders(roi);
+  local.setTo(0);
+  if (gripper) local |= gripper->mask(roi);
+  for (const auto& o : tracks)
+    if (&o != &t && o.seenThisFrame && !o.mask.empty()) local |= o.mask(roi);
+  cv::dilate(local, local, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  const auto fitted = detail::unoccludedCenter(t.blob.contour, occluders, grey.size());
+  // An ellipse fitted to a partly hidden outline can flip between solutions from one frame
+  // to the next; a rigid object's centre moves with the object's KLT flow. A fit that
+  // disagrees with that prediction is replaced by it (for up to maxCenterHold frames: the
+  // flow drifts slowly); a fit that agrees again re-anchors it.
+  std::optional<Point2> predicted;
+  if (t.centerBefore && t.centerFlow) predicted = shifted(*t.centerBefore, *t.centerFlow);
+  const bool agrees =
+      fitted && predicted &&
+      std::hypot(fitted->u - predicted->u, fitted->v - predicted->v) <= options.maxCenterJump;
+  if (predicted && !agrees && t.centerHeld < options.maxCenterHold) {
+    t.center = predicted;
+    ++t.centerHeld;
+  } else {
+    t.center = fitted;
+    t.centerHeld = 0;
+  }
 }
 
 void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey, cv::Point2f flow,
@@ -352,6 +401,7 @@ void Perception::Impl::segment(Track& t, const cv::Mat& hsv, const cv::Mat& grey
     std::vector<cv::Point2f> corners;
     cv::Mat inner;
     cv::erode(t.mask(box), inner, cv::Mat());
+    greyRegion(box, 4);  // the corner filters read a few pixels around the box
     cv::goodFeaturesToTrack(grey(box), corners, 20, 0.01, 4, inner);
     for (auto& c : corners) c += cv::Point2f(static_cast<float>(box.x), static_cast<float>(box.y));
     t.kltPoints = std::move(corners);
@@ -461,7 +511,10 @@ std::optional<Point2> Perception::point(const FeatureRef& ref) const {
     return std::nullopt;
   const auto& b = t->blob;
   if (ref.feature == "centroid") return b.centroid;
-  if (ref.feature == "center") return t->center ? *t->center : b.centroid;
+  if (ref.feature == "center") {
+    const Impl::Track* c = impl_->withCenter(ref.object);
+    return c->center ? *c->center : b.centroid;
+  }
   if (ref.feature == "end_a") return b.endA;
   if (ref.feature == "end_b") return b.endB;
   return std::nullopt;

@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace rkg::perception::detail {
@@ -178,19 +179,53 @@ std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
   return Point2{e.center.x, e.center.y};
 }
 
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from, cv::Mat& mask) {
+void darkMask(const cv::Mat& bgr, cv::Mat& mask) {
+  // OpenCV's 8-bit saturation is round(255 (max - min) / max) (through a fixed-point table);
+  // for max <= kGripperValMax, "at most 90" is exactly 510 (max - min) <= 181 max (the unit
+  // test compares every colour with cvtColor + inRange), 16 pixels at a time.
+  static_assert(kGripperSatMax == 90 && kGripperValMax == 78, "the bound below is for these");
+  mask.create(bgr.size(), CV_8U);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uchar* p = bgr.ptr<uchar>(y);
+    uchar* m = mask.ptr<uchar>(y);
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 valMax = cv::v_setall_u8(kGripperValMax);
+    const cv::v_uint16x8 k510 = cv::v_setall_u16(510), k181 = cv::v_setall_u16(181);
+    for (; x + 16 <= bgr.cols; x += 16) {
+      cv::v_uint8x16 b, g, r;
+      cv::v_load_deinterleave(p + 3 * x, b, g, r);
+      const cv::v_uint8x16 hi = cv::v_max(b, cv::v_max(g, r));
+      const cv::v_uint8x16 lo = cv::v_min(b, cv::v_min(g, r));
+      cv::v_uint16x8 h0, h1, d0, d1;
+      cv::v_expand(hi, h0, h1);
+      cv::v_expand(hi - lo, d0, d1);
+      const cv::v_uint16x8 s0 = cv::v_mul_wrap(d0, k510) <= cv::v_mul_wrap(h0, k181);
+      const cv::v_uint16x8 s1 = cv::v_mul_wrap(d1, k510) <= cv::v_mul_wrap(h1, k181);
+      cv::v_store(m + x, (hi <= valMax) & cv::v_pack(s0, s1));
+    }
+#endif
+    for (; x < bgr.cols; ++x) {
+      const int b = p[3 * x], g = p[3 * x + 1], r = p[3 * x + 2];
+      const int hi = std::max(b, std::max(g, r)), lo = std::min(b, std::min(g, r));
+      m[x] = hi <= kGripperValMax && 510 * (hi - lo) <= 181 * hi ? 255 : 0;
+    }
+  }
+}
+
+std::optional<GripperFeatures> findGripper(const cv::Mat& bgr, int from, cv::Mat& mask) {
   GripperFeatures g;
   // The fingers show in the lower part of the image.
-  const int first = gripperTop(hsv.rows);
-  const int top = std::clamp(from < 0 ? first : from, first, hsv.rows - 1);
+  const int first = gripperTop(bgr.rows);
+  const int top = std::clamp(from < 0 ? first : from, first, bgr.rows - 1);
   // Only rows from `first` down are ever written: clear those above `top`, fill the rest.
-  if (mask.size() != hsv.size() || mask.type() != CV_8U)
-    mask = cv::Mat::zeros(hsv.size(), CV_8U);
+  if (mask.size() != bgr.size() || mask.type() != CV_8U)
+    mask = cv::Mat::zeros(bgr.size(), CV_8U);
   else
     mask.rowRange(first, top).setTo(0);
   g.mask = mask;
-  cv::Mat lower = g.mask.rowRange(top, hsv.rows);
-  cv::inRange(hsv.rowRange(top, hsv.rows), cv::Scalar(0, 0, 0), cv::Scalar(179, 90, 78), lower);
+  cv::Mat lower = g.mask.rowRange(top, bgr.rows);
+  darkMask(bgr.rowRange(top, bgr.rows), lower);
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
   cv::morphologyEx(lower, lower, cv::MORPH_OPEN, kernel);
   // Column sums of the mask (255 per pixel) give the midline; the tips come from per-side
@@ -208,8 +243,8 @@ std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from, cv::Mat
   // Each finger's tip: its topmost row on its side of the midline, and the mean column of its
   // top 30 rows (many pixels, so edge noise averages out).
   auto tip = [&](int u0, int u1) -> std::optional<Point2> {
-    u0 = std::clamp(u0, 0, hsv.cols);
-    u1 = std::clamp(u1, 0, hsv.cols);
+    u0 = std::clamp(u0, 0, bgr.cols);
+    u1 = std::clamp(u1, 0, bgr.cols);
     if (u1 - u0 < 2) return std::nullopt;
     const cv::Mat side = lower.colRange(u0, u1);
     cv::Mat rowSums;
@@ -230,7 +265,7 @@ std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int from, cv::Mat
     if (n < 10) return std::nullopt;
     return Point2{sum / n + u0, static_cast<double>(minRow + top)};
   };
-  const auto left = tip(0, mid - 8), right = tip(mid + 8, hsv.cols);
+  const auto left = tip(0, mid - 8), right = tip(mid + 8, bgr.cols);
   if (!left || !right || right->u - left->u < 20) return std::nullopt;
   g.left = *left;
   g.right = *right;

@@ -58,15 +58,21 @@ std::optional<Component> enclosedWith(const std::vector<const Component*>& parts
 std::optional<Point2> unoccludedCenter(const std::vector<cv::Point>& contour,
                                        const cv::Mat& occluders, cv::Size image);
 
-/// The gripper's fingertips in the lower part of the frame: dark, unsaturated pixels.
+/// The gripper's fingertips in the lower part of the frame: dark, unsaturated pixels (HSV
+/// saturation at most kGripperSatMax and value at most kGripperValMax).
+inline constexpr int kGripperSatMax = 90, kGripperValMax = 78;
 struct GripperFeatures {
   Point2 left, right;
   cv::Mat mask;  ///< full-image mask of the gripper
 };
-/// `hsv` is read only from row `top` down (gripperTop(rows) by default; a row above the
-/// previous frame's tips when they are known, as the fingers move little in the image).
-/// `mask` is the caller's buffer, reused from frame to frame; the result's mask shares it.
-std::optional<GripperFeatures> findGripper(const cv::Mat& hsv, int top, cv::Mat& mask);
+/// The gripper's pixels of a BGR image: exactly cv::inRange of its HSV conversion within
+/// (0, 0, 0)-(179, kGripperSatMax, kGripperValMax), without converting it.
+void darkMask(const cv::Mat& bgr, cv::Mat& mask);
+/// `bgr` (the colour frame) is read only from row `top` down (gripperTop(rows) by default; a
+/// row above the previous frame's tips when they are known, as the fingers move little in the
+/// image). `mask` is the caller's buffer, reused from frame to frame; the result's mask shares
+/// it.
+std::optional<GripperFeatures> findGripper(const cv::Mat& bgr, int top, cv::Mat& mask);
 /// The first image row where the fingers are looked for.
 inline int gripperTop(int rows) { return rows * 11 / 20; }
 

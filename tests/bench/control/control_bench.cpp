@@ -5,7 +5,8 @@
 //   rkg_control_bench                 both tables and the control-step figures (markdown)
 //   rkg_control_bench table2 [N]      Table II over N seeds per row (default 20)
 //   rkg_control_bench table3 [N]      Table III, N attempts per mode (default 3; 2 of 3 pass)
-//   rkg_control_bench step [N]        control-step cost over N steps (default 2000)
+//   rkg_control_bench step [N] [CSV]  control-step cost over N steps (default 2000); CSV: each
+//                                     step's wall and thread-CPU milliseconds, for tail studies
 //   rkg_control_bench run NAME [waypoint|velocity] [SEED] [DIR]   one scenario, its JSON
 //                                     outcome (DIR: save the camera frames there as PNG)
 #include <time.h>
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -169,7 +171,7 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1)))];
 }
 
-void stepBench(int steps) {
+void stepBench(int steps, const std::string& csv) {
   drivers::sim::SimWorld world(
       drivers::sim::Scene::load(control::defaultScenesDir() + "/marker_pen.json"));
   PrerenderedCamera camera(world.camera());
@@ -232,6 +234,13 @@ void stepBench(int steps) {
     std::printf("no control steps measured\n");
     return;
   }
+  if (!csv.empty()) {
+    std::FILE* f = std::fopen(csv.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + csv);
+    std::fprintf(f, "step,wall_ms,cpu_ms\n");
+    for (size_t i = 0; i < wall.size(); ++i) std::fprintf(f, "%zu,%.4f,%.4f\n", i, wall[i], cpu[i]);
+    std::fclose(f);
+  }
   std::printf(
       "\n### Control step (perception + 4 stacked constraints (p2p, par, p2l, l2l; 6 rows)"
       " + Broyden + twist command), 640x480, %zu steps\n\n",
@@ -268,14 +277,14 @@ int main(int argc, char** argv) {
     } else if (what == "table3") {
       table3(intArg(argc, argv, 2, 3));
     } else if (what == "step") {
-      stepBench(intArg(argc, argv, 2, 2000));
+      stepBench(intArg(argc, argv, 2, 2000), argc > 3 ? argv[3] : "");
     } else if (what == "all") {
       table2(20);
       table3(3);
-      stepBench(2000);
+      stepBench(2000, "");
     } else {
       std::fprintf(stderr,
-                   "usage: rkg_control_bench [all|table2 [N]|table3 [N]|step [N]|run NAME "
+                   "usage: rkg_control_bench [all|table2 [N]|table3 [N]|step [N [CSV]]|run NAME "
                    "[mode] [seed]]\n");
       return 2;
     }

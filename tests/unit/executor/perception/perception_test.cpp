@@ -7,7 +7,10 @@
 
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "drivers/sim/sim_world.h"
+#include "executor/perception/detail/segmentation.h"
 
 namespace rkg::perception {
 
@@ -48,6 +51,28 @@ std::pair<Point2, Point2> penAxis(SimWorld& w) {
           project(w, pose * Eigen::Vector3d(0.05, 0, 0.0075))};
 }
 }  // namespace
+
+TEST(Perception, GripperMaskWithoutHsvMatchesTheHsvWindow) {
+  // The gripper's dark pixels are found in the colour image directly; they must be exactly
+  // the pixels of the HSV window, for every colour (random ones, dark ones near the limits,
+  // and a rendered frame with the fingers and the table's dark tiles).
+  std::vector<cv::Mat> images;
+  cv::Mat random(256, 256, CV_8UC3), dark(256, 256, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(random, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(dark, cv::RNG::UNIFORM, 0, detail::kGripperValMax + 8);
+  images = {random, dark, world("marker_pen.json")->camera().grab().color,
+            world("composition_fruits.json")->camera().grab().color};
+  for (const cv::Mat& bgr : images) {
+    cv::Mat hsv, expected, got;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, cv::Scalar(0, 0, 0),
+                cv::Scalar(179, detail::kGripperSatMax, detail::kGripperValMax), expected);
+    detail::darkMask(bgr, got);
+    EXPECT_GT(cv::countNonZero(expected), 100);
+    EXPECT_EQ(cv::countNonZero(expected != got), 0);
+  }
+}
 
 TEST(Perception, PenAxisAndCentroidMatchTheProjection) {
   auto w = world("marker_pen.json");
