@@ -7,9 +7,13 @@ find_path(KORTEX_INCLUDE_DIR BaseClientRpc.h
 find_library(KORTEX_LIBRARY NAMES KortexApiCpp
   HINTS ${KORTEX_ROOT}/lib/release ${KORTEX_ROOT}/lib)
 if(NOT KORTEX_INCLUDE_DIR OR NOT KORTEX_LIBRARY)
-  message(WARNING "RKG_WITH_KORTEX is ON but the Kortex SDK was not found (set KORTEX_ROOT); "
-                  "the Kortex driver is not built")
-  return()
+  # Asked for explicitly, so a missing SDK is an error, not a build without the driver.
+  message(FATAL_ERROR
+    "RKG_WITH_KORTEX is ON but the Kortex API C++ SDK was not found under "
+    "KORTEX_ROOT='${KORTEX_ROOT}' (looked for include/client/BaseClientRpc.h and "
+    "lib/release/libKortexApiCpp.a). Kinova distributes it (kortex_api-2.x.y, Linux x86_64 GCC); "
+    "unpack it and configure with -DKORTEX_ROOT=<dir>, or turn RKG_WITH_KORTEX off. "
+    "See drivers/kortex/README.md.")
 endif()
 get_filename_component(KORTEX_INCLUDE_ROOT ${KORTEX_INCLUDE_DIR} DIRECTORY)
 add_library(rkg_kortex kortex_driver.cpp)
