@@ -1,9 +1,18 @@
 # SPDX-License-Identifier: MIT
 # Robot tasks end to end against a real rkgd: every example in ontology/tasks, and context-only
-# tasks specified from the knowledge base, run in the simulator.
+# tasks specified from the knowledge base, run in the simulator; and every control scenario
+# through `rkg simulate`.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME integration.robot.tasks
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robot_tasks_test.py)
 set_tests_properties(integration.robot.tasks PROPERTIES
   ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/tests/integration/http"
   TIMEOUT 300)
+
+# Every control scenario through `rkg simulate` (the executor's path), both modes, seed 1
+# (about a minute on two cores: the simulator runs on a virtual clock).
+add_test(NAME integration.robot.simulate_scenarios
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_scenarios_test.py)
+set_tests_properties(integration.robot.simulate_scenarios PROPERTIES
+  ENVIRONMENT "RKG=$<TARGET_FILE:rkg>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 600)
