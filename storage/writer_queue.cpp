@@ -37,7 +37,9 @@ WriterQueue::WriterQueue(QuadStore& store, Options options)
     : store_(store),
       options_(options),
       maxBatch_(options.maxBatch < 1 ? 1 : options.maxBatch),
-      thread_([this] { loop(); }) {}
+      thread_([this] { loop(); }) {
+  if (options_.logCapPages > 0) copyThread_ = std::thread([this] { copyLoop(); });
+}
 
 WriterQueue::~WriterQueue() { stop(); }
 
@@ -70,7 +72,7 @@ void WriterQueue::endRead(std::uint64_t epoch) {
     --(epoch == epoch_ ? reads_ : oldReads_);
     due = restartDue();
   }
-  if (due) wake_.notify_all();
+  if (due) copyCv_.notify_all();
 }
 
 void WriterQueue::checkLog() {
@@ -80,42 +82,36 @@ void WriterQueue::checkLog() {
   closed_ = true;
   closedAt_ = now;
   ++gate_.closes;
+  if (restartDue()) copyCv_.notify_all();
 }
 
-void WriterQueue::restartLog() {
-  bool copied = false;
+bool WriterQueue::copyLog(bool holdWriter) {
   try {
     if (!copier_) copier_ = std::make_unique<LogCopier>(store_.path());
-    // Holding the writer role: nothing commits while the tail is copied, so the log can be
-    // copied to its end; the next write transaction then starts it over. Most of it was
-    // copied already by the store's background checkpoints while earlier snapshots ended.
-    WriteTxn hold = store_.write();
-    for (int attempt = 0; attempt < 20 && !copied; ++attempt) {
+    // Holding the writer role nothing commits while the tail is copied, so the log can be
+    // copied to its end and the next write transaction starts it over.
+    std::optional<WriteTxn> hold;
+    if (holdWriter) hold.emplace(store_.write());
+    bool copied = false;
+    for (int attempt = 0; attempt < 200; ++attempt) {
       int logPages = 0, copiedPages = 0;
       const int rc = sqlite3_wal_checkpoint_v2(copier_->db.get(), nullptr,
                                                SQLITE_CHECKPOINT_PASSIVE, &logPages, &copiedPages);
       if (rc == SQLITE_OK) {
+        // Short: a snapshot not taken through read() still pins the log; try later.
         copied = copiedPages == logPages;
-        break;  // a snapshot not taken through read() still pins the log: try later
+        break;
       }
       if ((rc & 0xff) != SQLITE_BUSY) break;
-      // The background checkpointer is copying: it ends soon.
+      // The store's background checkpointer is copying: it ends soon.
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    hold.rollback();
+    if (hold) hold->rollback();
+    return copied;
   } catch (const StorageError&) {
     copier_.reset();
+    return false;
   }
-  std::lock_guard lock(mu_);
-  closed_ = false;
-  gate_.pausedSeconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
-  if (copied) {
-    ++gate_.restarts;
-  } else {
-    nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
-  }
-  opened_.notify_all();
 }
 
 WriterQueue::GateStats WriterQueue::gateStats() const {
@@ -177,7 +173,8 @@ void WriterQueue::finishBatch() {
   {
     std::lock_guard lock(mu_);
     busy_ = false;
-    more = !queue_.empty() || stopping_ || closed_;
+    more = !queue_.empty() || stopping_;
+    if (closed_) copyCv_.notify_all();
   }
   if (more) wake_.notify_all();
 }
@@ -188,7 +185,9 @@ void WriterQueue::stop() {
     stopping_ = true;
   }
   wake_.notify_all();
+  copyCv_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (copyThread_.joinable()) copyThread_.join();
   std::lock_guard lock(mu_);
   closed_ = false;  // no restart will come: nobody may wait for one
   opened_.notify_all();
@@ -208,44 +207,28 @@ void WriterQueue::loop() {
     {
       std::unique_lock lock(mu_);
       for (;;) {
-        const bool free = !busy_;
-        if (free && closed_ &&
-            (restartDue() || std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause))
-          break;
-        if (free && (stopping_ || !queue_.empty())) break;
-        if (closed_)
+        if (closed_ && !restartDue() &&
+            std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause) {
+          // A long snapshot: open again, let the log grow meanwhile, and try again once the
+          // snapshots open now have ended.
+          closed_ = false;
+          ++gate_.timeouts;
+          oldReads_ += reads_;
+          reads_ = 0;
+          ++epoch_;
+          gate_.pausedSeconds +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
+          nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
+          opened_.notify_all();
+          continue;
+        }
+        if (!busy_ && (stopping_ || !queue_.empty())) break;
+        if (closed_ && !restartDue())
           wake_.wait_until(lock, closedAt_ + options_.maxPause);
         else
           wake_.wait(lock);
       }
-      if (closed_ && !restartDue() &&
-          std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause) {
-        // A long snapshot: open again, let the log grow meanwhile, and try again once the
-        // snapshots open now have ended.
-        closed_ = false;
-        ++gate_.timeouts;
-        oldReads_ += reads_;
-        reads_ = 0;
-        ++epoch_;
-        gate_.pausedSeconds +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
-        nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
-        opened_.notify_all();
-        continue;
-      }
-      if (restartDue()) {
-        busy_ = true;
-        lock.unlock();
-        restartLog();
-        lock.lock();
-        busy_ = false;
-        continue;
-      }
-      if (queue_.empty()) {  // stopping and drained
-        closed_ = false;
-        opened_.notify_all();
-        return;
-      }
+      if (queue_.empty()) return;  // stopping and drained
       busy_ = true;
       while (!queue_.empty() && static_cast<int>(batch.size()) < maxBatch_) {
         batch.push_back(std::move(queue_.front()));
@@ -255,6 +238,36 @@ void WriterQueue::loop() {
     runBatch(batch);
     std::lock_guard lock(mu_);
     busy_ = false;
+    if (closed_) copyCv_.notify_all();
+  }
+}
+
+void WriterQueue::copyLoop() {
+  pthread_setname_np(pthread_self(), "rkg-logcopy");
+  std::unique_lock lock(mu_);
+  for (;;) {
+    copyCv_.wait(lock, [&] { return stopping_ || restartDue(); });
+    if (stopping_) return;
+    lock.unlock();
+    // Most of the log, while commits go on: no snapshot pins it now (new ones wait).
+    copyLog(false);
+    lock.lock();
+    copyCv_.wait(lock, [&] { return stopping_ || !busy_; });
+    if (stopping_) return;
+    busy_ = true;  // the writer role: no batch runs, run() callers queue
+    lock.unlock();
+    const bool copied = copyLog(true);
+    lock.lock();
+    busy_ = false;
+    closed_ = false;
+    gate_.pausedSeconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
+    if (copied)
+      ++gate_.restarts;
+    else
+      nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
+    opened_.notify_all();
+    wake_.notify_all();
   }
 }
 

@@ -64,8 +64,8 @@ class WriterQueue {
     /// The log gate (0: off). Readers that never pause keep SQLite from ever starting the
     /// write-ahead log over, so it grows with every commit and every reader's page look-up
     /// gets slower. Once the log holds this many pages, snapshots taken through read() wait
-    /// until the ones before them end; the writer thread then copies the log back (holding
-    /// the writer role for the tail only) so that the next commit starts it over.
+    /// until the ones before them end; a thread of the queue then copies the log back (the
+    /// tail holding the writer role) so that the next commit starts it over.
     std::uint64_t logCapPages = 0;
     /// The longest the gate stays closed waiting for earlier snapshots to end; then it opens
     /// again and tries anew after `retryAfter`.
@@ -148,8 +148,11 @@ class WriterQueue {
   void checkLog();
   /// True when the gate is closed and every counted snapshot has ended (mu_ held).
   bool restartDue() const { return closed_ && reads_ == 0 && oldReads_ == 0; }
-  /// Copies the log back while no write can commit, then opens the gate (writer thread).
-  void restartLog();
+  /// The copier thread: once the gate is closed and drained, copies the log back (most of it
+  /// while commits go on, the tail holding the writer role), then opens the gate.
+  void copyLoop();
+  /// One checkpoint through the copier's connection; true when the whole log was copied.
+  bool copyLog(bool holdWriter);
   void endRead(std::uint64_t epoch);
 
   QuadStore& store_;
@@ -163,7 +166,7 @@ class WriterQueue {
   bool closed_ = false;
   std::uint64_t reads_ = 0, oldReads_ = 0, epoch_ = 0;
   std::chrono::steady_clock::time_point closedAt_, nextClose_;
-  std::condition_variable opened_;
+  std::condition_variable opened_, copyCv_;
   GateStats gate_;
   struct LogCopier;
   std::unique_ptr<LogCopier> copier_;  ///< the connection that copies the log back
@@ -172,6 +175,7 @@ class WriterQueue {
   bool busy_ = false;  ///< a batch runs (on the writer thread or a caller of run())
   Stats stats_;
   std::thread thread_;
+  std::thread copyThread_;  ///< with a log cap only
 };
 
 }  // namespace rkg::storage

@@ -2,6 +2,8 @@
 // Issue 5's executor benchmark: a 50-node tree ticked at 1 kHz with conceptualization on,
 // while SPARQL clients query the live history; reports ticks/s, commits/s, quads/s, tick
 // latency and tick-to-commit latency (a measurement: nothing here asserts a time).
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -26,6 +29,7 @@
 #include "executor/task_service.h"
 #include "query/engine.h"
 #include "storage/quad_store.h"
+#include "storage/writer_queue.h"
 
 namespace {
 
@@ -39,7 +43,9 @@ struct Config {
   std::string shape = "sequence";  // sequence | all
   int readers = 4;
   int readerPauseMs = 10;
-  int readerNice = 19;  // rkgd runs its query threads at nice 19 (server/endpoint.cpp)
+  int readerNice = 19;     // rkgd runs its query threads at nice 19 and SCHED_IDLE
+  bool readerIdle = true;  // (server/detail/query_pool.h)
+  int walCapMiB = 256;     // rkgd's default log gate (storage/writer_queue.h)
   bool fullScans = false;
   bool explain = false;
   bool paced = true;           // real time at `rate`; false: a virtual clock, as fast as possible
@@ -60,6 +66,9 @@ void usage() {
       "  --readers K        SPARQL clients (default 4), each: query, pause, repeat\n"
       "  --reader-pause-ms M  pause between a client's queries (default 10)\n"
       "  --reader-nice N    the clients' niceness (default 19, as rkgd's query threads)\n"
+      "  --reader-normal    clients at SCHED_OTHER (default SCHED_IDLE, as rkgd's query threads)\n"
+      "  --wal-cap-mib N    the writer queue's log gate, as rkgd's wal-cap-mib (default 256; 0:\n"
+      "                     off, the store's own restarting checkpoints instead)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
       "  --explain          print each client query's plan on the final history\n"
       "  --unpaced          virtual clock: tick as fast as possible (throughput)\n"
@@ -94,6 +103,10 @@ Config parse(int argc, char** argv) {
       c.readerPauseMs = std::stoi(value());
     } else if (a == "--reader-nice") {
       c.readerNice = std::stoi(value());
+    } else if (a == "--reader-normal") {
+      c.readerIdle = false;
+    } else if (a == "--wal-cap-mib") {
+      c.walCapMiB = std::stoi(value());
     } else if (a == "--full-scans") {
       c.fullScans = true;
     } else if (a == "--explain") {
@@ -256,17 +269,25 @@ int main(int argc, char** argv) {
   if (temporary) fs::remove(path);
   int rc = 0;
   {
-    storage::QuadStore store(path);
+    // The store, writer queue and log gate as rkgd sets them up (server/rkgd_main.cpp).
+    storage::StoreOptions so;
+    storage::WriterQueue::Options wo;
+    wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
+    wo.maxBatch = 256;
+    if (wo.logCapPages > 0) so.checkpointRestartPages = std::numeric_limits<int>::max();
+    storage::QuadStore store(path, so);
+    storage::WriterQueue queue(store, wo);
     executor::OntologyOptions onto;
     onto.directory =
         config.ontology.empty() ? std::string(RKG_SOURCE_DIR) + "/ontology" : config.ontology;
     executor::loadOntology(store, onto);
 
-    executor::StoreEventWriter writer(store, config.mode == "group"
+    executor::StoreEventWriter writer(queue, config.mode == "group"
                                                  ? executor::StoreEventWriter::Mode::GroupCommit
                                                  : executor::StoreEventWriter::Mode::PerTick);
     bt::VirtualClock virtualClock;
     executor::ExecutorOptions options;
+    options.writerQueue = &queue;
     if (!config.paced) options.virtualClock = &virtualClock;
     const std::int64_t wallStart = std::chrono::duration_cast<std::chrono::milliseconds>(
                                        std::chrono::system_clock::now().time_since_epoch())
@@ -297,6 +318,10 @@ int main(int argc, char** argv) {
     for (int r = 0; r < config.readers; ++r) {
       clients.emplace_back([&, r] {
         setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), config.readerNice);
+        if (config.readerIdle) {
+          sched_param none{};
+          pthread_setschedparam(pthread_self(), SCHED_IDLE, &none);
+        }
         std::vector<std::uint32_t> mine;
         for (std::size_t k = static_cast<std::size_t>(r); !done; ++k) {
           std::string text = queries[k % queries.size()];
@@ -306,8 +331,8 @@ int main(int argc, char** argv) {
           const auto t0 = Clock::now();
           try {
             CountingSink sink;
-            auto snap = store.read();
-            engine.execute(snap, text, {}, sink);
+            auto snap = queue.read();  // as rkgd's queries: through the log gate
+            engine.execute(*snap, text, {}, sink);
             rows += sink.rows;
           } catch (const std::exception& e) {
             if (failures++ == 0) std::fprintf(stderr, "query failed: %s\n", e.what());
@@ -333,7 +358,7 @@ int main(int argc, char** argv) {
     const double ticksPerSecond = static_cast<double>(s.batches) / elapsed;
     std::printf(
         "executor bench: %d-node tree (%s), %s at %.0f Hz, %s commit, %d readers (pause %d ms, "
-        "nice %d%s)\n"
+        "nice %d%s%s)\n"
         "  ticks %llu in %.2f s: %.0f ticks/s, %.0f commits/s (%.1f ticks/commit), %.0f quads/s "
         "(%.1f quads/tick)\n"
         "  tick (with conceptualization) p50 %.1f us, p99 %.1f us, max %.1f us\n"
@@ -346,9 +371,9 @@ int main(int argc, char** argv) {
         "  process CPU %.2f s (%.0f%% of one core); load average %s\n",
         config.nodes, config.shape.c_str(), config.paced ? "real time" : "virtual time (unpaced)",
         config.rate, config.mode == "group" ? "group" : "per-tick", config.readers,
-        config.readerPauseMs, config.readerNice, config.fullScans ? ", full scans" : "",
-        static_cast<unsigned long long>(s.batches), elapsed, ticksPerSecond,
-        static_cast<double>(s.commits) / elapsed,
+        config.readerPauseMs, config.readerNice, config.readerIdle ? ", SCHED_IDLE" : "",
+        config.fullScans ? ", full scans" : "", static_cast<unsigned long long>(s.batches), elapsed,
+        ticksPerSecond, static_cast<double>(s.commits) / elapsed,
         s.commits ? static_cast<double>(s.batches) / static_cast<double>(s.commits) : 0.0,
         static_cast<double>(s.quads) / elapsed,
         s.batches ? static_cast<double>(s.quads) / static_cast<double>(s.batches) : 0.0,
@@ -375,6 +400,14 @@ int main(int argc, char** argv) {
         s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
         s.latencyQuantile(1.0) / 1000, queryMicros.size(), quantile(queryMicros, 0.99) / 1000,
         s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, cpu);
+    const storage::WriterQueue::GateStats gate = queue.gateStats();
+    std::printf(
+        "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s; "
+        "log %llu pages at the end\n",
+        config.walCapMiB, static_cast<unsigned long long>(gate.closes),
+        static_cast<unsigned long long>(gate.restarts),
+        static_cast<unsigned long long>(gate.timeouts), gate.pausedSeconds,
+        static_cast<unsigned long long>(store.checkpointStats().lastLogPages));
     // What each client query costs on the final history (alone, best of three).
     for (std::size_t k = 0; k < queries.size(); ++k) {
       std::string text = queries[k];
@@ -395,7 +428,8 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(answer));
       if (config.explain) std::printf("%s\n", engine.explain(store.read(), text, {}).c_str());
     }
-    if (s.batches != ticks) {
+    // Every tick, plus the halt events of the nodes running when maxTicksPerTask ends it.
+    if (s.batches < ticks) {
       std::fprintf(stderr, "expected %llu ticks, the writer committed %llu\n",
                    static_cast<unsigned long long>(ticks),
                    static_cast<unsigned long long>(s.batches));
