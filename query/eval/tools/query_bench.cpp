@@ -237,5 +237,10 @@ int main(int argc, char** argv) {
     std::printf(markdown ? "| %s | %.3f | %.3f | %.3f | |\n" : "%-40s %10.3f %10.3f %10.3f\n",
                 "geometric mean", std::exp(logSum / n), std::exp(cpuLogSum / n),
                 std::exp(minLogSum / n));
+  const storage::HotCacheStats hot = store.hotCacheStats();
+  std::fprintf(
+      stderr, "hot-range cache: %llu arrays, %.1f MiB, %llu built, %llu refused\n",
+      static_cast<unsigned long long>(hot.runs), static_cast<double>(hot.bytes) / (1 << 20),
+      static_cast<unsigned long long>(hot.builds), static_cast<unsigned long long>(hot.refused));
   return 0;
 }
