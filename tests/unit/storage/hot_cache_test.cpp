@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <random>
+#include <thread>
 
 #include "storage/bulk_loader.h"
 #include "storage/quad_store.h"
@@ -354,4 +357,50 @@ TEST(HotCache, RescanFindsWhatAFreshScanFindsInAnyKeyOrder) {
   shape.s.reset();
   shape.g = 1;
   EXPECT_FALSE(r.inMemory(shape));  // one graph of a predicate: SQLite's GSPO seek
+}
+
+TEST(HotCache, ConcurrentReadersAndAWriterSeeConsistentSnapshots) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TermId p;
+  {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    for (int i = 0; i < 50; ++i) w.insert({w.intern(ex("s" + std::to_string(i))), p, p, 0});
+    w.commit();
+  }
+  std::atomic<bool> stop{false};
+  std::atomic<int> bad{0}, scans{0};
+  std::vector<std::thread> readers;
+  for (int t = 0; t < 3; ++t)
+    readers.emplace_back([&] {
+      std::size_t last = 0;
+      while (!stop) {
+        ReadTxn r = store.read();
+        QuadPattern all;
+        all.p = p;
+        const std::size_t n = scanAll(r, all).size();
+        // Within a snapshot memory and SQLite agree; across snapshots the data only grows.
+        QuadPattern one = all;
+        one.o = p;
+        if (n != r.count(all) || n != scanAll(r, one).size() || n < last) ++bad;
+        last = n;
+        ++scans;
+      }
+    });
+  for (int i = 0; i < 40; ++i) {
+    WriteTxn w = store.write();
+    w.insert({w.intern(ex("new" + std::to_string(i))), p, p, 0});
+    w.commit();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  stop = true;
+  for (auto& t : readers) t.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_GT(scans.load(), 40);
+  ReadTxn r = store.read();
+  QuadPattern all;
+  all.p = p;
+  EXPECT_EQ(scanAll(r, all).size(), 90u);
+  EXPECT_GE(store.hotCacheStats().builds, 1u);
 }
