@@ -213,8 +213,8 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --group-commit-batch N     writes that may share one commit (default 64)
   --synchronous-full         fsync every commit (survives power loss; slower)
   --wal-cap-mib N            once the write-ahead log is this large, new queries wait (at most
-                             250 ms) for the running ones to end so that it can start over
-                             (default 256; 0: never wait, the log grows while queries overlap)
+                             2 s) for the running ones to end so that it can start over
+                             (default 1024; 0: never wait, the log grows while queries overlap)
   --log-level LEVEL          error, warn, info or debug (default info)
 
 Robot and task specification (the executor's):

@@ -40,7 +40,7 @@ struct ServerConfig {
   std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
   bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
-  int walCapMiB = 256;                   ///< wal-cap-mib: the log gate's cap (0: no gate)
+  int walCapMiB = 1024;                  ///< wal-cap-mib: the log gate's cap (0: no gate)
   std::string logLevel = "info";         ///< log-level: error, warn, info, debug
   // The executor's robot, knowledge base and schema graph. An empty directory means the
   // built-in default (the source tree's, or the installed share/rkg one).

@@ -45,7 +45,7 @@ struct Config {
   int readerPauseMs = 10;
   int readerNice = 19;     // rkgd runs its query threads at nice 19 and SCHED_IDLE
   bool readerIdle = true;  // (server/detail/query_pool.h)
-  int walCapMiB = 256;     // rkgd's default log gate (storage/writer_queue.h)
+  int walCapMiB = 1024;    // rkgd's default log gate (storage/writer_queue.h)
   bool fullScans = false;
   bool explain = false;
   bool paced = true;           // real time at `rate`; false: a virtual clock, as fast as possible
@@ -67,7 +67,7 @@ void usage() {
       "  --reader-pause-ms M  pause between a client's queries (default 10)\n"
       "  --reader-nice N    the clients' niceness (default 19, as rkgd's query threads)\n"
       "  --reader-normal    clients at SCHED_OTHER (default SCHED_IDLE, as rkgd's query threads)\n"
-      "  --wal-cap-mib N    the writer queue's log gate, as rkgd's wal-cap-mib (default 256; 0:\n"
+      "  --wal-cap-mib N    the writer queue's log gate, as rkgd's wal-cap-mib (default 1024; 0:\n"
       "                     off, the store's own restarting checkpoints instead)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
       "  --explain          print each client query's plan on the final history\n"

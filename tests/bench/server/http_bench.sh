@@ -10,7 +10,8 @@
 # Settings: DURATION (s, phase b), WRITE_SECONDS (s, phase a), READERS=32, WRITERS=1,
 # ENGINES="rkg virtuoso", DATA=/tmp/bench-data/tasks-1000 (generated when missing),
 # RKG_BUILD_DIR (default build/), RKG_BENCH_DIR (the shared kit, default ../shared/bench),
-# PORT=17990, OUT=/tmp/rkg-http-bench (JSON of every phase, logs, the table as report.md).
+# PORT=17990, OUT=/tmp/rkg-http-bench (JSON of every phase, logs, the table as report.md),
+# RKGD_ARGS (more rkgd flags, e.g. "--synchronous-full").
 # rkgd gets a 600 s query deadline, as the kit gives Virtuoso (MaxQueryExecutionTime=600).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../../.." && pwd)"
@@ -80,7 +81,7 @@ for engine in $ENGINES; do
       cp "$db.base" "$db"
       "$build/server/rkgd" --db "$db" --port "$PORT" --union-default-graph --log-level warn \
         --threads $((READERS + WRITERS + 16)) --max-concurrent-queries $((READERS + 8)) \
-        --query-timeout-ms 600000 \
+        --query-timeout-ms 600000 ${RKGD_ARGS:-} \
         > "$OUT/rkgd.log" 2>&1 &
       rpid=$!
       pids+=("$rpid")
