@@ -185,28 +185,53 @@ bool BgpScanOp::openLevel(std::size_t i) {
   return true;
 }
 
+// Extends `in` with the quad's values; false when they clash with bindings.
+[[gnu::always_inline]] inline bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q,
+                                                    const TermId* in, TermId* outRow) const {
+  std::copy(in, in + width, outRow);
+  auto put = [&](const ScanTerm& st, TermId v) {
+    if (!st.isVar) return true;
+    TermId& cell = outRow[st.slot];
+    if (cell && cell != v) return false;
+    cell = v;
+    return true;
+  };
+  if (!put(t.s, q.s) || !put(t.p, q.p) || !put(t.o, q.o)) return false;
+  if (graph_.kind == GraphSpec::Kind::Var) {
+    if (!graph_.inSet(q.g)) return false;
+    TermId& cell = outRow[graph_.slot];
+    if (cell && cell != q.g) return false;
+    cell = q.g;
+  }
+  return true;
+}
+
+// advance() for a level read from memory without ranges or graph sets: no replay, no
+// recording, few cases; inlined into next() (the general path is out of line).
+[[gnu::always_inline]] inline bool BgpScanOp::advanceHot(Level& l, const TriplePlan& t,
+                                                         TermId* outRow) {
+  storage::Quad q;
+  while (l.open) {
+    if (!l.cursor.next(q)) {
+      l.open = false;
+      return false;
+    }
+    ctx_->check();
+    if (dedupe_) {
+      if (l.hasPrev && l.prev.s == q.s && l.prev.p == q.p && l.prev.o == q.o) continue;
+      l.prev = q;
+      l.hasPrev = true;
+    }
+    if (match(t, q, l.row.data(), outRow)) return true;
+  }
+  return false;
+}
+
 // Finds the next quad of level i consistent with its row; writes the extended row.
 bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
   Level& l = levels_[i];
   const TriplePlan& t = triples_[i];
   storage::Quad q;
-  if (l.hot && t.ranges.empty() && graph_.kind != GraphSpec::Kind::Set) {
-    // From memory without ranges or graph sets: no replay, no recording, fewer cases.
-    while (l.open) {
-      if (!l.cursor.next(q)) {
-        l.open = false;
-        return false;
-      }
-      ctx_->check();
-      if (dedupe_) {
-        if (l.hasPrev && l.prev.s == q.s && l.prev.p == q.p && l.prev.o == q.o) continue;
-        l.prev = q;
-        l.hasPrev = true;
-      }
-      if (match(t, q, l.row.data(), outRow)) return true;
-    }
-    return false;
-  }
   const bool dedupe = dedupe_;
   const bool ranged = !t.ranges.empty() && !(t.o.isVar ? l.row[t.o.slot] != 0 : true);
   for (;;) {
@@ -256,30 +281,16 @@ bool BgpScanOp::advance(std::size_t i, TermId* outRow) {
   }
 }
 
-// Extends `in` with the quad's values; false when they clash with bindings.
-[[gnu::always_inline]] inline bool BgpScanOp::match(const TriplePlan& t, const storage::Quad& q,
-                                                    const TermId* in, TermId* outRow) const {
-  std::copy(in, in + width, outRow);
-  auto put = [&](const ScanTerm& st, TermId v) {
-    if (!st.isVar) return true;
-    TermId& cell = outRow[st.slot];
-    if (cell && cell != v) return false;
-    cell = v;
-    return true;
-  };
-  if (!put(t.s, q.s) || !put(t.p, q.p) || !put(t.o, q.o)) return false;
-  if (graph_.kind == GraphSpec::Kind::Var) {
-    if (!graph_.inSet(q.g)) return false;
-    TermId& cell = outRow[graph_.slot];
-    if (cell && cell != q.g) return false;
-    cell = q.g;
-  }
-  return true;
-}
-
 bool BgpScanOp::next(Batch& out) {
   out.clear();
   const std::size_t n = triples_.size();
+  auto advance = [this](std::size_t i, TermId* row) {
+    Level& l = levels_[i];
+    const TriplePlan& t = triples_[i];
+    if (l.hot && t.ranges.empty() && graph_.kind != GraphSpec::Kind::Set)
+      return advanceHot(l, t, row);
+    return this->advance(i, row);
+  };
   while (!done_ && out.rows() < goal_) {
     std::size_t i = depth_;
     if (i + 1 == n) {

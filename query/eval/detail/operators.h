@@ -205,6 +205,7 @@ class BgpScanOp final : public Operator {
   static constexpr std::size_t kCacheLimit = 1u << 18;  // quads kept per operator
   bool openLevel(std::size_t i);
   bool advance(std::size_t i, TermId* outRow);
+  bool advanceHot(Level& l, const TriplePlan& t, TermId* outRow);
   bool match(const TriplePlan& t, const storage::Quad& q, const TermId* in, TermId* outRow) const;
   std::vector<TriplePlan> triples_;
   GraphSpec graph_;
