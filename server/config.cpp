@@ -36,7 +36,8 @@ T parseNumber(std::string_view key, std::string_view v, T min, T max) {
 
 bool isBoolKey(std::string_view key) {
   return key == "read-only" || key == "union-default-graph" || key == "synchronous-full" ||
-         key == "no-robot" || key == "load-kb" || key == "no-kb" || key == "no-ontology";
+         key == "no-robot" || key == "query-nice-only" || key == "load-kb" || key == "no-kb" ||
+         key == "no-ontology";
 }
 
 double parseSpeed(std::string_view key, const std::string& v) {
@@ -78,6 +79,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.maxConcurrentQueries = parseNumber<int>(key, v, 1, 4096);
   } else if (key == "query-threads") {
     c.queryThreads = parseNumber<int>(key, v, 0, 4096);
+  } else if (key == "query-nice-only") {
+    c.queryNiceOnly = parseBool(key, v);
   } else if (key == "retry-after") {
     c.retryAfterSeconds = parseNumber<int>(key, v, 0, 3600);
   } else if (key == "threads") {
@@ -205,6 +208,8 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --max-concurrent-queries N beyond this many running queries, 503 + Retry-After (default 16)
   --query-threads N          queries that execute at once, the others wait their turn in
                              order (default 0: one per core); each runs at SCHED_IDLE
+  --query-nice-only          query threads at nice 19 instead of SCHED_IDLE (queries get more
+                             of a CPU that writes keep busy; writes wait longer for it)
   --retry-after S            the Retry-After of a 503 (default 1)
   --threads N                HTTP worker threads; each open connection holds one (default 64)
   --keep-alive-requests N    requests on one connection before it is closed (default 1000)

@@ -33,6 +33,7 @@ struct ServerConfig {
   std::uint64_t maxResultRows = 0;       ///< max-result-rows: rows per answer (0: no limit)
   int maxConcurrentQueries = 16;         ///< max-concurrent-queries: beyond, 503
   int queryThreads = 0;                  ///< query-threads: queries executing at once (0: cores)
+  bool queryNiceOnly = false;            ///< query-nice-only: nice 19, not SCHED_IDLE
   int retryAfterSeconds = 1;             ///< retry-after: Retry-After of a 503
   int threads = 64;                      ///< threads: HTTP worker threads (one per connection)
   int keepAliveRequests = 1000;          ///< keep-alive-requests: requests per connection

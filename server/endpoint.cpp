@@ -157,7 +157,7 @@ Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store,
           config.queryThreads > 0
               ? config.queryThreads
               : std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
-          kQueryNice)) {}
+          kQueryNice, !config.queryNiceOnly)) {}
 
 Endpoint::~Endpoint() = default;
 

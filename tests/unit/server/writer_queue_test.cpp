@@ -199,16 +199,24 @@ std::uint64_t logPagesAfterWritesUnderReaders(QuadStore& store, WriterQueue& q, 
 TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
   StoreOptions so;
   so.checkpointRestartPages = 1 << 30;  // the store's own restarts off: the gate's alone
+  // Without the gate the overlapping readers keep the log from ever starting over.
+  std::uint64_t ungated = 0;
+  {
+    TempStore ts(so);
+    WriterQueue q(*ts.store);
+    ungated = logPagesAfterWritesUnderReaders(*ts.store, q, 3000);
+    EXPECT_EQ(q.gateStats().closes, 0u);
+  }
   TempStore ts(so);
   WriterQueue::Options o;
   o.logCapPages = 300;
   o.retryAfter = std::chrono::milliseconds(1);
   WriterQueue q(*ts.store, o);
-  const std::uint64_t pages = logPagesAfterWritesUnderReaders(*ts.store, q, 3000);
+  const std::uint64_t gated = logPagesAfterWritesUnderReaders(*ts.store, q, 3000);
   const WriterQueue::GateStats g = q.gateStats();
   EXPECT_GT(g.restarts, 0u);
-  EXPECT_GT(g.closes, 0u);
-  // The log started over at least once: it holds fewer pages than 3000 commits wrote.
-  EXPECT_LT(pages, 3000u);
+  EXPECT_GE(g.closes, g.restarts);
+  // The log started over: it holds a fraction of what 3000 commits wrote.
+  EXPECT_LT(gated, ungated / 2) << "ungated " << ungated;
   EXPECT_EQ(ts.store->read().count(QuadPattern{}), 3000u);
 }
