@@ -28,7 +28,11 @@ struct WriterQueue::LogCopier {
     db.exec("PRAGMA synchronous=NORMAL");  // the log is synced before, the file after copying
   }
   detail::Db db;
+  int backfilled = 0;  ///< log pages copied back as of the last checkpoint
 };
+
+/// Passes copying fewer pages than this leave a tail short enough to copy holding the writer.
+constexpr int kShortTailPages = 2048;
 
 WriterQueue::WriterQueue(QuadStore& store, int maxBatch)
     : WriterQueue(store, Options{.maxBatch = maxBatch}) {}
@@ -85,9 +89,10 @@ void WriterQueue::checkLog() {
   if (restartDue()) copyCv_.notify_all();
 }
 
-bool WriterQueue::copyLog(bool holdWriter) {
+bool WriterQueue::copyLog(bool holdWriter, int* backfilledBefore, int* backfilledAfter) {
   try {
     if (!copier_) copier_ = std::make_unique<LogCopier>(store_.path());
+    if (backfilledBefore != nullptr) *backfilledBefore = copier_->backfilled;
     // Holding the writer role nothing commits while the tail is copied, so the log can be
     // copied to its end and the next write transaction starts it over.
     std::optional<WriteTxn> hold;
@@ -100,6 +105,7 @@ bool WriterQueue::copyLog(bool holdWriter) {
       if (rc == SQLITE_OK) {
         // Short: a snapshot not taken through read() still pins the log; try later.
         copied = copiedPages == logPages;
+        if (backfilledAfter != nullptr) *backfilledAfter = copiedPages;
         break;
       }
       if ((rc & 0xff) != SQLITE_BUSY) break;
@@ -107,6 +113,7 @@ bool WriterQueue::copyLog(bool holdWriter) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (hold) hold->rollback();
+    if (backfilledAfter != nullptr) copier_->backfilled = *backfilledAfter;
     return copied;
   } catch (const StorageError&) {
     copier_.reset();
@@ -249,8 +256,15 @@ void WriterQueue::copyLoop() {
     copyCv_.wait(lock, [&] { return stopping_ || restartDue(); });
     if (stopping_) return;
     lock.unlock();
-    // Most of the log, while commits go on: no snapshot pins it now (new ones wait).
-    copyLog(false);
+    // Most of the log, while commits go on: no snapshot pins it now (new ones wait). Each pass
+    // copies what was committed during the one before; stop once that is little, so that
+    // the tail copied holding the writer role (and the ticks waiting behind it) is short.
+    for (int pass = 0; pass < 8; ++pass) {
+      int before = 0, after = 0;
+      if (!copyLog(false, &before, &after)) break;
+      // (The count starts from zero again after a restart.)
+      if ((after >= before ? after - before : after) < kShortTailPages) break;
+    }
     lock.lock();
     copyCv_.wait(lock, [&] { return stopping_ || !busy_; });
     if (stopping_) return;

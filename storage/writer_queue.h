@@ -152,7 +152,8 @@ class WriterQueue {
   /// while commits go on, the tail holding the writer role), then opens the gate.
   void copyLoop();
   /// One checkpoint through the copier's connection; true when the whole log was copied.
-  bool copyLog(bool holdWriter);
+  /// Reports the log pages copied back before and after it (they count from the restart).
+  bool copyLog(bool holdWriter, int* backfilledBefore = nullptr, int* backfilledAfter = nullptr);
   void endRead(std::uint64_t epoch);
 
   QuadStore& store_;
@@ -169,6 +170,7 @@ class WriterQueue {
   std::condition_variable opened_, copyCv_;
   GateStats gate_;
   struct LogCopier;
+  friend struct LogCopier;
   std::unique_ptr<LogCopier> copier_;  ///< the connection that copies the log back
   std::deque<Item> queue_;
   bool stopping_ = false;

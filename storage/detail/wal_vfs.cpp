@@ -122,6 +122,12 @@ int walWrite(sqlite3_file* f, const void* p, int n, sqlite3_int64 off) {
 int walTruncate(sqlite3_file* f, sqlite3_int64 size) {
   WalFile* w = wal(f);
   if (int rc = w->flush(); rc != SQLITE_OK) return rc;
+  // The commit that starts a restarted log over shrinks the file to journal_size_limit. For a
+  // log of a GiB that ftruncate took ~300 ms inside the commit, with every write behind it
+  // waiting; the blocks are reused by the next cycle anyway. Frames past the log's end carry
+  // the old salt and are never read (SQLite's own default keeps the file at its size, too).
+  // Truncating to zero (a TRUNCATE checkpoint) still happens.
+  if (size > 0) return SQLITE_OK;
   return w->m()->xTruncate(w->real, size);
 }
 int walSync(sqlite3_file* f, int flags) {
