@@ -133,6 +133,18 @@ int main(int argc, char** argv) {
     std::unique_ptr<rkg::executor::Executor> executor;
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
+    // The store's hot-range cache (storage/README.md): what it holds and how often it turns over.
+    metrics.addGauge("rkg_hot_cache_bytes", "Memory held by the hot-range cache's arrays.",
+                     [&store] { return static_cast<double>(store.hotCacheStats().bytes); });
+    metrics.addGauge("rkg_hot_cache_arrays", "Arrays (one predicate in one order) held.",
+                     [&store] { return static_cast<double>(store.hotCacheStats().runs); });
+    metrics.addCounter("rkg_hot_cache_builds_total", "Arrays built.",
+                       [&store] { return static_cast<double>(store.hotCacheStats().builds); });
+    metrics.addCounter("rkg_hot_cache_resets_total",
+                       "Times a newer data version dropped the arrays.",
+                       [&store] { return static_cast<double>(store.hotCacheStats().resets); });
+    metrics.addCounter("rkg_hot_cache_refused_total", "Builds refused by the memory cap.",
+                       [&store] { return static_cast<double>(store.hotCacheStats().refused); });
     if (!config.readOnly) {
       if (!config.noOntology) {
         // The schema in its own named graph (issue 5): unchanged files write nothing.

@@ -78,6 +78,16 @@ class Concurrency(RkgdTest):
         commits = int(next(l for l in m.splitlines() if l.startswith("rkg_commits_total ")).split()[1])
         self.assertEqual(writes, 400)
         self.assertLessEqual(commits, writes)
+        # The hot-range cache's gauges (storage/README.md) are exported and agree: memory is
+        # held exactly when arrays are, and nothing was refused under the default cap.
+        text = self.server.request("GET", "/metrics").text
+
+        def metric(name):
+            return float(next(l for l in text.splitlines() if l.startswith(name + " ")).split()[1])
+
+        self.assertEqual(metric("rkg_hot_cache_arrays") == 0, metric("rkg_hot_cache_bytes") == 0)
+        self.assertEqual(metric("rkg_hot_cache_refused_total"), 0)
+        self.assertGreaterEqual(metric("rkg_hot_cache_builds_total"), metric("rkg_hot_cache_arrays"))
 
 
 if __name__ == "__main__":
