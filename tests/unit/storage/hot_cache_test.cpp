@@ -15,6 +15,7 @@
 #include "test_util.h"
 
 using namespace rkg::storage;
+using rkg::storage::testing::shapePattern;
 using rkg::storage::testing::TempDb;
 
 namespace {
@@ -146,13 +147,7 @@ TEST(HotCache, ScansFromMemoryEqualSqliteScansForEveryPattern) {
     for (unsigned mask = 0; mask < 64; ++mask) {
       for (std::size_t k = 0; k < 3; ++k) {
         const Quad& probe = d.all[(mask * 7 + k * 13) % d.all.size()];
-        QuadPattern pat;
-        if (mask & 1) pat.s = probe.s;
-        if (mask & 2) pat.p = probe.p;
-        if (mask & 4) pat.o = probe.o;
-        if (mask & 8) pat.g = probe.g;
-        pat.namedGraphsOnly = mask & 16;
-        if (mask & 32) pat.objectRange = range;
+        const QuadPattern pat = shapePattern(mask, probe, range);
         QuadCursor ch = rh.scan(pat), cc = rc.scan(pat);
         EXPECT_EQ(ch.order(), cc.order());
         EXPECT_EQ(scanAll(rh, pat), scanAll(rc, pat)) << "mask " << mask << " round " << round;

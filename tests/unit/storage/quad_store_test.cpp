@@ -12,6 +12,7 @@
 #include "test_util.h"
 
 using namespace rkg::storage;
+using rkg::storage::testing::shapePattern;
 using rkg::storage::testing::TempDb;
 
 namespace {
@@ -86,13 +87,7 @@ TEST(QuadStore, ScansMatchABruteForceFilterForEveryPattern) {
   auto range = integerIdRange(-10, 10);
   for (unsigned mask = 0; mask < 64; ++mask) {
     const Quad& probe = all[mask % all.size()];
-    QuadPattern pat;
-    if (mask & 1) pat.s = probe.s;
-    if (mask & 2) pat.p = probe.p;
-    if (mask & 4) pat.o = probe.o;
-    if (mask & 8) pat.g = probe.g;
-    pat.namedGraphsOnly = mask & 16;
-    if (mask & 32) pat.objectRange = range;
+    const QuadPattern pat = shapePattern(mask, probe, range);
     std::vector<Quad> want;
     for (const Quad& q : all) {
       if ((pat.s && q.s != *pat.s) || (pat.p && q.p != *pat.p) || (pat.o && q.o != *pat.o) ||

@@ -57,4 +57,17 @@ inline std::vector<TermQuad> allQuads(const Snapshot& txn) {
   return out;
 }
 
+/// The pattern of one of the 64 scan shapes: bit 0 binds s, 1 p, 2 o, 3 g (from `probe`),
+/// bit 4 asks for named graphs only, bit 5 restricts the object to `range`.
+inline QuadPattern shapePattern(unsigned mask, const Quad& probe, std::pair<TermId, TermId> range) {
+  QuadPattern pat;
+  if (mask & 1) pat.s = probe.s;
+  if (mask & 2) pat.p = probe.p;
+  if (mask & 4) pat.o = probe.o;
+  if (mask & 8) pat.g = probe.g;
+  pat.namedGraphsOnly = mask & 16;
+  if (mask & 32) pat.objectRange = range;
+  return pat;
+}
+
 }  // namespace rkg::storage::testing
