@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 
@@ -32,6 +33,19 @@ T parseNumber(std::string_view key, std::string_view v, T min, T max) {
     throw ConfigError(std::string(key) + ": expected a number from " + std::to_string(min) +
                       " to " + std::to_string(max) + ", got '" + std::string(v) + "'");
   return n;
+}
+
+/// `v` if it is one of `choices`, else "KEY: expected a, b or c, got 'V'".
+std::string parseChoice(std::string_view key, const std::string& v,
+                        std::initializer_list<std::string_view> choices) {
+  std::string expected;
+  std::size_t i = 0;
+  for (std::string_view c : choices) {
+    if (c == v) return v;
+    expected += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + std::string(c);
+    ++i;
+  }
+  throw ConfigError(std::string(key) + ": expected " + expected + ", got '" + v + "'");
 }
 
 bool isBoolKey(std::string_view key) {
@@ -98,9 +112,7 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
   } else if (key == "synchronous-full") {
     c.synchronousFull = parseBool(key, v);
   } else if (key == "log-level") {
-    if (v != "error" && v != "warn" && v != "info" && v != "debug")
-      throw ConfigError("log-level: expected error, warn, info or debug, got '" + v + "'");
-    c.logLevel = v;
+    c.logLevel = parseChoice(key, v, {"error", "warn", "info", "debug"});
   } else if (key == "scene") {
     c.scene = v;
   } else if (key == "scenes-dir") {
@@ -116,10 +128,7 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
   } else if (key == "no-kb") {
     c.noKb = parseBool(key, v);
   } else if (key == "specify-method") {
-    if (v != "symbolic" && v != "canonical" && v != "image" && v != "combined")
-      throw ConfigError("specify-method: expected symbolic, canonical, image or combined, got '" +
-                        v + "'");
-    c.specifyMethod = v;
+    c.specifyMethod = parseChoice(key, v, {"symbolic", "canonical", "image", "combined"});
   } else if (key == "ontology-dir") {
     c.ontologyDir = v;
   } else if (key == "no-ontology") {
