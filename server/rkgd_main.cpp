@@ -10,7 +10,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -115,9 +114,7 @@ int main(int argc, char** argv) {
     rkg::storage::WriterQueue::Options wo;
     wo.maxBatch = config.groupCommitMaxBatch;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;  // 4 KiB pages
-    // The writer queue's gate restarts the log; the background checkpointer's own restart
-    // holds the writer up to 20 ms per try while queries run, so it is left to the gate.
-    if (wo.logCapPages > 0) so.checkpointRestartPages = std::numeric_limits<int>::max();
+    rkg::storage::WriterQueue::configureStore(wo, so);
     rkg::storage::QuadStore store(config.db, so);
     rkg::storage::WriterQueue writer(store, wo);
     Metrics metrics;

@@ -11,6 +11,7 @@
 #include <exception>
 #include <functional>
 #include <future>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -72,6 +73,13 @@ class WriterQueue {
     std::chrono::milliseconds maxPause{2000};
     std::chrono::milliseconds retryAfter{200};
   };
+
+  /// Sets `store` up for a queue with `queue`'s options: with the log gate on, the background
+  /// checkpointer's own restarts are off (each try holds the writer up to 20 ms while queries
+  /// run); the gate restarts the log instead.
+  static void configureStore(const Options& queue, StoreOptions& store) {
+    if (queue.logCapPages > 0) store.checkpointRestartPages = std::numeric_limits<int>::max();
+  }
 
   /// How the log gate went (see Options::logCapPages).
   struct GateStats {

@@ -16,7 +16,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -274,7 +273,7 @@ int main(int argc, char** argv) {
     storage::WriterQueue::Options wo;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
     wo.maxBatch = 256;
-    if (wo.logCapPages > 0) so.checkpointRestartPages = std::numeric_limits<int>::max();
+    storage::WriterQueue::configureStore(wo, so);
     storage::QuadStore store(path, so);
     storage::WriterQueue queue(store, wo);
     executor::OntologyOptions onto;
