@@ -51,9 +51,15 @@ void appendHexEscape(std::string& out, unsigned char c) {
 }
 
 /// Appends s[i..] up to the next special byte; returns that byte's index (or s.size()).
+/// Eight bytes are tested per step with one branch (IRIs and strings rarely need an escape;
+/// the byte-at-a-time loop was most of the N-Triples writer's time).
 size_t copyRun(std::string& out, std::string_view s, size_t i, const std::array<bool, 256>& t) {
   size_t j = i;
-  while (j < s.size() && !t[static_cast<unsigned char>(s[j])]) ++j;
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  while (j + 8 <= s.size() && !(t[p[j]] | t[p[j + 1]] | t[p[j + 2]] | t[p[j + 3]] | t[p[j + 4]] |
+                                t[p[j + 5]] | t[p[j + 6]] | t[p[j + 7]]))
+    j += 8;
+  while (j < s.size() && !t[p[j]]) ++j;
   out.append(s.data() + i, j - i);
   return j;
 }

@@ -3,7 +3,6 @@
 #include "storage/term_id.h"
 
 #include <charconv>
-#include <cstdio>
 
 namespace rkg::storage {
 
@@ -140,17 +139,32 @@ Term inlineTerm(TermId id) {
       int y;
       unsigned m, d;
       civilFromDays(days, y, m, d);
-      char buf[40];
-      int n = std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02d:%02d:%02d", y, m, d, sod / 3600,
-                            (sod / 60) % 60, sod % 60);
-      std::string s(buf, static_cast<size_t>(n));
+      // Written by hand: snprintf cost ~3,000 instructions a term (CONSTRUCT answers
+      // decode hundreds of timestamps). Years are 0001..9999 (inlineDateTime's range).
+      char buf[24];
+      auto put = [&buf](int at, unsigned v, int width) {
+        for (int i = at + width - 1; i >= at; --i, v /= 10)
+          buf[i] = static_cast<char>('0' + v % 10);
+      };
+      put(0, static_cast<unsigned>(y), 4);
+      buf[4] = '-';
+      put(5, m, 2);
+      buf[7] = '-';
+      put(8, d, 2);
+      buf[10] = 'T';
+      put(11, static_cast<unsigned>(sod / 3600), 2);
+      buf[13] = ':';
+      put(14, static_cast<unsigned>((sod / 60) % 60), 2);
+      buf[16] = ':';
+      put(17, static_cast<unsigned>(sod % 60), 2);
+      int n = 19;
       if (fracDigits > 0) {
-        char fb[8];
-        std::snprintf(fb, sizeof fb, "%03d", frac);
-        s += '.';
-        s.append(fb, static_cast<size_t>(fracDigits));
+        buf[n++] = '.';
+        put(n, static_cast<unsigned>(frac), 3);
+        n += fracDigits;
       }
-      s += 'Z';
+      buf[n++] = 'Z';
+      std::string_view s(buf, static_cast<size_t>(n));
       return Term::literal(s, vocab::kXsdDateTime);
     }
     default:

@@ -43,7 +43,8 @@ TEST(TermId, UtcDateTimesRoundTripWithTheirFractionDigits) {
   for (const char* v :
        {"2024-03-01T08:00:00Z", "2024-03-01T08:06:30.123Z", "2024-03-01T08:06:30.1Z",
         "2024-03-01T08:06:30.10Z", "1969-12-31T23:59:59.999Z", "0001-01-01T00:00:00Z",
-        "2000-02-29T12:00:00Z"}) {
+        "2000-02-29T12:00:00Z", "9999-12-31T23:59:59.009Z", "2024-03-01T08:06:30.05Z",
+        "2024-03-01T08:06:30.000Z", "0999-10-09T09:09:09Z"}) {
     auto id = inlineId(dateTime(v).view());
     ASSERT_TRUE(id) << v;
     EXPECT_EQ(inlineTerm(*id), dateTime(v)) << v;

@@ -28,6 +28,24 @@ TEST(Term, NTriplesEscapes) {
   EXPECT_EQ(toNTriples(Term::blank("b0")), "_:b0");
 }
 
+// The escaper tests bytes eight at a time: every position of a special byte in long and
+// short values, UTF-8 around it, must still be escaped.
+TEST(Term, NTriplesEscapesASpecialByteAtAnyPosition) {
+  const std::string base = "abcdefgh\xc3\xa9ijklmnopqrstu";  // 23 bytes, one UTF-8 letter
+  for (std::size_t len :
+       {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9}, base.size()})
+    for (std::size_t at = 0; at < len; ++at) {
+      std::string v = base.substr(0, len);
+      std::string lit = v, iri = v;
+      lit[at] = '"';
+      iri[at] = '>';
+      std::string litWant = "\"" + v.substr(0, at) + "\\\"" + v.substr(at + 1) + "\"";
+      std::string iriWant = "<" + v.substr(0, at) + "\\u003E" + v.substr(at + 1) + ">";
+      EXPECT_EQ(toNTriples(Term::literal(lit)), litWant) << len << " " << at;
+      EXPECT_EQ(toNTriples(Term::iri(iri)), iriWant) << len << " " << at;
+    }
+}
+
 TEST(Term, EqualityIsExact) {
   EXPECT_NE(Term::literal("01", vocab::kXsdInteger), Term::literal("1", vocab::kXsdInteger));
   EXPECT_NE(Term::iri("x"), Term::blank("x"));
