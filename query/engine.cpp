@@ -3,7 +3,6 @@
 #include "query/engine.h"
 
 #include <algorithm>
-#include <set>
 #include <unordered_set>
 
 #include "query/algebra/algebra.h"
@@ -74,11 +73,123 @@ std::vector<std::string> templateVariables(const algebra::Query& q) {
   return out;
 }
 
+// A set of triples of ids (CONSTRUCT and DESCRIBE send each triple once): the triples in
+// one array, an open-addressing table of their positions (4 bytes a slot) to find them.
+class TripleSet {
+ public:
+  /// False when `t` was already in the set.
+  bool insert(const std::array<TermId, 3>& t) {
+    if ((triples_.size() + 1) * 2 > table_.size()) grow();
+    const std::size_t mask = table_.size() - 1;
+    std::size_t i = hash(t) & mask;
+    for (; table_[i] != 0; i = (i + 1) & mask)
+      if (triples_[table_[i] - 1] == t) return false;
+    triples_.push_back(t);
+    table_[i] = static_cast<std::uint32_t>(triples_.size());
+    return true;
+  }
+
+ private:
+  static std::size_t hash(const std::array<TermId, 3>& t) {
+    std::uint64_t h = t[0] * 0x9E3779B97F4A7C15ull;
+    h = (h ^ (h >> 29) ^ t[1]) * 0xBF58476D1CE4E5B9ull;
+    h = (h ^ (h >> 32) ^ t[2]) * 0x94D049BB133111EBull;
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+  void grow() {
+    const std::size_t n = std::max<std::size_t>(256, table_.size() * 2);
+    table_.assign(n, 0);
+    for (std::size_t j = 0; j < triples_.size(); ++j) {
+      std::size_t i = hash(triples_[j]) & (n - 1);
+      while (table_[i] != 0) i = (i + 1) & (n - 1);
+      table_[i] = static_cast<std::uint32_t>(j + 1);
+    }
+  }
+
+  std::vector<std::array<TermId, 3>> triples_;
+  std::vector<std::uint32_t> table_;  ///< 0 = empty, else position in triples_ + 1
+};
+
+// A CONSTRUCT template resolved once per query: each position is a row slot, a constant's
+// id or a blank-node label (a fresh node per solution, §16.2).
+class ConstructTemplate {
+ public:
+  ConstructTemplate(const std::vector<algebra::Triple>& triples, const eval::VariableTable& vars,
+                    eval::ExecContext& ctx)
+      : ctx_(ctx) {
+    for (const auto& t : triples) {
+      std::array<Position, 3> pos;
+      const Node* nodes[3] = {&t.s, &t.p, &t.o};
+      for (int i = 0; i < 3; ++i) {
+        const Node& n = *nodes[i];
+        if (n.isVar()) {
+          pos[i] = {Position::Slot, vars.find(n.value)};
+        } else if (n.isBlank()) {
+          auto it = std::find(labels_.begin(), labels_.end(), n.value);
+          pos[i] = {Position::Blank, static_cast<int>(it - labels_.begin())};
+          if (it == labels_.end()) labels_.push_back(n.value);
+        } else {
+          pos[i] = {Position::Constant, 0, ctx.intern(n.term())};
+        }
+      }
+      triples_.push_back(pos);
+    }
+    blankIds_.resize(labels_.size());
+  }
+
+  std::size_t size() const { return triples_.size(); }
+
+  /// Forgets the blank nodes of the previous solution.
+  void startSolution(std::uint64_t solution) {
+    solution_ = solution;
+    std::fill(blankIds_.begin(), blankIds_.end(), 0);
+  }
+
+  /// The ids of template triple `t` for `row`; false when a variable in it is unbound.
+  bool instantiate(std::size_t t, const TermId* row, std::array<TermId, 3>& ids) {
+    for (int i = 0; i < 3; ++i) {
+      const Position& p = triples_[t][i];
+      switch (p.kind) {
+        case Position::Slot:
+          ids[i] = p.index >= 0 ? row[p.index] : 0;
+          break;
+        case Position::Constant:
+          ids[i] = p.id;
+          break;
+        case Position::Blank:
+          ids[i] = blankId(p.index);
+          break;
+      }
+      if (ids[i] == 0) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Position {
+    enum Kind : std::uint8_t { Slot, Constant, Blank } kind = Slot;
+    int index = -1;  ///< row slot or label number
+    TermId id = 0;   ///< constants
+  };
+
+  TermId blankId(int label) {
+    TermId& id = blankIds_[label];
+    if (id == 0)
+      id = ctx_.intern(Term::blank("c" + std::to_string(solution_) + "_" + labels_[label]));
+    return id;
+  }
+
+  eval::ExecContext& ctx_;
+  std::vector<std::array<Position, 3>> triples_;
+  std::vector<std::string> labels_;
+  std::vector<TermId> blankIds_;
+  std::uint64_t solution_ = 0;
+};
+
 // Streams the concise bounded description of `resource` (its triples in the default graph,
 // recursively through blank-node objects).
 void describeResource(eval::ExecContext& ctx, TermId resource, std::unordered_set<TermId>& done,
-                      std::set<std::array<TermId, 3>>& sent, ResultSink& sink,
-                      std::uint64_t& rows) {
+                      TripleSet& sent, ResultSink& sink, std::uint64_t& rows) {
   if (!done.insert(resource).second || eval::isLocalId(resource)) return;
   const eval::Dataset& ds = ctx.dataset();
   std::vector<TermId> graphs;
@@ -91,7 +202,7 @@ void describeResource(eval::ExecContext& ctx, TermId resource, std::unordered_se
     graphs = {storage::kDefaultGraph};
   std::vector<TermId> blanks;
   auto emit = [&](const storage::Quad& q) {
-    if (!sent.insert({q.s, q.p, q.o}).second) return;
+    if (!sent.insert({q.s, q.p, q.o})) return;
     sink.triple(ctx.term(q.s).view(), ctx.term(q.p).view(), ctx.term(q.o).view());
     ++rows;
     if (storage::idTag(q.o) == storage::IdTag::Blank) blanks.push_back(q.o);
@@ -220,30 +331,18 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
     case ast::QueryForm::Construct: {
       st.form = QueryForm::Construct;
       sink.beginGraph();
-      std::set<std::array<TermId, 3>> sent;
+      ConstructTemplate tmpl(q.constructTemplate, plan.vars, ctx);
+      TripleSet sent;
       std::uint64_t solution = 0;
       eval::forEachSolution(plan, ctx, [&](const TermId* row) {
-        ++solution;
-        for (const auto& t : q.constructTemplate) {
-          std::array<TermId, 3> ids{};
-          bool ok = true;
-          const Node* nodes[3] = {&t.s, &t.p, &t.o};
-          for (int i = 0; i < 3 && ok; ++i) {
-            const Node& n = *nodes[i];
-            if (n.isVar()) {
-              ids[i] = row[plan.vars.find(n.value)];
-            } else if (n.isBlank()) {
-              ids[i] = ctx.intern(Term::blank("c" + std::to_string(solution) + "_" + n.value));
-            } else {
-              ids[i] = ctx.intern(n.term());
-            }
-            ok = ids[i] != 0;
-          }
-          if (!ok) continue;
+        tmpl.startSolution(++solution);
+        for (std::size_t t = 0; t < tmpl.size(); ++t) {
+          std::array<TermId, 3> ids;
+          if (!tmpl.instantiate(t, row, ids)) continue;
           const Term& s = ctx.term(ids[0]);
           const Term& p = ctx.term(ids[1]);
           if (s.isLiteral() || !p.isIri()) continue;
-          if (!sent.insert(ids).second) continue;
+          if (!sent.insert(ids)) continue;
           if (st.rows >= limit) {
             st.truncated = true;
             return false;
@@ -274,7 +373,7 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
           return true;
         });
       std::unordered_set<TermId> done;
-      std::set<std::array<TermId, 3>> sent;
+      TripleSet sent;
       for (TermId r : resources) describeResource(ctx, r, done, sent, sink, st.rows);
       sink.endGraph();
       break;

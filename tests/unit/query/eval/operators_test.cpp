@@ -2,6 +2,8 @@
 // Semantics of the evaluation operators, end to end through the engine on small stores.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "query/eval/context.h"
 #include "tests/unit/query/eval/eval_fixture.h"
 
@@ -196,6 +198,37 @@ TEST_F(OperatorsTest, AskConstructDescribe) {
   EXPECT_NE(c.triples()[0][2].value, c.triples()[2][2].value) << "fresh blank node per solution";
   CollectingSink d = run(q("DESCRIBE :a"));
   EXPECT_EQ(d.triples().size(), 3u);  // :a's two triples and the blank node's one
+}
+
+TEST_F(OperatorsTest, ConstructSendsEachTripleOnceAndSkipsInvalidOnes) {
+  std::string data = "@prefix : <http://ex/> .\n";
+  for (int i = 0; i < 600; ++i)
+    data += ":s" + std::to_string(i) + " :p " + std::to_string(i % 7) + " ; :q :t .\n";
+  data += ":s0 :label \"zero\" .\n";
+  load(data);
+  // One triple per subject: 600 distinct ones (the set grows several times).
+  CollectingSink all = run(q("CONSTRUCT { ?s :r ?o } WHERE { ?s :p ?o }"));
+  EXPECT_EQ(all.triples().size(), 600u);
+  std::set<std::string> subjects;
+  for (const auto& t : all.triples()) subjects.insert(t[0].value);
+  EXPECT_EQ(subjects.size(), 600u);
+  // Constant subject and predicate: 600 solutions give the seven values once each.
+  EXPECT_EQ(run(q("CONSTRUCT { :x :v ?o } WHERE { ?s :p ?o }")).triples().size(), 7u);
+  // An unbound variable drops the triple, not the solution's other triples; a literal
+  // subject and a non-IRI predicate are not RDF and are dropped.
+  CollectingSink mixed =
+      run(q("CONSTRUCT { ?s :l ?l . ?s :q :t . ?o :bad ?s . ?s ?o :t } "
+            "WHERE { ?s :p ?o OPTIONAL { ?s :label ?l } }"));
+  EXPECT_EQ(mixed.triples().size(), 601u);
+  // One blank label is one node within a solution and another node in the next.
+  CollectingSink blanks = run(q("CONSTRUCT { ?s :b _:n . _:n :v ?o } WHERE { ?s :p ?o }"));
+  ASSERT_EQ(blanks.triples().size(), 1200u);
+  std::set<std::string> nodes;
+  for (std::size_t i = 0; i < blanks.triples().size(); i += 2) {
+    EXPECT_EQ(blanks.triples()[i][2].value, blanks.triples()[i + 1][0].value);
+    nodes.insert(blanks.triples()[i][2].value);
+  }
+  EXPECT_EQ(nodes.size(), 600u);
 }
 
 TEST_F(OperatorsTest, DeadlineAndServiceErrors) {
