@@ -3,6 +3,7 @@
 #include "server/endpoint.h"
 
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -15,6 +16,7 @@
 #include "query/eval/context.h"
 #include "query/parse/parser.h"
 #include "query/results/format.h"
+#include "server/detail/cheap_queries.h"
 #include "server/detail/chunk_channel.h"
 #include "server/detail/query_pool.h"
 #include "server/update/update.h"
@@ -37,6 +39,52 @@ constexpr std::size_t kWholeReplyBytes = 64u << 10;
 
 /// Thrown out of a stream when the client went away, to stop producing.
 struct ClientGone {};
+
+/// A query whose last run took at most this much CPU runs on the HTTP thread, at the HTTP
+/// thread's priority: no hand-off to a query thread and back (each a wake-up of another
+/// thread, tens of microseconds here, and a SCHED_IDLE query thread waits behind any other
+/// work on its core). The bound keeps such runs too short to hold up a write.
+constexpr std::chrono::nanoseconds kCheapCpu = std::chrono::milliseconds(1);
+
+/// Thrown by an HTTP-thread run whose answer outgrows a whole reply: it runs again on the
+/// pool, which streams.
+struct ReplyTooLarge {};
+
+std::chrono::nanoseconds threadCpuTime() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
+}
+
+/// What the memo of cheap queries is keyed by: the text and the protocol dataset.
+std::uint64_t queryKey(const QueryRequest& r) {
+  std::uint64_t h = std::hash<std::string_view>{}(r.text);
+  auto mix = [&h](std::uint64_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
+  mix(r.unionDefaultGraph ? 1 : 2);
+  for (const auto& g : r.defaultGraphs) mix(std::hash<std::string>{}(g));
+  mix(3);
+  for (const auto& g : r.namedGraphs) mix(std::hash<std::string>{}(g));
+  return h;
+}
+
+/// Runs `prepared` on a snapshot taken now, writing the answer in `format` (solutions,
+/// booleans) or `syntax` (graphs) to `sink`. The snapshot ends when this returns.
+void runQuery(storage::WriterQueue& writer, PreparedQuery& prepared, const QueryLimits& limits,
+              const std::optional<query::results::Format>& format,
+              const std::optional<storage::RdfSyntax>& syntax,
+              const query::results::ChunkSink& sink) {
+  storage::WriterQueue::Read snapshot = writer.read();  // waits while the log gate is closed
+  if (format) {
+    auto out = query::results::makeWriter(*format, sink);
+    prepared.run(*snapshot, limits, out.get(), nullptr);
+  } else {
+    storage::RdfWriter out(*syntax, sink);
+    TripleSink triples = [&](const storage::TermView& s, const storage::TermView& p,
+                             const storage::TermView& o) { out.write(s, p, o); };
+    prepared.run(*snapshot, limits, nullptr, &triples);
+    out.finish();
+  }
+}
 
 constexpr std::string_view kRdfTypes[] = {"text/turtle", "application/n-triples",
                                           "application/n-quads", "application/trig"};
@@ -157,7 +205,13 @@ Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store,
           config.queryThreads > 0
               ? config.queryThreads
               : std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
-          kQueryNice, !config.queryNiceOnly)) {}
+          kQueryNice, !config.queryNiceOnly)),
+      cheap_(std::make_unique<detail::CheapQueries>()) {
+  int threads = config.queryThreads > 0
+                    ? config.queryThreads
+                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  inlineSlots_ = std::max(1, threads - 1);
+}
 
 Endpoint::~Endpoint() = default;
 
@@ -209,11 +263,16 @@ Reply Endpoint::sparql(const HttpRequest& http) {
 }
 
 Reply Endpoint::query(const QueryRequest& request) {
-  std::shared_ptr<PreparedQuery> prepared = queries_.prepare(request);
+  const std::uint64_t key = queryKey(request);
+  const std::optional<unsigned> known = cheap_->find(key);
+  std::shared_ptr<PreparedQuery> prepared =
+      known ? queries_.prepareKnown(request, static_cast<AnswerKind>(*known))
+            : queries_.prepare(request);
+  const AnswerKind kind = prepared->kind();
   Reply r;
   std::optional<query::results::Format> format;
   std::optional<storage::RdfSyntax> syntax;
-  if (prepared->kind() == AnswerKind::Graph) {
+  if (kind == AnswerKind::Graph) {
     syntax = negotiateRdf(request.accept, request.format);
     if (!syntax)
       throw ProtocolError(406,
@@ -233,46 +292,70 @@ Reply Endpoint::query(const QueryRequest& request) {
     throw ProtocolError(503, "too many queries at once; retry later",
                         {{"Retry-After", std::to_string(config_.retryAfterSeconds)}});
   }
-  // The query runs on its own thread and hands chunks over a bounded channel. The reply
-  // waits for the first chunk: a query that fails before producing one (deadline, error)
-  // still gets its status, a small answer goes out whole, a large one streams.
-  auto job = std::make_shared<QueryJob>();
-  auto handle = std::make_shared<JobHandle>(job);
   QueryLimits limits;
   if (config_.queryTimeoutMs > 0)
     limits.deadline =
         std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.queryTimeoutMs);
   limits.maxRows = config_.maxResultRows;
+
+  // A query known to be cheap runs here when a query slot is free and none waits, leaving one
+  // core to writes (at most cores - 1 such runs at once). Its answer goes out whole; one that
+  // outgrows that, or that took more than kCheapCpu, is forgotten and runs on the pool.
+  if (known) {
+    std::exception_ptr error;
+    bool tooLarge = false;
+    bool ran = pool_->tryRunHere(inlineSlots_, [&] {
+      QuerySlot slot(metrics_.queriesRunning);
+      auto cpu = threadCpuTime();
+      try {
+        runQuery(writer_, *prepared, limits, format, syntax, [&r](std::string_view chunk) {
+          if (r.body.size() + chunk.size() > kWholeReplyBytes) throw ReplyTooLarge{};
+          r.body += chunk;
+        });
+      } catch (const ReplyTooLarge&) {
+        tooLarge = true;
+      } catch (...) {
+        error = std::current_exception();
+      }
+      if (tooLarge || threadCpuTime() - cpu > kCheapCpu) cheap_->remove(key);
+    });
+    if (ran) {
+      if (error) return errorReply(error);
+      if (!tooLarge) {
+        ++metrics_.queriesHere;
+        return r;
+      }
+      r.body.clear();
+    }
+  }
+
+  // The query runs on a pool thread and hands chunks over a bounded channel. The reply
+  // waits for the first chunk: a query that fails before producing one (deadline, error)
+  // still gets its status, a small answer goes out whole, a large one streams.
+  auto job = std::make_shared<QueryJob>();
+  auto handle = std::make_shared<JobHandle>(job);
   limits.cancel = &job->channel.cancelled();
   job->slot = std::make_unique<QuerySlot>(metrics_.queriesRunning);
   // The pool's threads run at SCHED_IDLE: a heavy query mix must not starve the writer.
-  pool_->post([this, job, prepared, limits, format, syntax]() mutable {
+  pool_->post([this, job, prepared, limits, format, syntax, key, kind]() mutable {
     detail::ChunkChannel* channel = &job->channel;
-    auto sink = [channel](std::string_view chunk) { channel->push(chunk); };
     std::exception_ptr error;
-    // The snapshot starts when the query does, not while it waits its turn: snapshots stay
-    // short, so old log frames are released early.
-    std::optional<storage::WriterQueue::Read> snapshot;
+    std::size_t bytes = 0;
+    auto cpu = threadCpuTime();
     try {
       if (job->channel.cancelled()) throw detail::ChannelClosed{};
-      snapshot.emplace(writer_.read());  // waits while the log gate is closed
-      if (format) {
-        auto writer = query::results::makeWriter(*format, sink);
-        prepared->run(**snapshot, limits, writer.get(), nullptr);
-      } else {
-        storage::RdfWriter out(*syntax, sink);
-        TripleSink triples = [&](const storage::TermView& s, const storage::TermView& p,
-                                 const storage::TermView& o) { out.write(s, p, o); };
-        prepared->run(**snapshot, limits, nullptr, &triples);
-        out.finish();
-      }
+      runQuery(writer_, *prepared, limits, format, syntax, [channel, &bytes](std::string_view c) {
+        bytes += c.size();
+        channel->push(c);
+      });
+      if (threadCpuTime() - cpu <= kCheapCpu && bytes <= kWholeReplyBytes)
+        cheap_->add(key, static_cast<unsigned>(kind));
     } catch (const detail::ChannelClosed&) {
     } catch (...) {
       error = std::current_exception();
     }
-    // The read transaction and the concurrency slot end before the reply can go out: a
-    // client that got its answer may run its next query at once.
-    snapshot.reset();
+    // The read transaction (ended in runQuery) and the concurrency slot end before the reply
+    // can go out: a client that got its answer may run its next query at once.
     prepared.reset();
     job->slot.reset();
     channel->finish(error);

@@ -42,7 +42,8 @@ Reply errorReply(int status, const std::string& message);
 
 namespace detail {
 class QueryPool;
-}
+class CheapQueries;
+}  // namespace detail
 
 /// The routes of rkgd over one store. Thread-safe: the HTTP threads call it concurrently.
 class Endpoint {
@@ -88,6 +89,10 @@ class Endpoint {
   /// Query threads, kept between queries (starting a thread per query cost more than a
   /// small query itself).
   std::unique_ptr<detail::QueryPool> pool_;
+  /// The queries whose last run was cheap: they run on the HTTP thread, at most
+  /// `inlineSlots_` at once (cores - 1).
+  std::unique_ptr<detail::CheapQueries> cheap_;
+  int inlineSlots_ = 1;
 };
 
 }  // namespace rkg::server

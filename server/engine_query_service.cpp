@@ -57,6 +57,10 @@ class EngineQueryService final : public QueryService {
                                                             : AnswerKind::Graph;
     return std::make_unique<EnginePreparedQuery>(engine_, request, kind);
   }
+  std::unique_ptr<PreparedQuery> prepareKnown(const QueryRequest& request,
+                                              AnswerKind kind) override {
+    return std::make_unique<EnginePreparedQuery>(engine_, request, kind);
+  }
 
  private:
   query::QueryEngine engine_;

@@ -71,6 +71,10 @@ std::string Metrics::render() const {
       "# HELP rkg_queries_rejected_total Queries refused with 503 (too many at once).\n# TYPE "
       "rkg_queries_rejected_total counter\n";
   out += "rkg_queries_rejected_total " + std::to_string(rejectedBusy.load()) + "\n";
+  out +=
+      "# HELP rkg_queries_on_http_thread_total Queries known to be cheap, answered on the HTTP "
+      "thread without a query thread.\n# TYPE rkg_queries_on_http_thread_total counter\n";
+  out += "rkg_queries_on_http_thread_total " + std::to_string(queriesHere.load()) + "\n";
   std::lock_guard lock(callbacksMu_);
   std::vector<bool> done(callbacks_.size(), false);
   for (std::size_t i = 0; i < callbacks_.size(); ++i) {

@@ -36,6 +36,7 @@ struct Metrics {
   std::array<Histogram, kKinds> latency;
   std::atomic<std::uint64_t> rejectedBusy{0};  ///< 503s for too many concurrent queries
   std::atomic<int> queriesRunning{0};
+  std::atomic<std::uint64_t> queriesHere{0};  ///< queries run on the HTTP thread
 
   void record(Kind kind, int status, double seconds);
   /// The Prometheus text of the counters above and of every registered gauge (the server

@@ -63,6 +63,13 @@ class QueryService {
  public:
   virtual ~QueryService() = default;
   virtual std::unique_ptr<PreparedQuery> prepare(const QueryRequest& request) = 0;
+  /// The same for a query whose answer kind is known from an earlier prepare() of the same
+  /// text: a service may skip its parse (the engine parses again when the query runs).
+  virtual std::unique_ptr<PreparedQuery> prepareKnown(const QueryRequest& request,
+                                                      AnswerKind kind) {
+    (void)kind;
+    return prepare(request);
+  }
 };
 
 /// The query service of a build without the query engine: it parses (so malformed queries

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 
@@ -177,6 +178,32 @@ TEST_F(EndpointTest, QueriesInEveryFormat) {
   EXPECT_EQ(select("CONSTRUCT+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D", "text/csv").status, 406);
   EXPECT_NE(body(select("ASK+%7B%7D", "application/sparql-results+json")).find("true"),
             std::string::npos);
+}
+
+TEST_F(EndpointTest, ACheapQueryRunsOnTheCallingThreadAndALargeAnswerStillStreams) {
+  ASSERT_EQ(update("INSERT DATA { <http://a> <http://p> \"x\" }").status, 200);
+  const std::string q = "SELECT+%3Fs+%3Fo+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D";
+  const std::string one = "s,o\r\nhttp://a,x\r\n";
+  // The first runs go to a query thread (the first may be slow: statistics, caches); once a
+  // run was cheap, the next runs on the calling thread, with the same answer, whole.
+  EXPECT_EQ(body(select(q, "text/csv")), one);
+  EXPECT_EQ(body(select(q, "text/csv")), one);
+  const std::uint64_t here = metrics_.queriesHere.load();
+  Reply again = select(q, "text/csv");
+  EXPECT_FALSE(again.stream);
+  EXPECT_EQ(again.body, one);
+  EXPECT_EQ(again.contentType, "text/csv; charset=utf-8");
+  EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
+  EXPECT_EQ(select(q, "image/png").status, 406);  // negotiation still per request
+  // Its answer now outgrows a whole reply: it runs again on a query thread, complete.
+  std::string big = "INSERT DATA {";
+  for (int i = 0; i < 2000; ++i)
+    big += " <http://s" + std::to_string(i) + "> <http://p> \"" + std::string(60, 'v') + "\" .";
+  ASSERT_EQ(update(big + " }").status, 200);
+  std::string all = body(select(q, "text/csv"));
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 2002);
+  EXPECT_NE(all.find("http://s1999," + std::string(60, 'v') + "\r\n"), std::string::npos);
+  EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
 }
 
 TEST_F(EndpointTest, ErrorsCarryTheParserPosition) {

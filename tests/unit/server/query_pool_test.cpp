@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// The query pool's admission: a caller runs a task itself only when a slot is free and no
+// task waits, and a queued task starts once a caller's run has given its slot back.
+#include "server/detail/query_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
+
+#include "server/detail/cheap_queries.h"
+
+using rkg::server::detail::CheapQueries;
+using rkg::server::detail::QueryPool;
+
+namespace {
+
+TEST(QueryPool, RunsHereOnTheCallingThreadWhenASlotIsFree) {
+  QueryPool pool(2, 19);
+  std::thread::id ranOn;
+  EXPECT_TRUE(pool.tryRunHere(1, [&] { ranOn = std::this_thread::get_id(); }));
+  EXPECT_EQ(ranOn, std::this_thread::get_id());
+}
+
+TEST(QueryPool, RefusesWhenEverySlotIsBusy) {
+  QueryPool pool(1, 19);
+  std::promise<void> started, release;
+  std::shared_future<void> go = release.get_future().share();
+  pool.post([&] {
+    started.set_value();
+    go.wait();
+  });
+  started.get_future().wait();
+  bool ran = false;
+  EXPECT_FALSE(pool.tryRunHere(1, [&] { ran = true; }));
+  EXPECT_FALSE(ran);
+  release.set_value();
+}
+
+TEST(QueryPool, AtMostMaxHereRunOnCallersThreads) {
+  QueryPool pool(4, 19);
+  std::promise<void> started, release;
+  std::shared_future<void> go = release.get_future().share();
+  std::thread caller([&] {
+    EXPECT_TRUE(pool.tryRunHere(1, [&] {
+      started.set_value();
+      go.wait();
+    }));
+  });
+  started.get_future().wait();
+  EXPECT_FALSE(pool.tryRunHere(1, [] {}));  // one caller's run at a time
+  EXPECT_TRUE(pool.tryRunHere(2, [] {}));   // two allowed, and pool slots are free
+  release.set_value();
+  caller.join();
+}
+
+TEST(QueryPool, AQueuedTaskWaitsForTheSlotACallerHolds) {
+  QueryPool pool(1, 19);
+  std::promise<void> started, release;
+  std::shared_future<void> go = release.get_future().share();
+  std::atomic<bool> callerDone{false}, taskRanBeforeCallerDone{false};
+  std::promise<void> taskRan;
+  std::thread caller([&] {
+    pool.tryRunHere(1, [&] {
+      started.set_value();
+      go.wait();
+      callerDone = true;
+    });
+  });
+  started.get_future().wait();
+  pool.post([&] {
+    taskRanBeforeCallerDone = !callerDone.load();
+    taskRan.set_value();
+  });
+  // While it waits, callers may not overtake it, even with slots to spare for them.
+  EXPECT_FALSE(pool.tryRunHere(2, [] {}));
+  // Give a pool that ignored the caller's slot time to run the task too early.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  release.set_value();
+  taskRan.get_future().wait();
+  caller.join();
+  EXPECT_FALSE(taskRanBeforeCallerDone);
+}
+
+TEST(CheapQueries, RemembersTheShapeUntilRemovedOrEvicted) {
+  CheapQueries memo;
+  const std::uint64_t a = 0x123456789abcdef0ULL;
+  EXPECT_FALSE(memo.find(a));
+  memo.add(a, 2);
+  ASSERT_TRUE(memo.find(a));
+  EXPECT_EQ(*memo.find(a), 2u);
+  // A key sharing the slot evicts the first; removing a key that is not there keeps the other.
+  const std::uint64_t b = a + CheapQueries::kSlots * 8;
+  memo.add(b, 1);
+  EXPECT_FALSE(memo.find(a));
+  memo.remove(a);
+  ASSERT_TRUE(memo.find(b));
+  EXPECT_EQ(*memo.find(b), 1u);
+  memo.remove(b);
+  EXPECT_FALSE(memo.find(b));
+  // Keys whose kept bits are all zero are still told apart from an empty slot.
+  memo.add(0, 0);
+  ASSERT_TRUE(memo.find(0));
+  EXPECT_EQ(*memo.find(0), 0u);
+  EXPECT_FALSE(memo.find(CheapQueries::kSlots));
+}
+
+}  // namespace
