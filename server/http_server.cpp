@@ -4,19 +4,210 @@
 
 #include "server/task_routes.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
 #include <pthread.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 
 #include "server/log.h"
 
 namespace rkg::server {
 namespace {
+
+/// One connection's socket as httplib sees it, without the two polls httplib makes before
+/// every send and every receive: receives block (SO_RCVTIMEO slices, so that a stopping server
+/// is noticed), and what httplib writes for a response is gathered and sent once the response
+/// is complete, so a small reply is one send() of headers and body together (one segment,
+/// one wake-up of the client). Pending output also goes out before any receive (a 100
+/// Continue must reach the client before it sends the body) and when it passes kFlushBytes.
+class ConnectionStream final : public httplib::Stream {
+ public:
+  static constexpr std::size_t kFlushBytes = 64u << 10;
+  /// The receive timeout of one blocking recv(): how soon a stopping server is noticed.
+  static constexpr std::chrono::milliseconds kSlice{200};
+
+  ConnectionStream(int fd, std::chrono::milliseconds readTimeout,
+                   const std::atomic<socket_t>& listening)
+      : fd_(fd), readTimeout_(readTimeout), listening_(listening) {}
+
+  /// Waits until a request's first bytes arrive: false when the client closed the connection,
+  /// `idle` passed or the server stops.
+  bool waitForRequest(std::chrono::milliseconds idle) {
+    if (begin_ < end_) return true;
+    return fill(idle, true) > 0;
+  }
+  /// Sends what is pending; false when the client is gone.
+  bool flush() {
+    if (pending_.empty() || failed_) return !failed_;
+    bool ok = sendAll(pending_.data(), pending_.size());
+    pending_.clear();
+    return ok;
+  }
+
+  bool is_readable() const override {
+    if (begin_ < end_) return true;
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, static_cast<int>(readTimeout_.count())) > 0;
+  }
+  bool is_writable() const override { return !failed_; }
+  ssize_t read(char* ptr, size_t size) override {
+    if (begin_ == end_ && fill(readTimeout_, false) <= 0) return -1;
+    std::size_t n = std::min(size, end_ - begin_);
+    std::memcpy(ptr, in_ + begin_, n);
+    begin_ += n;
+    return static_cast<ssize_t>(n);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    if (failed_) return -1;
+    if (pending_.size() + size <= kFlushBytes) {
+      pending_.append(ptr, size);
+      return static_cast<ssize_t>(size);
+    }
+    // Large: the pending bytes and these in one call, without copying these.
+    iovec parts[2] = {{pending_.data(), pending_.size()}, {const_cast<char*>(ptr), size}};
+    bool ok = sendAll(parts, 2);
+    pending_.clear();
+    return ok ? static_cast<ssize_t>(size) : -1;
+  }
+  // httplib asks for both addresses on every request: once per connection is enough.
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    if (remotePort_ < 0) address(::getpeername, remoteIp_, remotePort_);
+    ip = remoteIp_;
+    port = remotePort_;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    if (localPort_ < 0) address(::getsockname, localIp_, localPort_);
+    ip = localIp_;
+    port = localPort_;
+  }
+  socket_t socket() const override { return fd_; }
+
+ private:
+  /// Reads into the buffer, waiting up to `timeout` (and, with `stopWatch`, giving up when
+  /// the server stops). Pending output is sent first. Returns bytes read, 0 at the end.
+  ssize_t fill(std::chrono::milliseconds timeout, bool stopWatch) {
+    if (!flush()) return -1;
+    begin_ = end_ = 0;
+    auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      ssize_t n = ::recv(fd_, in_, sizeof in_, 0);
+      if (n >= 0) {
+        end_ = static_cast<std::size_t>(n);
+        return n;
+      }
+      if (errno == EINTR) continue;
+      if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
+      if (std::chrono::steady_clock::now() >= deadline) return -1;
+      if (stopWatch && listening_ == INVALID_SOCKET) return -1;
+    }
+  }
+  bool sendAll(const char* data, std::size_t size) {
+    iovec part{const_cast<char*>(data), size};
+    return sendAll(&part, 1);
+  }
+  bool sendAll(iovec* parts, int count) {
+    while (count > 0) {
+      msghdr msg{};
+      msg.msg_iov = parts;
+      msg.msg_iovlen = static_cast<std::size_t>(count);
+      ssize_t n = ::sendmsg(fd_, &msg, MSG_NOSIGNAL);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        failed_ = true;  // gone, or the send timeout passed
+        return false;
+      }
+      auto left = static_cast<std::size_t>(n);
+      while (count > 0 && left >= parts->iov_len) {
+        left -= parts->iov_len;
+        ++parts;
+        --count;
+      }
+      if (count > 0) {
+        parts->iov_base = static_cast<char*>(parts->iov_base) + left;
+        parts->iov_len -= left;
+      }
+    }
+    return true;
+  }
+  template <class Query>
+  void address(Query query, std::string& ip, int& port) const {
+    sockaddr_storage addr{};
+    socklen_t len = sizeof addr;
+    ip.clear();
+    port = 0;
+    if (query(fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0) return;
+    char buf[INET6_ADDRSTRLEN] = {};
+    if (addr.ss_family == AF_INET) {
+      auto* a = reinterpret_cast<sockaddr_in*>(&addr);
+      ::inet_ntop(AF_INET, &a->sin_addr, buf, sizeof buf);
+      port = ntohs(a->sin_port);
+    } else if (addr.ss_family == AF_INET6) {
+      auto* a = reinterpret_cast<sockaddr_in6*>(&addr);
+      ::inet_ntop(AF_INET6, &a->sin6_addr, buf, sizeof buf);
+      port = ntohs(a->sin6_port);
+    }
+    ip = buf;
+  }
+
+  const int fd_;
+  const std::chrono::milliseconds readTimeout_;
+  const std::atomic<socket_t>& listening_;
+  char in_[16384];
+  std::size_t begin_ = 0, end_ = 0;
+  std::string pending_;
+  bool failed_ = false;
+  mutable std::string remoteIp_, localIp_;
+  mutable int remotePort_ = -1, localPort_ = -1;
+};
+
+/// The connection being served on this thread: a streamed reply sends each chunk at once
+/// (Server-Sent Events must not wait in the gathered output).
+thread_local ConnectionStream* currentConnection = nullptr;
+
+/// httplib's server with its connection loop replaced (httplib's own polls the socket before
+/// every send and receive, sends headers and body apart, and asks for both addresses on
+/// every request); parsing, routing and response writing stay httplib's.
+class Server final : public httplib::Server {
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    int one = 1;
+    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    timeval slice{
+        0, static_cast<suseconds_t>(std::chrono::microseconds(ConnectionStream::kSlice).count())};
+    setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &slice, sizeof slice);
+    timeval sendTimeout{write_timeout_sec_, static_cast<suseconds_t>(write_timeout_usec_)};
+    setsockopt(sock, SOL_SOCKET, SO_SNDTIMEO, &sendTimeout, sizeof sendTimeout);
+    auto readTimeout =
+        std::chrono::milliseconds(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000);
+    bool ret = false;
+    {
+      ConnectionStream stream(sock, readTimeout, svr_sock_);
+      currentConnection = &stream;
+      auto idle = std::chrono::milliseconds(keep_alive_timeout_sec_ * 1000);
+      for (std::size_t left = keep_alive_max_count_;
+           left > 0 && svr_sock_ != INVALID_SOCKET && stream.waitForRequest(idle); --left) {
+        bool closed = false;
+        ret = process_request(stream, left == 1, closed, nullptr);
+        if (!stream.flush() || !ret || closed) break;
+      }
+      currentConnection = nullptr;
+    }
+    ::shutdown(sock, SHUT_RDWR);
+    ::close(sock);
+    return ret;
+  }
+};
 
 HttpRequest toRequest(const httplib::Request& req) {
   HttpRequest r;
@@ -40,7 +231,10 @@ void apply(Reply reply, httplib::Response& res) {
     auto stream = std::move(reply.stream);
     res.set_chunked_content_provider(reply.contentType, [stream](size_t, httplib::DataSink& sink) {
       try {
-        stream([&](std::string_view c) { return sink.write(c.data(), c.size()); });
+        stream([&](std::string_view c) {
+          return sink.write(c.data(), c.size()) &&
+                 (currentConnection == nullptr || currentConnection->flush());
+        });
       } catch (const std::exception& e) {  // headers are gone: all we can do is cut the body
         log(LogLevel::Warn, std::string("response cut: ") + e.what());
         return false;
@@ -94,7 +288,7 @@ class NamedThreadPool final : public httplib::TaskQueue {
 }  // namespace
 
 HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
-    : config_(config), endpoint_(endpoint), http_(std::make_unique<httplib::Server>()) {
+    : config_(config), endpoint_(endpoint), http_(std::make_unique<Server>()) {
   auto& s = *http_;
   int threads = config_.threads;
   s.new_task_queue = [threads] { return new NamedThreadPool(static_cast<size_t>(threads)); };
