@@ -306,7 +306,10 @@ Reply Endpoint::query(const QueryRequest& request) {
     bool tooLarge = false;
     bool ran = pool_->tryRunHere(inlineSlots_, [&] {
       QuerySlot slot(metrics_.queriesRunning);
-      auto cpu = threadCpuTime();
+      // Wall time, which bounds the CPU time from above: the thread's CPU clock is a system
+      // call (two cost ~4 us here), the steady clock is not. A run slowed by other work is
+      // forgotten too; its next run on the pool measures its CPU time again.
+      auto start = std::chrono::steady_clock::now();
       try {
         runQuery(writer_, *prepared, limits, format, syntax, [&r](std::string_view chunk) {
           if (r.body.size() + chunk.size() > kWholeReplyBytes) throw ReplyTooLarge{};
@@ -317,7 +320,7 @@ Reply Endpoint::query(const QueryRequest& request) {
       } catch (...) {
         error = std::current_exception();
       }
-      if (tooLarge || threadCpuTime() - cpu > kCheapCpu) cheap_->remove(key);
+      if (tooLarge || std::chrono::steady_clock::now() - start > kCheapCpu) cheap_->remove(key);
     });
     if (ran) {
       if (error) return errorReply(error);

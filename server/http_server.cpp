@@ -62,6 +62,10 @@ class ConnectionStream final : public httplib::Stream {
   }
   bool is_writable() const override { return !failed_; }
   ssize_t read(char* ptr, size_t size) override {
+    if (size == 1 && begin_ < end_) {  // httplib reads the request line and headers bytewise
+      *ptr = in_[begin_++];
+      return 1;
+    }
     if (begin_ == end_ && fill(readTimeout_, false) <= 0) return -1;
     std::size_t n = std::min(size, end_ - begin_);
     std::memcpy(ptr, in_ + begin_, n);
