@@ -81,12 +81,22 @@ std::string scanSql(unsigned m, IndexOrder order, bool count) {
 }
 
 // Which hot array answers a pattern in the order its index gives: 1 (o, s, g) rows, 2 (s, o,
-// g) rows, 0 none. One graph's quads of a predicate stay with SQLite's GSPO seek.
+// g) rows, 0 none. One graph's quads of a predicate come from SQLite's GSPO range in (s, o)
+// order: the (s, o, g) array filtered by the graph gives that order, and is used when the
+// graph holds enough of the array (graphOnly, HotRun::servesGraph).
 int hotOrderFor(unsigned m) {
   if (!(m & kP)) return 0;
   if (m & kS) return 2;
   if (m & (kO | kRange)) return 1;
-  return (m & kG) ? 0 : 1;
+  return (m & kG) ? 2 : 1;
+}
+
+// The pattern binds the predicate and one graph only.
+bool graphOnly(unsigned m) { return m == (kP | kG); }
+
+// Whether `run` answers the pattern (a graph-only scan needs the graph's share).
+bool runServes(const HotRun& run, const QuadPattern& q, unsigned m) {
+  return !graphOnly(m) || run.servesGraph(*q.g);
 }
 
 using I64 = std::int64_t;
@@ -107,7 +117,7 @@ const HotRow* gallop(const HotRow* b, const HotRow* e, F below) {
 
 // The key the first search of a pattern is on (the array's first column), if any.
 std::optional<I64> hotKey(const HotRun& run, const QuadPattern& q, unsigned m) {
-  if (run.bySubject) return toSql(*q.s);
+  if (run.bySubject) return q.s ? std::optional<I64>(toSql(*q.s)) : std::nullopt;
   if (m & kO) return toSql(*q.o);
   if (m & kRange) return toSql(q.objectRange->first);
   return std::nullopt;
@@ -131,6 +141,7 @@ std::pair<const HotRow*, const HotRow*> hotBounds(const HotRun& run, const QuadP
   const TermId first = q.objectRange ? q.objectRange->first : 0;
   const TermId second = q.objectRange ? q.objectRange->second : 0;
   if (run.bySubject) {
+    if (!q.s) return {b, e};  // one graph's quads: the whole array, filtered by the cursor
     onA(toSql(*q.s), toSql(*q.s));
     if (m & kO)
       onB(toSql(*q.o), toSql(*q.o));
@@ -445,13 +456,16 @@ void Connection::refreshHot() {
   if (auto v = hotCache->view(*version)) hot_ = std::move(v);
 }
 
-bool Connection::hasHot(TermId p, bool bySubject) {
+bool Connection::hasHot(TermId p, bool bySubject, std::optional<TermId> onlyGraph) {
   if (!hotCache || !version) return false;
   if (hotCache->epoch() != hotEpoch_) refreshHot();
   const std::uint64_t key = HotCache::key(p, bySubject);
   if (!hot_) return false;
-  if (hot_->runs.count(key)) return true;
-  return hot_->runs.count(key ^ 1) && hotCache->derivable(*version, key);
+  // The other order holds the same quads, so it answers for the graph's share too.
+  auto serves = [&](const HotRun& run) { return !onlyGraph || run.servesGraph(*onlyGraph); };
+  if (auto it = hot_->runs.find(key); it != hot_->runs.end()) return serves(*it->second);
+  auto twin = hot_->runs.find(key ^ 1);
+  return twin != hot_->runs.end() && serves(*twin->second) && hotCache->derivable(*version, key);
 }
 
 const HotRun* Connection::hotRun(TermId p, bool bySubject) {
@@ -502,6 +516,7 @@ std::shared_ptr<const HotRun> Connection::buildHot(TermId p, bool bySubject, std
     if (other->rows.size() * sizeof(HotRow) > budget) return nullptr;
     rows.reserve(other->rows.size());
     for (const HotRow& r : other->rows) rows.push_back({r.b, r.a, r.g});
+    run->graphRows = other->graphRows;
   } else {
     // One pass over the predicate's POSG range: rows come as (o, s, g) in index order.
     Stmt st(db.get(), "SELECT o, s, g FROM quads INDEXED BY q_posg WHERE p=?1");
@@ -512,6 +527,10 @@ std::shared_ptr<const HotRun> Connection::buildHot(TermId p, bool bySubject, std
     }
     if (bySubject)
       for (HotRow& r : rows) std::swap(r.a, r.b);
+    std::unordered_map<TermId, std::uint64_t> perGraph;
+    for (const HotRow& r : rows) ++perGraph[r.g];
+    run->graphRows.assign(perGraph.begin(), perGraph.end());
+    std::sort(run->graphRows.begin(), run->graphRows.end());
   }
   if (bySubject || other)
     std::sort(rows.begin(), rows.end(), [](const HotRow& x, const HotRow& y) {
@@ -803,7 +822,8 @@ void Snapshot::rescan(QuadCursor& c, const QuadPattern& pattern) const { open(c,
 
 void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
   unsigned mask = detail::maskOf(pattern);
-  if (c.hot_ && c.mask_ == mask && c.p_ == *pattern.p) {
+  if (c.hot_ && c.mask_ == mask && c.p_ == *pattern.p &&
+      detail::runServes(*c.run_, pattern, mask)) {
     // A probe of the same shape: same array (arrays stay for the snapshot), same order; the
     // search goes on from the last one when the key did not go down.
     const detail::HotRun& run = *c.run_;
@@ -818,7 +838,8 @@ void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
   }
   IndexOrder order = detail::indexFor(mask);
   if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
-    if (const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2)) {
+    const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2);
+    if (run && detail::runServes(*run, pattern, mask)) {
       auto key = detail::hotKey(*run, pattern, mask);
       const detail::HotRow* from =
           c.hot_ && c.run_ == run && key && c.seekPos_ && *key >= c.seekKey_ ? c.seekPos_ : nullptr;
@@ -854,13 +875,16 @@ void Snapshot::open(QuadCursor& c, const QuadPattern& pattern) const {
 bool Snapshot::inMemory(const QuadPattern& pattern) const {
   unsigned mask = detail::maskOf(pattern);
   int ho = detail::hotOrderFor(mask);
-  return ho && conn_->version && conn_->hasHot(*pattern.p, ho == 2);
+  return ho && conn_->version &&
+         conn_->hasHot(*pattern.p, ho == 2,
+                       detail::graphOnly(mask) ? pattern.g : std::optional<TermId>());
 }
 
 std::uint64_t Snapshot::count(const QuadPattern& pattern, std::uint64_t cap) const {
   unsigned mask = detail::maskOf(pattern);
   if (int ho = detail::hotOrderFor(mask); ho && conn_->version) {
-    if (const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2)) {
+    const detail::HotRun* run = conn_->hotRun(*pattern.p, ho == 2);
+    if (run && detail::runServes(*run, pattern, mask)) {
       auto [b, e] = detail::hotBounds(*run, pattern, mask);
       if (!pattern.g && !(mask & detail::kNamed))
         return std::min<std::uint64_t>(cap, static_cast<std::uint64_t>(e - b));

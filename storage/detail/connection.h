@@ -2,6 +2,7 @@
 // One SQLite connection with its prepared statements and term caches, and the pool of them.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <thread>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "storage/detail/sqlite.h"
@@ -29,7 +31,21 @@ struct HotRun {
   TermId p = 0;
   bool bySubject = false;  ///< rows are (s, o, g); else (o, s, g)
   std::vector<HotRow> rows;
-  std::size_t bytes() const { return rows.capacity() * sizeof(HotRow) + sizeof(HotRun); }
+  /// (graph, rows of it), sorted by graph.
+  std::vector<std::pair<TermId, std::uint64_t>> graphRows;
+  std::size_t bytes() const {
+    return rows.capacity() * sizeof(HotRow) + graphRows.capacity() * sizeof(graphRows[0]) +
+           sizeof(HotRun);
+  }
+  /// Whether a scan of graph `g` alone (nothing else bound) reads this array rather than
+  /// SQLite's GSPO range of the graph: an array row filtered out costs a few instructions, a
+  /// quad from SQLite ~1,000, so the graph must hold at least 1/16 of the array.
+  bool servesGraph(TermId g) const {
+    auto it = std::lower_bound(graphRows.begin(), graphRows.end(), g,
+                               [](const auto& e, TermId x) { return e.first < x; });
+    const std::uint64_t n = it != graphRows.end() && it->first == g ? it->second : 0;
+    return n > 0 && n * 16 >= rows.size();
+  }
 };
 
 /// The arrays of one data version (immutable once published; a build publishes a copy).
@@ -142,8 +158,9 @@ class Connection {
   /// The hot array of `p` in the given order if there is one for this snapshot (building
   /// it when the cache asks for it); else null and the caller scans SQLite.
   const HotRun* hotRun(TermId p, bool bySubject);
-  /// Whether that array is there (never builds).
-  bool hasHot(TermId p, bool bySubject);
+  /// Whether that array is there (never builds); with `onlyGraph`, whether it also serves a
+  /// scan of that graph alone (HotRun::servesGraph).
+  bool hasHot(TermId p, bool bySubject, std::optional<TermId> onlyGraph = std::nullopt);
   /// Scan cost of a SQLite cursor for the hot array `key`.
   void addDemand(std::uint64_t key, std::uint64_t units) { demand_[key].pending += units; }
   HotCache* hotCache = nullptr;

@@ -197,6 +197,87 @@ TEST(HotCache, BuiltOnceScansCostHalfOfWhatThePredicateHolds) {
   EXPECT_EQ(scanAll(r, pat).size(), 10u);
 }
 
+// A store written by small transactions only (SPARQL updates into the default graph) has no
+// per-predicate statistics, and a query without the union default graph scans (p, g=0):
+// that shape reads the (s, o, g) array once its demand is met (4,803 units a scan, the
+// 16,384-unit minimum passed during the fourth).
+TEST(HotCache, DefaultGraphScansOfAPredicateGetAnArrayWithoutStatistics) {
+  TempDb db;
+  QuadStore store(db.path());
+  TermId p = 0;
+  for (int batch = 0; batch < 48; ++batch) {
+    WriteTxn w = store.write();
+    p = w.intern(ex("p"));
+    for (int i = 0; i < 100; ++i)
+      w.insert({w.intern(ex("s" + std::to_string(batch * 100 + i))), p,
+                w.intern(Term::literal(std::to_string(i))), kDefaultGraph});
+    w.commit();
+  }
+  QuadPattern pat;
+  pat.p = p;
+  pat.g = kDefaultGraph;
+  std::vector<Quad> first;
+  for (int i = 0; i < 8; ++i) {
+    ReadTxn r = store.read();
+    std::vector<Quad> got = scanAll(r, pat);
+    EXPECT_EQ(got.size(), 4800u) << i;
+    if (i == 0) first = got;
+    EXPECT_EQ(got, first) << i;  // memory and SQLite give the same quads in the same order
+  }
+  EXPECT_EQ(store.hotCacheStats().builds, 1u);
+  ReadTxn r = store.read();
+  EXPECT_TRUE(r.inMemory(pat));
+  EXPECT_TRUE(r.scan(pat).inMemory());
+}
+
+// One graph's quads of a predicate come from the array only when that graph holds at least
+// 1/16 of it; a small graph keeps SQLite's seek. Both agree with a store without arrays.
+TEST(HotCache, OneGraphScansUseTheArrayOnlyForALargeShareOfIt) {
+  TempDb a, b;
+  QuadStore hot(a.path(), eager()), cold(b.path(), noCache());
+  TermId p = 0, big = 0, small = 0;
+  for (QuadStore* store : {&hot, &cold}) {
+    WriteTxn w = store->write();
+    p = w.intern(ex("p"));
+    big = w.intern(ex("big"));
+    small = w.intern(ex("small"));
+    for (int i = 0; i < 1600; ++i)
+      w.insert({w.intern(ex("s" + std::to_string(i % 400))), p,
+                w.intern(ex("o" + std::to_string(i))), big});
+    for (int i = 0; i < 50; ++i)
+      w.insert(
+          {w.intern(ex("s" + std::to_string(i))), p, w.intern(ex("x" + std::to_string(i))), small});
+    w.commit();
+  }
+  QuadPattern all, inBig, inSmall;
+  all.p = inBig.p = inSmall.p = p;
+  inBig.g = big;
+  inSmall.g = small;
+  {
+    ReadTxn r = hot.read();
+    scanAll(r, all);
+    scanAll(r, inBig);  // demand for the (s, o, g) array
+  }
+  ReadTxn rh = hot.read(), rc = cold.read();
+  EXPECT_TRUE(rh.scan(inBig).inMemory());  // built by this first scan (the demand was met)
+  EXPECT_FALSE(rh.scan(inSmall).inMemory());
+  EXPECT_TRUE(rh.inMemory(inBig));
+  EXPECT_FALSE(rh.inMemory(inSmall));
+  for (const QuadPattern& pat : {inBig, inSmall}) {
+    EXPECT_EQ(scanAll(rh, pat), scanAll(rc, pat));
+    EXPECT_EQ(rh.count(pat), rc.count(pat));
+    EXPECT_EQ(rh.count(pat, 7), rc.count(pat, 7));
+  }
+  EXPECT_EQ(scanAll(rh, inBig).size(), 1600u);
+  EXPECT_EQ(scanAll(rh, inSmall).size(), 50u);
+  // A cursor reused from the large graph to the small one leaves memory, and comes back.
+  QuadCursor c = rh.scan(inBig);
+  rh.rescan(c, inSmall);
+  EXPECT_FALSE(c.inMemory());
+  rh.rescan(c, inBig);
+  EXPECT_TRUE(c.inMemory());
+}
+
 TEST(HotCache, WritesMoveSnapshotsOffTheOldArraysButOldSnapshotsKeepTheirData) {
   TempDb db;
   QuadStore store(db.path(), eager());
