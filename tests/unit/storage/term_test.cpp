@@ -28,22 +28,59 @@ TEST(Term, NTriplesEscapes) {
   EXPECT_EQ(toNTriples(Term::blank("b0")), "_:b0");
 }
 
-// The escaper tests bytes eight at a time: every position of a special byte in long and
-// short values, UTF-8 around it, must still be escaped.
-TEST(Term, NTriplesEscapesASpecialByteAtAnyPosition) {
-  const std::string base = "abcdefgh\xc3\xa9ijklmnopqrstu";  // 23 bytes, one UTF-8 letter
-  for (std::size_t len :
-       {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9}, base.size()})
-    for (std::size_t at = 0; at < len; ++at) {
-      std::string v = base.substr(0, len);
-      std::string lit = v, iri = v;
-      lit[at] = '"';
-      iri[at] = '>';
-      std::string litWant = "\"" + v.substr(0, at) + "\\\"" + v.substr(at + 1) + "\"";
-      std::string iriWant = "<" + v.substr(0, at) + "\\u003E" + v.substr(at + 1) + ">";
-      EXPECT_EQ(toNTriples(Term::literal(lit)), litWant) << len << " " << at;
-      EXPECT_EQ(toNTriples(Term::iri(iri)), iriWant) << len << " " << at;
-    }
+// The escaper tests eight bytes at a time, then single bytes: every byte value at every position
+// of values shorter and longer than a block must come out as the N-Triples rules say.
+namespace {
+
+std::string hexEscape(unsigned char c) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  return std::string("\\u00") + kHex[c >> 4] + kHex[c & 0xf];
+}
+
+std::string literalEscape(unsigned char c) {
+  switch (c) {
+    case '"':
+      return "\\\"";
+    case '\\':
+      return "\\\\";
+    case '\n':
+      return "\\n";
+    case '\r':
+      return "\\r";
+    case '\t':
+      return "\\t";
+    case '\b':
+      return "\\b";
+    case '\f':
+      return "\\f";
+  }
+  return c < 0x20 || c == 0x7f ? hexEscape(c) : std::string(1, static_cast<char>(c));
+}
+
+std::string iriEscape(unsigned char c) {
+  return c <= 0x20 || std::string_view("<>\"{}|^`\\").find(static_cast<char>(c)) !=
+                          std::string_view::npos
+             ? hexEscape(c)
+             : std::string(1, static_cast<char>(c));
+}
+
+}  // namespace
+
+TEST(Term, NTriplesEscapesEveryByteAtAnyPosition) {
+  const std::string base = "http://example.org/kgr#task_00007_\xc3\xa9_events";  // 43 bytes
+  for (std::size_t len : {1u, 7u, 8u, 9u, 15u, 16u, 17u, 33u, 43u})
+    for (std::size_t at = 0; at < len; ++at)
+      for (int c = 0; c < 256; ++c) {
+        const std::string v = base.substr(0, len);
+        std::string w = v;
+        w[at] = static_cast<char>(c);
+        const auto u = static_cast<unsigned char>(c);
+        std::string head = v.substr(0, at), tail = v.substr(at + 1);
+        ASSERT_EQ(toNTriples(Term::literal(w)), "\"" + head + literalEscape(u) + tail + "\"")
+            << len << " " << at << " " << c;
+        ASSERT_EQ(toNTriples(Term::iri(w)), "<" + head + iriEscape(u) + tail + ">")
+            << len << " " << at << " " << c;
+      }
 }
 
 TEST(Term, EqualityIsExact) {
