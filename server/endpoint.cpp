@@ -45,6 +45,11 @@ struct ClientGone {};
 /// thread, tens of microseconds here, and a SCHED_IDLE query thread waits behind any other
 /// work on its core). The bound keeps such runs too short to hold up a write.
 constexpr std::chrono::nanoseconds kCheapCpu = std::chrono::milliseconds(1);
+/// An HTTP-thread run is judged by wall time (the thread's CPU clock is a system call, two
+/// cost ~4 us here; the steady clock is not), which also counts time other threads had the
+/// core: past this (a scheduler tick of other work on top of kCheapCpu) it is forgotten, and
+/// its next run, on the pool, measures its CPU time again.
+constexpr std::chrono::nanoseconds kCheapWall = std::chrono::milliseconds(4);
 
 /// Thrown by an HTTP-thread run whose answer outgrows a whole reply: it runs again on the
 /// pool, which streams.
@@ -298,17 +303,15 @@ Reply Endpoint::query(const QueryRequest& request) {
         std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.queryTimeoutMs);
   limits.maxRows = config_.maxResultRows;
 
-  // A query known to be cheap runs here when a query slot is free and none waits, leaving one
-  // core to writes (at most cores - 1 such runs at once). Its answer goes out whole; one that
-  // outgrows that, or that took more than kCheapCpu, is forgotten and runs on the pool.
+  // A query known to be cheap runs here, past the queries waiting for a query thread (it
+  // delays them by about kCheapCpu at most), at most cores - 1 at once so that one core stays
+  // for writes. Its answer goes out whole; a run that outgrows that, or that took more than
+  // kCheapWall, is forgotten (the first runs again on the pool).
   if (known) {
     std::exception_ptr error;
     bool tooLarge = false;
     bool ran = pool_->tryRunHere(inlineSlots_, [&] {
       QuerySlot slot(metrics_.queriesRunning);
-      // Wall time, which bounds the CPU time from above: the thread's CPU clock is a system
-      // call (two cost ~4 us here), the steady clock is not. A run slowed by other work is
-      // forgotten too; its next run on the pool measures its CPU time again.
       auto start = std::chrono::steady_clock::now();
       try {
         runQuery(writer_, *prepared, limits, format, syntax, [&r](std::string_view chunk) {
@@ -320,7 +323,7 @@ Reply Endpoint::query(const QueryRequest& request) {
       } catch (...) {
         error = std::current_exception();
       }
-      if (tooLarge || std::chrono::steady_clock::now() - start > kCheapCpu) cheap_->remove(key);
+      if (tooLarge || std::chrono::steady_clock::now() - start > kCheapWall) cheap_->remove(key);
     });
     if (ran) {
       if (error) return errorReply(error);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Persistent low-priority threads that run queries, so a query costs no thread start; at most
-// as many run at once as the pool has threads (the rest wait in order). A caller may run a
-// query on its own thread instead when a slot is free and nobody waits.
+// as many run at once as the pool has threads (the rest wait in order). Beside them, a bounded
+// number of short queries may run on their callers' threads.
 #pragma once
 
 #include <pthread.h>
@@ -10,6 +10,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -40,33 +41,25 @@ class QueryPool {
   QueryPool(const QueryPool&) = delete;
   QueryPool& operator=(const QueryPool&) = delete;
 
-  /// Runs `task` on the calling thread, at the caller's priority, when fewer than maxThreads
-  /// tasks run (here and on the pool), fewer than `maxHere` run on callers' threads and no
-  /// task waits; false (and nothing run) otherwise. The run holds a pool slot, so a queued
-  /// task starts only once it has ended.
+  /// Runs `task` on the calling thread, at the caller's priority, unless `maxHere` tasks are
+  /// running that way already (then false, and nothing run). For short tasks only: they pass
+  /// the tasks waiting for a pool thread and take no pool slot.
   template <class Task>
   bool tryRunHere(int maxHere, Task&& task) {
-    {
-      std::lock_guard lock(mu_);
-      if (!tasks_.empty() || busy_ >= maxThreads_ || here_ >= maxHere) return false;
-      ++busy_;
-      ++here_;
+    if (here_.fetch_add(1, std::memory_order_acquire) >= maxHere) {
+      here_.fetch_sub(1, std::memory_order_release);
+      return false;
     }
     struct Release {
-      QueryPool& pool;
-      ~Release() {
-        std::lock_guard lock(pool.mu_);
-        --pool.busy_;
-        --pool.here_;
-        if (!pool.tasks_.empty()) pool.cv_.notify_one();
-      }
-    } release{*this};
+      std::atomic<int>& here;
+      ~Release() { here.fetch_sub(1, std::memory_order_release); }
+    } release{here_};
     task();
     return true;
   }
 
-  /// Queues `task`; an idle thread takes it once a slot is free, or a new thread while fewer
-  /// than maxThreads exist (beyond, the task waits: callers bound concurrency themselves).
+  /// Queues `task`; an idle thread takes it, or a new one while fewer than maxThreads exist
+  /// (beyond, the task waits for a thread: callers bound concurrency themselves).
   void post(std::function<void()> task) {
     std::unique_lock lock(mu_);
     tasks_.push_back(std::move(task));
@@ -90,18 +83,14 @@ class QueryPool {
     std::unique_lock lock(mu_);
     for (;;) {
       ++idle_;
-      cv_.wait(lock, [&] { return stop_ || (!tasks_.empty() && busy_ < maxThreads_); });
+      cv_.wait(lock, [&] { return stop_ || !tasks_.empty(); });
       --idle_;
       if (tasks_.empty()) return;  // stopping
       auto task = std::move(tasks_.front());
       tasks_.pop_front();
-      ++busy_;
       lock.unlock();
       task();
       lock.lock();
-      --busy_;
-      // A task that waited for this slot while callers' runs held the others.
-      if (!tasks_.empty()) cv_.notify_one();
     }
   }
 
@@ -113,9 +102,8 @@ class QueryPool {
   std::deque<std::function<void()>> tasks_;
   std::vector<std::thread> threads_;
   int idle_ = 0;
-  int busy_ = 0;  ///< tasks running, on pool threads and on callers' (tryRunHere)
-  int here_ = 0;  ///< of those, on callers' threads
   bool stop_ = false;
+  std::atomic<int> here_{0};  ///< tasks running on callers' threads (tryRunHere)
 };
 
 }  // namespace rkg::server::detail

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The query pool's admission: a caller runs a task itself only when a slot is free and no
-// task waits, and a queued task starts once a caller's run has given its slot back.
+// The query pool's express lane: a bounded number of tasks run on their callers' threads,
+// whatever the pool threads are doing; and the memo of cheap queries.
 #include "server/detail/query_pool.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <future>
 #include <thread>
 
@@ -24,7 +23,7 @@ TEST(QueryPool, RunsHereOnTheCallingThreadWhenASlotIsFree) {
   EXPECT_EQ(ranOn, std::this_thread::get_id());
 }
 
-TEST(QueryPool, RefusesWhenEverySlotIsBusy) {
+TEST(QueryPool, RunsHereWhileEveryPoolThreadIsBusyAndTasksWait) {
   QueryPool pool(1, 19);
   std::promise<void> started, release;
   std::shared_future<void> go = release.get_future().share();
@@ -33,9 +32,12 @@ TEST(QueryPool, RefusesWhenEverySlotIsBusy) {
     go.wait();
   });
   started.get_future().wait();
-  bool ran = false;
-  EXPECT_FALSE(pool.tryRunHere(1, [&] { ran = true; }));
-  EXPECT_FALSE(ran);
+  std::atomic<bool> queuedRan{false};
+  pool.post([&] { queuedRan = true; });  // waits for the only pool thread
+  std::thread::id ranOn;
+  EXPECT_TRUE(pool.tryRunHere(1, [&] { ranOn = std::this_thread::get_id(); }));
+  EXPECT_EQ(ranOn, std::this_thread::get_id());
+  EXPECT_FALSE(queuedRan);  // the pool thread is still held: the run passed the queue
   release.set_value();
 }
 
@@ -50,38 +52,14 @@ TEST(QueryPool, AtMostMaxHereRunOnCallersThreads) {
     }));
   });
   started.get_future().wait();
-  EXPECT_FALSE(pool.tryRunHere(1, [] {}));  // one caller's run at a time
-  EXPECT_TRUE(pool.tryRunHere(2, [] {}));   // two allowed, and pool slots are free
+  bool ran = false;
+  EXPECT_FALSE(pool.tryRunHere(1, [&] { ran = true; }));  // one caller's run at a time
+  EXPECT_FALSE(ran);
+  EXPECT_TRUE(pool.tryRunHere(2, [&] { ran = true; }));  // two allowed
+  EXPECT_TRUE(ran);
   release.set_value();
   caller.join();
-}
-
-TEST(QueryPool, AQueuedTaskWaitsForTheSlotACallerHolds) {
-  QueryPool pool(1, 19);
-  std::promise<void> started, release;
-  std::shared_future<void> go = release.get_future().share();
-  std::atomic<bool> callerDone{false}, taskRanBeforeCallerDone{false};
-  std::promise<void> taskRan;
-  std::thread caller([&] {
-    pool.tryRunHere(1, [&] {
-      started.set_value();
-      go.wait();
-      callerDone = true;
-    });
-  });
-  started.get_future().wait();
-  pool.post([&] {
-    taskRanBeforeCallerDone = !callerDone.load();
-    taskRan.set_value();
-  });
-  // While it waits, callers may not overtake it, even with slots to spare for them.
-  EXPECT_FALSE(pool.tryRunHere(2, [] {}));
-  // Give a pool that ignored the caller's slot time to run the task too early.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  release.set_value();
-  taskRan.get_future().wait();
-  caller.join();
-  EXPECT_FALSE(taskRanBeforeCallerDone);
+  EXPECT_TRUE(pool.tryRunHere(1, [] {}));  // the slot is free again
 }
 
 TEST(CheapQueries, RemembersTheShapeUntilRemovedOrEvicted) {
