@@ -343,8 +343,8 @@ void Executor::failInterrupted() {
   });
 }
 
-void Executor::start() {
-  if (thread_.joinable()) return;
+bool Executor::start() {
+  if (thread_.joinable()) return false;
   stopping_ = false;
   failInterrupted();
   thread_ = std::thread([this] {
@@ -362,6 +362,9 @@ void Executor::start() {
       woken_ = false;
     }
   });
+  const bool paced = options_.virtualClock == nullptr || options_.pace > 0;
+  return paced && options_.realtimePriority > 0 &&
+         storage::setRealtimePriority(thread_.native_handle(), options_.realtimePriority);
 }
 
 void Executor::stop() {

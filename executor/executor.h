@@ -50,6 +50,10 @@ struct ExecutorOptions {
   /// specified tree, the experience) go through it. Null: QuadStore::write() directly. Tick
   /// events go through the EventWriter (a StoreEventWriter over the same queue in rkgd).
   storage::WriterQueue* writerQueue = nullptr;
+  /// The executor thread's SCHED_FIFO priority while it ticks in real time (0: the normal
+  /// class; unpaced virtual time always runs in it), so a tick due is not held up by
+  /// queries until the scheduler's next tick.
+  int realtimePriority = 0;
 };
 
 /// Something that happened to a task, for subscribers (SSE).
@@ -106,8 +110,10 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   /// Starts the executor thread, which runs queued tasks one after another. Tasks a previous
-  /// process left kgs:Executing are first marked kgs:Failed.
-  void start();
+  /// process left kgs:Executing are first marked kgs:Failed. True when the thread runs at
+  /// options.realtimePriority (false when that is 0, unpaced, already started, or the process
+  /// may not).
+  bool start();
   /// Cancels the running task (state kgs:Cancelled) and joins the thread.
   void stop();
   /// Pulls the oldest queued task and runs it to its end on the calling thread; false if no

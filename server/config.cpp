@@ -109,6 +109,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
   } else if (key == "wal-cap-mib") {
     c.walCapMiB = parseNumber<int>(key, v, 0, 1 << 20);
+  } else if (key == "realtime-priority") {
+    c.realtimePriority = parseNumber<int>(key, v, 0, 99);
   } else if (key == "synchronous-full") {
     c.synchronousFull = parseBool(key, v);
   } else if (key == "log-level") {
@@ -229,6 +231,12 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --wal-cap-mib N            once the write-ahead log is this large, new queries wait (at most
                              2 s) for the running ones to end so that it can start over
                              (default 1024; 0: never wait, the log grows while queries overlap)
+  --realtime-priority N      the writer thread and the executor thread (while it ticks in real
+                             time) run in the SCHED_FIFO class at this priority, so that a
+                             write or a tick due is not held up by queries (default 5; 0: the
+                             normal class). Needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least
+                             N (LimitRTPRIO= in the systemd unit); without, a warning and the
+                             normal class
   --log-level LEVEL          error, warn, info or debug (default info)
 
 Robot and task specification (the executor's):

@@ -42,7 +42,8 @@ struct ServerConfig {
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
   bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
   int walCapMiB = 1024;                  ///< wal-cap-mib: the log gate's cap (0: no gate)
-  std::string logLevel = "info";         ///< log-level: error, warn, info, debug
+  int realtimePriority = 5;       ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)
+  std::string logLevel = "info";  ///< log-level: error, warn, info, debug
   // The executor's robot, knowledge base and schema graph. An empty directory means the
   // built-in default (the source tree's, or the installed share/rkg one).
   std::string scene = "marker_pen.json";   ///< scene: default simulator scene of a task

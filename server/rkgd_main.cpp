@@ -114,9 +114,14 @@ int main(int argc, char** argv) {
     rkg::storage::WriterQueue::Options wo;
     wo.maxBatch = config.groupCommitMaxBatch;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;  // 4 KiB pages
+    wo.realtimePriority = config.realtimePriority;
     rkg::storage::WriterQueue::configureStore(wo, so);
     rkg::storage::QuadStore store(config.db, so);
     rkg::storage::WriterQueue writer(store, wo);
+    if (config.realtimePriority > 0 && !writer.realtime())
+      log(LogLevel::Warn, "realtime-priority " + std::to_string(config.realtimePriority) +
+                              ": not permitted (needs CAP_SYS_NICE or RLIMIT_RTPRIO), the "
+                              "writer and executor threads run in the normal class");
     Metrics metrics;
     auto queries = makeEngineQueryService();
     auto evaluator = update::makeEngineEvaluator();
@@ -157,6 +162,7 @@ int main(int argc, char** argv) {
       rkg::bt::NodeRegistry registry = rkg::bt::NodeRegistry::withBuiltins();
       rkg::executor::ExecutorOptions eo;
       eo.writerQueue = &writer;
+      eo.realtimePriority = writer.realtime() ? config.realtimePriority : 0;
       if (!config.noRobot) {
         // The simulated Gen3 behind the robot action nodes, on the virtual clock.
         rkg::robot::SessionOptions so;

@@ -22,6 +22,12 @@ double threadCpuSeconds() {
 
 }  // namespace
 
+bool setRealtimePriority(std::thread::native_handle_type thread, int priority) {
+  sched_param param{};
+  param.sched_priority = priority;
+  return pthread_setschedparam(thread, priority > 0 ? SCHED_FIFO : SCHED_OTHER, &param) == 0;
+}
+
 /// A connection of its own for copying the log back (any connection may checkpoint).
 struct WriterQueue::LogCopier {
   explicit LogCopier(const std::string& path) : db(path, false) {
@@ -42,6 +48,8 @@ WriterQueue::WriterQueue(QuadStore& store, Options options)
       options_(options),
       maxBatch_(options.maxBatch < 1 ? 1 : options.maxBatch),
       thread_([this] { loop(); }) {
+  if (options_.realtimePriority > 0)
+    realtime_ = setRealtimePriority(thread_.native_handle(), options_.realtimePriority);
   if (options_.logCapPages > 0) copyThread_ = std::thread([this] { copyLoop(); });
 }
 

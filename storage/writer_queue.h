@@ -72,6 +72,10 @@ class WriterQueue {
     /// again and tries anew after `retryAfter`.
     std::chrono::milliseconds maxPause{2000};
     std::chrono::milliseconds retryAfter{200};
+    /// The writer thread's SCHED_FIFO priority (0: the normal class). In the normal class a
+    /// woken writer may wait for a CPU that runs a query until the scheduler's next tick (4 ms
+    /// at 250 Hz, seen on 2 cores with queries at SCHED_IDLE); a real-time one takes it at once.
+    int realtimePriority = 0;
   };
 
   /// Sets `store` up for a queue with `queue`'s options: with the log gate on, the background
@@ -133,6 +137,9 @@ class WriterQueue {
   Stats stats() const;
   GateStats gateStats() const;
   QuadStore& store() const { return store_; }
+  /// Whether the writer thread runs at Options::realtimePriority (false when that is 0 or the
+  /// process may not: no CAP_SYS_NICE and RLIMIT_RTPRIO below it).
+  bool realtime() const { return realtime_; }
 
   /// A read snapshot of the store that lets the log restart: it waits while the gate is
   /// closed (see Options::logCapPages; at most about maxPause). Snapshots taken with
@@ -184,8 +191,13 @@ class WriterQueue {
   bool stopping_ = false;
   bool busy_ = false;  ///< a batch runs (on the writer thread or a caller of run())
   Stats stats_;
+  bool realtime_ = false;
   std::thread thread_;
   std::thread copyThread_;  ///< with a log cap only
 };
+
+/// Puts `thread` in the real-time FIFO class at `priority` (1-99), or back in the normal class
+/// (0). False, with nothing changed, when the process may not.
+bool setRealtimePriority(std::thread::native_handle_type thread, int priority);
 
 }  // namespace rkg::storage

@@ -3,9 +3,10 @@
 # shared history generator.
 set(RKG_BENCH_DIR "${CMAKE_SOURCE_DIR}/../shared/bench" CACHE PATH "Shared benchmark kit")
 set(env "RKG=$<TARGET_FILE:rkg>;RKGD=$<TARGET_FILE:rkgd>;RKG_BENCH_DIR=${RKG_BENCH_DIR}")
-foreach(t cli_roundtrip cli_crash cli_simulate rkgd_smoke)
+foreach(t cli_roundtrip cli_crash cli_simulate rkgd_smoke service_syscalls)
   add_test(NAME integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
-  set_tests_properties(integration.${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 600)
+  set_tests_properties(integration.${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 600
+                                                   SKIP_RETURN_CODE 77)
 endforeach()
 
 # HTTP protocol tests against a started rkgd.

@@ -42,9 +42,11 @@ struct Config {
   std::string shape = "sequence";  // sequence | all
   int readers = 4;
   int readerPauseMs = 10;
-  int readerNice = 19;     // rkgd runs its query threads at nice 19 and SCHED_IDLE
-  bool readerIdle = true;  // (server/detail/query_pool.h)
-  int walCapMiB = 1024;    // rkgd's default log gate (storage/writer_queue.h)
+  int readerNice = 19;       // rkgd runs its query threads at nice 19 and SCHED_IDLE
+  bool readerIdle = true;    // (server/detail/query_pool.h)
+  int walCapMiB = 1024;      // rkgd's default log gate (storage/writer_queue.h)
+  int checkpointPages = -1;  // -1: the store's default background checkpoint threshold
+  int realtimePriority = 5;  // rkgd's default realtime-priority (writer and executor threads)
   bool fullScans = false;
   bool explain = false;
   bool paced = true;           // real time at `rate`; false: a virtual clock, as fast as possible
@@ -68,6 +70,10 @@ void usage() {
       "  --reader-normal    clients at SCHED_OTHER (default SCHED_IDLE, as rkgd's query threads)\n"
       "  --wal-cap-mib N    the writer queue's log gate, as rkgd's wal-cap-mib (default 1024; 0:\n"
       "                     off, the store's own restarting checkpoints instead)\n"
+      "  --realtime-priority N  SCHED_FIFO priority of the writer and the ticking thread, as\n"
+      "                     rkgd's realtime-priority (default 5; 0: the normal class)\n"
+      "  --checkpoint-pages N  the store's background checkpoint threshold in log pages\n"
+      "                     (default: StoreOptions' own)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
       "  --explain          print each client query's plan on the final history\n"
       "  --unpaced          virtual clock: tick as fast as possible (throughput)\n"
@@ -106,6 +112,10 @@ Config parse(int argc, char** argv) {
       c.readerIdle = false;
     } else if (a == "--wal-cap-mib") {
       c.walCapMiB = std::stoi(value());
+    } else if (a == "--realtime-priority") {
+      c.realtimePriority = std::stoi(value());
+    } else if (a == "--checkpoint-pages") {
+      c.checkpointPages = std::stoi(value());
     } else if (a == "--full-scans") {
       c.fullScans = true;
     } else if (a == "--explain") {
@@ -273,7 +283,9 @@ int main(int argc, char** argv) {
     storage::WriterQueue::Options wo;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
     wo.maxBatch = 256;
+    wo.realtimePriority = config.realtimePriority;
     storage::WriterQueue::configureStore(wo, so);
+    if (config.checkpointPages >= 0) so.backgroundCheckpointPages = config.checkpointPages;
     storage::QuadStore store(path, so);
     storage::WriterQueue queue(store, wo);
     executor::OntologyOptions onto;
@@ -345,6 +357,12 @@ int main(int argc, char** argv) {
       });
     }
 
+    // The executor thread's class in rkgd (Executor::start), here for the thread that ticks.
+    const bool realtime = config.realtimePriority > 0 && config.paced &&
+                          storage::setRealtimePriority(pthread_self(), config.realtimePriority);
+    if (config.realtimePriority > 0 && (!queue.realtime() || (config.paced && !realtime)))
+      std::fprintf(stderr, "realtime-priority %d: not permitted, normal class\n",
+                   config.realtimePriority);
     const double cpu0 = cpuSeconds();
     const auto t0 = Clock::now();
     exec.runNext();  // ticks until maxTicksPerTask, then flushes the writer
@@ -357,7 +375,7 @@ int main(int argc, char** argv) {
     const double ticksPerSecond = static_cast<double>(s.batches) / elapsed;
     std::printf(
         "executor bench: %d-node tree (%s), %s at %.0f Hz, %s commit, %d readers (pause %d ms, "
-        "nice %d%s%s)\n"
+        "nice %d%s%s), writer %s\n"
         "  ticks %llu in %.2f s: %.0f ticks/s, %.0f commits/s (%.1f ticks/commit), %.0f quads/s "
         "(%.1f quads/tick)\n"
         "  tick (with conceptualization) p50 %.1f us, p99 %.1f us, max %.1f us\n"
@@ -371,8 +389,11 @@ int main(int argc, char** argv) {
         config.nodes, config.shape.c_str(), config.paced ? "real time" : "virtual time (unpaced)",
         config.rate, config.mode == "group" ? "group" : "per-tick", config.readers,
         config.readerPauseMs, config.readerNice, config.readerIdle ? ", SCHED_IDLE" : "",
-        config.fullScans ? ", full scans" : "", static_cast<unsigned long long>(s.batches), elapsed,
-        ticksPerSecond, static_cast<double>(s.commits) / elapsed,
+        config.fullScans ? ", full scans" : "",
+        queue.realtime() ? ("SCHED_FIFO " + std::to_string(config.realtimePriority)).c_str()
+                         : "normal class",
+        static_cast<unsigned long long>(s.batches), elapsed, ticksPerSecond,
+        static_cast<double>(s.commits) / elapsed,
         s.commits ? static_cast<double>(s.batches) / static_cast<double>(s.commits) : 0.0,
         static_cast<double>(s.quads) / elapsed,
         s.batches ? static_cast<double>(s.quads) / static_cast<double>(s.batches) : 0.0,

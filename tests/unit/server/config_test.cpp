@@ -141,6 +141,8 @@ TEST(Config, RobotAndKnowledgeBaseOptionsAreKeysAndFlags) {
   EXPECT_THROW(applyConfigText("sim-speed = fast\n", c, "f"), ConfigError);
   EXPECT_THROW(applyConfigText("sim-speed = 2x\n", c, "f"), ConfigError);
   EXPECT_THROW(applyConfigText("specify-method = guess\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("realtime-priority = 100\n", c, "f"), ConfigError);
+  EXPECT_THROW(applyConfigText("realtime-priority = high\n", c, "f"), ConfigError);
   EXPECT_THROW(applyConfigText("no-kb = perhaps\n", c, "f"), ConfigError);
   EXPECT_THROW(parseCommandLine({"--scene"}), ConfigError);
 }
@@ -164,6 +166,7 @@ TEST(Config, UsageListsEveryKeyAsAFlag) {
                            "--load-dir",
                            "--group-commit-batch",
                            "--synchronous-full",
+                           "--realtime-priority",
                            "--log-level",
                            "--scene",
                            "--scenes-dir",
