@@ -2,7 +2,18 @@
 // SQLite wrappers.
 #include "storage/detail/sqlite.h"
 
+#include <mutex>
+
 namespace rkg::storage::detail {
+
+void configureLibrary() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // SQLITE_MISUSE if something initialized SQLite first: it then keeps its statistics.
+    sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
+    sqlite3_initialize();
+  });
+}
 
 void check(sqlite3* db, int rc, std::string_view what) {
   if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
@@ -43,6 +54,7 @@ bool Stmt::step() {
 }
 
 Db::Db(const std::string& path, bool readOnly, const char* vfs) {
+  configureLibrary();
   int flags = (readOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
               SQLITE_OPEN_NOMUTEX;
   int rc = sqlite3_open_v2(path.c_str(), &db_, flags, vfs);

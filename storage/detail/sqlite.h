@@ -15,6 +15,12 @@ namespace rkg::storage::detail {
 /// Throws StorageError with sqlite3_errmsg when `rc` is not one of the accepted codes.
 void check(sqlite3* db, int rc, std::string_view what);
 
+/// The process-wide SQLite settings, applied once before SQLite initializes (every connection
+/// and the VFS shim call it first): no memory statistics, whose one global mutex every
+/// sqlite3_malloc takes — a query thread at SCHED_IDLE preempted while holding it stalls the
+/// writer for milliseconds.
+void configureLibrary();
+
 class Stmt {
  public:
   Stmt() = default;

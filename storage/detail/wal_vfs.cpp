@@ -2,6 +2,8 @@
 // The WAL write-gathering VFS shim (see wal_vfs.h).
 #include "storage/detail/wal_vfs.h"
 
+#include "storage/detail/sqlite.h"
+
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -196,6 +198,7 @@ int shimCurrentTimeInt64(sqlite3_vfs*, sqlite3_int64* t) {
 }
 
 void registerShim() {
+  configureLibrary();
   root = sqlite3_vfs_find(nullptr);
   shim = sqlite3_vfs{};
   shim.iVersion = 2;

@@ -3,6 +3,8 @@
 #include "storage/writer_queue.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sqlite3.h>
 
 #include <atomic>
 #include <filesystem>
@@ -219,4 +221,37 @@ TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
   // The log started over: it holds a fraction of what 3000 commits wrote.
   EXPECT_LT(gated, ungated / 2) << "ungated " << ungated;
   EXPECT_EQ(ts.store->read().count(QuadPattern{}), 3000u);
+}
+
+TEST(WriterQueue, TheWriterThreadRunsInTheClassItReports) {
+  TempStore ts;
+  for (int priority : {0, 3}) {
+    WriterQueue::Options options;
+    options.realtimePriority = priority;
+    WriterQueue q(*ts.store, options);
+    std::atomic<int> policy{-1}, seen{-1};
+    q.submit([&](WriteTxn&) {
+       policy = sched_getscheduler(0);
+       sched_param p{};
+       sched_getparam(0, &p);
+       seen = p.sched_priority;
+     }).get();
+    if (priority == 0) {
+      EXPECT_FALSE(q.realtime());
+    }
+    // Permitted or not depends on the machine (CAP_SYS_NICE, RLIMIT_RTPRIO); what the queue
+    // reports must be what the thread runs at.
+    EXPECT_EQ(policy, q.realtime() ? SCHED_FIFO : SCHED_OTHER) << priority;
+    EXPECT_EQ(seen, q.realtime() ? priority : 0) << priority;
+  }
+}
+
+TEST(WriterQueue, SqliteKeepsNoMemoryStatistics) {
+  // Their global mutex, taken by every SQLite allocation, would let a preempted query thread
+  // stall the writer (storage/detail/sqlite.h).
+  TempStore ts;
+  WriterQueue q(*ts.store);
+  for (int i = 0; i < 100; ++i) q.submit(insertOne(i)).get();
+  EXPECT_EQ(ts.store->read().count({}), 100u);
+  EXPECT_EQ(sqlite3_memory_used(), 0);
 }
