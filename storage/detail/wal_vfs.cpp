@@ -23,6 +23,8 @@ constexpr int kFrameHeaderBytes = 24;
 constexpr std::size_t kMaxBuffer = 4u << 20;
 /// The largest write handed to the underlying VFS at once.
 constexpr std::size_t kMaxWrite = 124u << 10;
+/// The file system's block: writes at the log's end are padded to a multiple of it.
+constexpr sqlite3_int64 kBlock = 4096;
 
 sqlite3_vfs* root = nullptr;
 sqlite3_vfs shim;
@@ -39,17 +41,32 @@ struct WalFile {
   sqlite3_file* real;
   std::string buffer;  ///< bytes for [start, start + buffer.size())
   sqlite3_int64 start = 0;
-  sqlite3_int64 flushAt = -1;  ///< write out once the buffer reaches this offset
-  std::uint32_t pageSize = 0;  ///< from the log header; 0 while unknown
-  bool passThrough = false;    ///< unknown layout: no gathering at all
+  sqlite3_int64 flushAt = -1;   ///< write out once the buffer reaches this offset
+  std::uint32_t pageSize = 0;   ///< from the log header; 0 while unknown
+  sqlite3_int64 highWater = 0;  ///< end of what this handle wrote since the last log header
+  bool passThrough = false;     ///< unknown layout: no gathering at all
 
   const sqlite3_io_methods* m() const { return real->pMethods; }
 
   int flush() {
     int rc = SQLITE_OK;
+    if (buffer.empty()) return rc;
+    // A write that ends inside a file-system block the page cache lacks makes the kernel read
+    // the block first, inside the commit, queued behind the checkpoints' writes (tens of ms).
+    // At the log's end the rest of that block holds nothing anyone reads (frames of an older
+    // cycle, or nothing), so the write is padded with zeros to the block's end; the next
+    // frame overwrites them, and recovery stops at them as at any invalid frame. A write then
+    // starts where the previous one ended (in the page cache) and ends on a block boundary.
+    const sqlite3_int64 end = start + static_cast<sqlite3_int64>(buffer.size());
+    if (end >= highWater) {
+      highWater = end;
+      buffer.resize(buffer.size() + static_cast<std::size_t>((kBlock - end % kBlock) % kBlock));
+    }
     // The unix VFS writes at most 128 KiB - 1 per call (it masks the length with 0x1ffff).
-    for (std::size_t at = 0; at < buffer.size() && rc == SQLITE_OK; at += kMaxWrite) {
-      std::size_t n = std::min(kMaxWrite, buffer.size() - at);
+    for (std::size_t at = 0, n; at < buffer.size() && rc == SQLITE_OK; at += n) {
+      // Pieces end on block boundaries of the file, so that no piece ends inside a block.
+      const auto pos = start + static_cast<sqlite3_int64>(at);
+      n = std::min(kMaxWrite - static_cast<std::size_t>(pos % kBlock), buffer.size() - at);
       rc = m()->xWrite(real, buffer.data() + at, static_cast<int>(n),
                        start + static_cast<sqlite3_int64>(at));
     }
@@ -69,7 +86,10 @@ struct WalFile {
 
   int write(const void* data, int amount, sqlite3_int64 offset) {
     const auto* bytes = static_cast<const unsigned char*>(data);
-    if (offset == 0 && amount >= kWalHeaderBytes) pageSize = bigEndian32(bytes + 8);
+    if (offset == 0 && amount >= kWalHeaderBytes) {
+      pageSize = bigEndian32(bytes + 8);
+      highWater = 0;
+    }
     if (passThrough || (offset != 0 && !knowPageSize())) {
       passThrough = true;
       int rc = flush();

@@ -130,6 +130,32 @@ TEST(WalLog, NoCheckpointBelowTheThresholdAndTheLogSizeIsReported) {
   EXPECT_GT(quiet.checkpointStats().lastLogPages, 0u);
 }
 
+TEST(WalLog, WritesAtTheLogsEndCoverWholeBlocks) {
+  // A write that ends inside a block the page cache lacks makes the kernel read the block
+  // inside the commit; the shim pads writes at the log's end to the block's end instead, so
+  // the log file always ends on a block boundary (SQLite's frames alone are 4,120 bytes).
+  TempDb db;
+  StoreOptions o;
+  o.backgroundCheckpointPages = 100000;  // the log only grows
+  o.checkpointHardLimitPages = 100000;
+  std::uint64_t expected = 0;
+  {
+    QuadStore store(db.path(), o);
+    int batch = 0;
+    for (int size : {1, 2, 12, 700, 3, 20000, 1}) {
+      commitBatch(store, batch++, size);
+      expected += static_cast<std::uint64_t>(size);
+      const auto bytes = std::filesystem::file_size(db.path() + "-wal");
+      EXPECT_EQ(bytes % 4096, 0u) << "after a commit of " << size << " quads: " << bytes;
+      EXPECT_EQ(countQuads(store), expected);
+    }
+  }
+  // The zeros past the last frame end the log for recovery like any invalid frame.
+  QuadStore reopened(db.path(), o);
+  EXPECT_EQ(countQuads(reopened), expected);
+  EXPECT_EQ(reopened.read().integrityCheck(), "ok");
+}
+
 TEST(WalLog, AcknowledgedCommitsSurviveSigkill) {
   TempDb db;
   { QuadStore create(db.path()); }
