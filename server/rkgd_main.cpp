@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
     pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
 
+    rkg::storage::keepHeapMemory();  // before the threads start: see writer_queue.h
     rkg::storage::StoreOptions so;
     so.readOnly = config.readOnly;
     so.synchronousFull = config.synchronousFull;

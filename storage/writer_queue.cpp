@@ -2,6 +2,7 @@
 // Group commit: the writer thread drains the queue in batches, one transaction per batch.
 #include "storage/writer_queue.h"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <time.h>
 
@@ -21,6 +22,12 @@ double threadCpuSeconds() {
 }
 
 }  // namespace
+
+void keepHeapMemory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest; fixing it also stops the adapting
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+}
 
 bool setRealtimePriority(std::thread::native_handle_type thread, int priority) {
   sched_param param{};

@@ -196,6 +196,13 @@ class WriterQueue {
   std::thread copyThread_;  ///< with a log cap only
 };
 
+/// Process-wide, once at start-up: malloc keeps the memory it gets (no trimming, no mmap per
+/// large block, 64 MiB of head room per heap growth). Each growth, shrink or large block is
+/// an mprotect/mmap/munmap that takes the process's address-space lock for writing; with
+/// query threads at SCHED_IDLE holding or queueing on that lock, the writer's own heap growth
+/// waited up to 63 ms for it. Memory freed by a large query stays with the process.
+void keepHeapMemory();
+
 /// Puts `thread` in the real-time FIFO class at `priority` (1-99), or back in the normal class
 /// (0). False, with nothing changed, when the process may not.
 bool setRealtimePriority(std::thread::native_handle_type thread, int priority);

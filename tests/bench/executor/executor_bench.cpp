@@ -279,6 +279,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   {
     // The store, writer queue and log gate as rkgd sets them up (server/rkgd_main.cpp).
+    storage::keepHeapMemory();
     storage::StoreOptions so;
     storage::WriterQueue::Options wo;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
