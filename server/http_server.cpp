@@ -66,7 +66,10 @@ class ConnectionStream final : public httplib::Stream {
       *ptr = in_[begin_++];
       return 1;
     }
-    if (begin_ == end_ && fill(readTimeout_, false) <= 0) return -1;
+    if (begin_ == end_) {
+      ssize_t n = fill(readTimeout_, false);
+      if (n <= 0) return n;  // 0: the client closed its side, as recv() says it
+    }
     std::size_t n = std::min(size, end_ - begin_);
     std::memcpy(ptr, in_ + begin_, n);
     begin_ += n;

@@ -197,12 +197,12 @@ TEST_F(EndpointTest, ACheapQueryRunsOnTheCallingThreadAndALargeAnswerStillStream
   EXPECT_EQ(select(q, "image/png").status, 406);  // negotiation still per request
   // Its answer now outgrows a whole reply: it runs again on a query thread, complete.
   std::string big = "INSERT DATA {";
-  for (int i = 0; i < 2000; ++i)
+  for (int i = 0; i < 5000; ++i)
     big += " <http://s" + std::to_string(i) + "> <http://p> \"" + std::string(60, 'v') + "\" .";
   ASSERT_EQ(update(big + " }").status, 200);
   std::string all = body(select(q, "text/csv"));
-  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 2002);
-  EXPECT_NE(all.find("http://s1999," + std::string(60, 'v') + "\r\n"), std::string::npos);
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 5002);
+  EXPECT_NE(all.find("http://s4999," + std::string(60, 'v') + "\r\n"), std::string::npos);
   EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
 }
 
