@@ -285,8 +285,16 @@ void WriterQueue::copyLoop() {
     if (stopping_) return;
     busy_ = true;  // the writer role: no batch runs, run() callers queue
     lock.unlock();
+    // Holding the writer role this thread is the writer: in its class, or a busy CPU makes a
+    // real-time writer wait for a normal-class copier.
+    if (realtime_) setRealtimePriority(pthread_self(), options_.realtimePriority);
+    const auto held = std::chrono::steady_clock::now();
     const bool copied = copyLog(true);
+    const double heldSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - held).count();
+    if (realtime_) setRealtimePriority(pthread_self(), 0);
     lock.lock();
+    gate_.longestHoldSeconds = std::max(gate_.longestHoldSeconds, heldSeconds);
     busy_ = false;
     closed_ = false;
     gate_.pausedSeconds +=

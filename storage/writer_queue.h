@@ -87,10 +87,11 @@ class WriterQueue {
 
   /// How the log gate went (see Options::logCapPages).
   struct GateStats {
-    std::uint64_t closes = 0;    ///< times new snapshots were held back
-    std::uint64_t restarts = 0;  ///< times the log was copied back whole (it restarts)
-    std::uint64_t timeouts = 0;  ///< closes that gave up on a long snapshot
-    double pausedSeconds = 0;    ///< wall time the gate was closed, summed
+    std::uint64_t closes = 0;       ///< times new snapshots were held back
+    std::uint64_t restarts = 0;     ///< times the log was copied back whole (it restarts)
+    std::uint64_t timeouts = 0;     ///< closes that gave up on a long snapshot
+    double pausedSeconds = 0;       ///< wall time the gate was closed, summed
+    double longestHoldSeconds = 0;  ///< the longest tail copy holding the writer role
   };
 
   /// A snapshot taken through read(): a ReadTxn that the log gate waits for. Move-only.

@@ -423,11 +423,12 @@ int main(int argc, char** argv) {
         s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, cpu);
     const storage::WriterQueue::GateStats gate = queue.gateStats();
     std::printf(
-        "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s; "
-        "log %llu pages at the end\n",
+        "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s, "
+        "writer held at most %.1f ms; log %llu pages at the end\n",
         config.walCapMiB, static_cast<unsigned long long>(gate.closes),
         static_cast<unsigned long long>(gate.restarts),
         static_cast<unsigned long long>(gate.timeouts), gate.pausedSeconds,
+        1e3 * gate.longestHoldSeconds,
         static_cast<unsigned long long>(store.checkpointStats().lastLogPages));
     // What each client query costs on the final history (alone, best of three).
     for (std::size_t k = 0; k < queries.size(); ++k) {
