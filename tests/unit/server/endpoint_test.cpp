@@ -232,8 +232,12 @@ TEST_F(EndpointTest, TooManyQueriesGet503WithRetryAfter) {
 TEST_F(EndpointTest, ResultRowLimit) {
   config_.maxResultRows = 2;
   update("INSERT DATA { <http://a> <http://p> 1, 2, 3, 4 }");
-  EXPECT_EQ(body(select("SELECT+%3Fo+%7B%3Fs+%3Fp+%3Fo%7D", "text/csv")).size(),
-            std::string("o\r\n1\r\n2\r\n").size());
+  // Every run, on a query thread or (once known to be cheap) on the calling one.
+  for (int run = 0; run < 3; ++run)
+    EXPECT_EQ(body(select("SELECT+%3Fo+%7B%3Fs+%3Fp+%3Fo%7D", "text/csv")).size(),
+              std::string("o\r\n1\r\n2\r\n").size())
+        << run;
+  EXPECT_GE(metrics_.queriesHere.load(), 1u);
 }
 
 TEST_F(EndpointTest, ServiceDescriptionAndMetrics) {
