@@ -50,6 +50,10 @@ constexpr std::chrono::nanoseconds kCheapCpu = std::chrono::milliseconds(1);
 /// core: past this (a scheduler tick of other work on top of kCheapCpu) it is forgotten, and
 /// its next run, on the pool, measures its CPU time again.
 constexpr std::chrono::nanoseconds kCheapWall = std::chrono::milliseconds(4);
+/// An HTTP-thread run is stopped (through the query's deadline) after this long and runs
+/// again on the pool: a query that was cheap and is not any more (the data grew) holds the
+/// HTTP thread's priority this long at most.
+constexpr std::chrono::nanoseconds kHereCap = std::chrono::milliseconds(20);
 
 /// Thrown by an HTTP-thread run whose answer outgrows a whole reply: it runs again on the
 /// pool, which streams.
@@ -306,28 +310,36 @@ Reply Endpoint::query(const QueryRequest& request) {
   // A query known to be cheap runs here, past the queries waiting for a query thread (it
   // delays them by about kCheapCpu at most), at most cores - 1 at once so that one core stays
   // for writes. Its answer goes out whole; a run that outgrows that, or that took more than
-  // kCheapWall, is forgotten (the first runs again on the pool).
+  // kCheapWall, is forgotten (the first, and one stopped at kHereCap, runs again on the pool).
   if (known) {
     std::exception_ptr error;
-    bool tooLarge = false;
+    bool again = false;  // run again on the pool: the answer outgrew a whole reply, or the cap
     bool ran = pool_->tryRunHere(inlineSlots_, [&] {
       QuerySlot slot(metrics_.queriesRunning);
       auto start = std::chrono::steady_clock::now();
+      QueryLimits here = limits;
+      const bool capped = !here.deadline || *here.deadline > start + kHereCap;
+      if (capped) here.deadline = start + kHereCap;
       try {
-        runQuery(writer_, *prepared, limits, format, syntax, [&r](std::string_view chunk) {
+        runQuery(writer_, *prepared, here, format, syntax, [&r](std::string_view chunk) {
           if (r.body.size() + chunk.size() > kWholeReplyBytes) throw ReplyTooLarge{};
           r.body += chunk;
         });
       } catch (const ReplyTooLarge&) {
-        tooLarge = true;
+        again = true;
+      } catch (const QueryTimeout&) {
+        if (capped)
+          again = true;  // stopped by the cap, not by the query's own deadline
+        else
+          error = std::current_exception();
       } catch (...) {
         error = std::current_exception();
       }
-      if (tooLarge || std::chrono::steady_clock::now() - start > kCheapWall) cheap_->remove(key);
+      if (again || std::chrono::steady_clock::now() - start > kCheapWall) cheap_->remove(key);
     });
     if (ran) {
       if (error) return errorReply(error);
-      if (!tooLarge) {
+      if (!again) {
         ++metrics_.queriesHere;
         return r;
       }

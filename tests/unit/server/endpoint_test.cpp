@@ -206,6 +206,29 @@ TEST_F(EndpointTest, ACheapQueryRunsOnTheCallingThreadAndALargeAnswerStillStream
   EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
 }
 
+TEST_F(EndpointTest, ACheapQueryThatGotSlowIsStoppedOnTheCallingThreadAndRunsOnThePool) {
+  // Cheap on one triple; a three-way cross product with a filter over 150 once the data grew
+  // (3.4 million solutions, far beyond the 20 ms that a run on the calling thread may take).
+  const std::string q =
+      "SELECT+(COUNT(*)+AS+%3Fn)+WHERE+%7B+%3Fa+%3Chttp://p%3E+%3Fx+.+%3Fb+%3Chttp://p%3E+%3Fy+.+"
+      "%3Fc+%3Chttp://p%3E+%3Fz+FILTER(%3Fx+%2B+%3Fy+%2B+%3Fz+%3E+-1)+%7D";
+  ASSERT_EQ(update("INSERT DATA { <http://s> <http://p> 1 }").status, 200);
+  EXPECT_EQ(body(select(q, "text/csv")), "n\r\n1\r\n");
+  EXPECT_EQ(body(select(q, "text/csv")), "n\r\n1\r\n");
+  const std::uint64_t here = metrics_.queriesHere.load();
+  EXPECT_EQ(body(select(q, "text/csv")), "n\r\n1\r\n");
+  ASSERT_EQ(metrics_.queriesHere.load(), here + 1);  // known to be cheap now
+  std::string more = "INSERT DATA {";
+  for (int i = 0; i < 150; ++i)
+    more += " <http://s" + std::to_string(i) + "> <http://p> " + std::to_string(i) + " .";
+  ASSERT_EQ(update(more + " }").status, 200);
+  // 151 subjects: 151^3 solutions, counted in full on a query thread (no 504).
+  Reply r = select(q, "text/csv");
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(body(r), "n\r\n" + std::to_string(151 * 151 * 151) + "\r\n");
+  EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
+}
+
 TEST_F(EndpointTest, ErrorsCarryTheParserPosition) {
   Reply r = select("SELECT+%3Fs+WHERE+%7B+%3Fs");
   EXPECT_EQ(r.status, 400);
