@@ -172,9 +172,11 @@ TEST_F(EndpointTest, QueriesInEveryFormat) {
   EXPECT_EQ(select(q, "image/png").status, 406);
   EXPECT_NE(body(select(q + "&union-default-graph=true", "text/csv")).find("http://b"),
             std::string::npos);
-  Reply construct = select("CONSTRUCT+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D", "application/n-triples");
-  EXPECT_EQ(construct.contentType, "application/n-triples");
-  EXPECT_NE(body(construct).find("<http://a> <http://p> \"x\" ."), std::string::npos);
+  for (int run = 0; run < 3; ++run) {  // the later runs on the calling thread
+    Reply construct = select("CONSTRUCT+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D", "application/n-triples");
+    EXPECT_EQ(construct.contentType, "application/n-triples");
+    EXPECT_EQ(body(construct), "<http://a> <http://p> \"x\" .\n") << run;
+  }
   EXPECT_EQ(select("CONSTRUCT+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D", "text/csv").status, 406);
   EXPECT_NE(body(select("ASK+%7B%7D", "application/sparql-results+json")).find("true"),
             std::string::npos);
