@@ -17,20 +17,6 @@ constexpr std::string_view kSem = "http://semanticweb.cs.vu.nl/2009/11/sem/";
 std::string sem(std::string_view local) { return std::string(kSem) + std::string(local); }
 }  // namespace
 
-namespace {
-double quantile(std::vector<std::uint32_t> v, double q) {
-  if (v.empty()) return 0;
-  auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  k = std::clamp<std::size_t>(k, 1, v.size()) - 1;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-}  // namespace
-
-double WriterStats::latencyQuantile(double q) const { return quantile(latencyMicros, q); }
-double WriterStats::commitQuantile(double q) const { return quantile(commitMicros, q); }
-double WriterStats::openQuantile(double q) const { return quantile(openMicros, q); }
-
 std::string tickInstanceIri(const std::string& nodeIri, std::uint64_t tick) {
   return nodeIri + "_t" + std::to_string(tick);
 }

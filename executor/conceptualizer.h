@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "executor/bt/trace.h"
+#include "executor/latency_histogram.h"
 #include "storage/quad_store.h"
 #include "storage/term.h"
 #include "storage/writer_queue.h"
@@ -65,21 +66,20 @@ struct WriterStats {
   std::uint64_t commits = 0;
   std::uint64_t quads = 0;
   /// Microseconds from EventBatch::created to the commit that made it visible, per batch.
-  std::vector<std::uint32_t> latencyMicros;
+  /// (Histograms: a long-running server keeps a fixed size, quantiles within 3%.)
+  LatencyHistogram latency;
   /// Wall-clock microseconds of each commit (write transaction opened to committed).
-  std::vector<std::uint32_t> commitMicros;
+  LatencyHistogram commit;
   /// Of which waiting to open the write transaction (another writer, a checkpoint's tail).
-  std::vector<std::uint32_t> openMicros;
+  LatencyHistogram open;
   /// CPU time the committing thread spent, split by phase (seconds): opening the
   /// transaction, encoding terms (dictionary), inserting quads, and COMMIT (the WAL write).
   /// Begin and COMMIT count whole transactions, other writes in them included.
   double cpuBegin = 0, cpuEncode = 0, cpuInsert = 0, cpuCommit = 0;
-  /// The q-quantile (0..1) of latencyMicros, 0 when empty.
-  double latencyQuantile(double q) const;
-  /// The q-quantile (0..1) of commitMicros, 0 when empty.
-  double commitQuantile(double q) const;
-  /// The q-quantile (0..1) of openMicros, 0 when empty.
-  double openQuantile(double q) const;
+  /// The q-quantile (0..1) of latency, commit and open, in microseconds (0 when empty).
+  double latencyQuantile(double q) const { return latency.quantile(q); }
+  double commitQuantile(double q) const { return commit.quantile(q); }
+  double openQuantile(double q) const { return open.quantile(q); }
 };
 
 /// Writes each batch as one write of a storage::WriterQueue: the batch is all-or-nothing and

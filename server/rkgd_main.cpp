@@ -183,6 +183,15 @@ int main(int argc, char** argv) {
                          const auto live = ex->current();
                          return live ? static_cast<double>(live->ticks) : 0.0;
                        });
+      // Since start-up: how long tick events took to become visible (tick -> commit).
+      for (const char* q : {"0.5", "0.99", "1"})
+        metrics.addGauge(
+            "rkg_executor_tick_to_commit_seconds",
+            "Tick-to-commit latency of tick events since start-up, by quantile (within 3%).",
+            [ev = events.get(), q = std::stod(q)] { return ev->stats().latencyQuantile(q) / 1e6; },
+            std::string("quantile=\"") + q + "\"");
+      metrics.addCounter("rkg_executor_tick_batches_total", "Tick event batches committed.",
+                         [ev = events.get()] { return static_cast<double>(ev->stats().batches); });
       tasks = std::make_unique<rkg::executor::TaskService>(store, *executor);
       if (!config.noKb) {
         // Algorithm 1's first stage: a task with only a context gets the tree of the most

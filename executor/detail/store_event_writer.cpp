@@ -93,8 +93,8 @@ struct StoreEventWriter::Impl {
       if (c.number != lastCommit) {  // the first of our batches in this transaction
         lastCommit = c.number;
         stats.commits += 1;
-        stats.commitMicros.push_back(micros(c.committed - c.start));
-        stats.openMicros.push_back(micros(c.opened - c.start));
+        stats.commit.add(micros(c.committed - c.start));
+        stats.open.add(micros(c.opened - c.start));
         stats.cpuBegin += c.cpuBegin;
         stats.cpuCommit += c.cpuCommit;
       }
@@ -102,7 +102,7 @@ struct StoreEventWriter::Impl {
       stats.quads += quads;
       stats.cpuEncode += cpu[0];
       stats.cpuInsert += cpu[1];
-      stats.latencyMicros.push_back(micros(c.committed - created));
+      stats.latency.add(micros(c.committed - created));
     }
     changed.notify_all();
   }

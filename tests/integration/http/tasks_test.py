@@ -55,6 +55,18 @@ class Tasks(RkgdTest):
         self.assertEqual(events.header("Content-Type"), "text/event-stream")
         self.assertIn("event: state", events.text)
         self.assertIn('"Succeeded"', events.text)
+        # /metrics: every tick's events committed, and their tick-to-commit quantiles in order.
+        text = self.server.request("GET", "/metrics").text
+
+        def metric(name):
+            return float(next(l for l in text.splitlines() if l.startswith(name + " ")).split()[1])
+
+        self.assertGreaterEqual(metric("rkg_executor_tick_batches_total"), 40)
+        q = [metric(f'rkg_executor_tick_to_commit_seconds{{quantile="{x}"}}') for x in ("0.5", "0.99", "1")]
+        self.assertGreater(q[0], 0)
+        self.assertLessEqual(q[0], q[1])
+        self.assertLessEqual(q[1], q[2])
+        self.assertLess(q[2], 30)
 
     def test_cancel_a_running_task(self):
         self.assertEqual(self.submit(task("long", -1, 10)).status, 201)

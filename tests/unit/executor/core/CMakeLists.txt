@@ -7,6 +7,7 @@ if(TARGET rkg_executor)
     halt_test.cpp
     routing_test.cpp
     writer_test.cpp
+    latency_histogram_test.cpp
     shared_queue_test.cpp
     service_test.cpp
     throughput_test.cpp

@@ -75,8 +75,8 @@ void measure(bool realTime, bool every, int nodes, double seconds, int readers) 
   done = true;
   for (auto& c : clients) c.join();
   const WriterStats s = writer.stats();
-  WriterStats ticks;  // reuse the quantile helper for tick durations
-  ticks.latencyMicros = tickMicros;
+  LatencyHistogram ticks;
+  for (std::uint32_t t : tickMicros) ticks.add(t);
   std::printf(
       "[%s] %d-node tree, %s, %llu ticks in %.2f s: %.0f ticks/s, %.0f commits/s, %.0f quads/s, "
       "tick-to-commit p50 %.2f ms p99 %.2f ms max %.2f ms; tick (with conceptualization) p99 "
@@ -85,7 +85,7 @@ void measure(bool realTime, bool every, int nodes, double seconds, int readers) 
       every ? "every node ticked" : "one leaf running at a time",
       static_cast<unsigned long long>(s.batches), elapsed, s.batches / elapsed, s.commits / elapsed,
       s.quads / elapsed, s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
-      s.latencyQuantile(1.0) / 1000, ticks.latencyQuantile(0.99) / 1000, readers,
+      s.latencyQuantile(1.0) / 1000, ticks.quantile(0.99) / 1000, readers,
       static_cast<unsigned long long>(queries.load()));
   EXPECT_EQ(s.batches, options.maxTicksPerTask);
 }

@@ -50,8 +50,8 @@ TEST(Writer, AFreeWriterCommitsEachTickAlone) {
   EXPECT_EQ(s.commits, 5u);
   EXPECT_EQ(s.batches, 5u);
   EXPECT_EQ(s.quads, 15u);
-  EXPECT_EQ(s.commitMicros.size(), 5u);
-  EXPECT_EQ(s.latencyMicros.size(), 5u);
+  EXPECT_EQ(s.commit.count(), 5u);
+  EXPECT_EQ(s.latency.count(), 5u);
   EXPECT_EQ(quadsIn(*store), 15u);
 }
 
