@@ -94,8 +94,8 @@ TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
   EXPECT_GT(st.pagesCopied, 0u);
   EXPECT_GT(st.restarts, 0u);
   EXPECT_EQ(st.inlineRuns, 0u);
-  // One commit here writes ~40 log pages; without restarts 400 of them would add up to ~16k.
-  EXPECT_GT(st.lastLogPages, 32u);
+  // (The log's size after the last commit depends on when the last restart came: 1,600-3,000
+  // pages here, 27 under TSan when it came just before the last commit; not asserted.)
   // The last run copied the log to its end: the next commit starts it over.
   commitBatch(store, 400, 12);
   EXPECT_LT(store.checkpointStats().lastLogPages, 100u);
