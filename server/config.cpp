@@ -107,6 +107,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.loadDir = v;
   } else if (key == "group-commit-batch") {
     c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
+  } else if (key == "group-commit-gather-us") {
+    c.groupCommitGatherMicros = parseNumber<int>(key, v, 0, 1000000);
   } else if (key == "wal-cap-mib") {
     c.walCapMiB = parseNumber<int>(key, v, 0, 1 << 20);
   } else if (key == "realtime-priority") {
@@ -227,6 +229,10 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
   --cors-origin ORIGIN       send Access-Control-Allow-Origin: ORIGIN (default: no CORS)
   --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
   --group-commit-batch N     writes that may share one commit (default 64)
+  --group-commit-gather-us N once a queued write (a tick's events) reaches an idle writer,
+                             wait up to N microseconds for more before committing: ticks that
+                             share a commit share its log pages (2000 at 1 kHz: a third of
+                             the log writes, +1.5 ms per tick). Default 0: commit at once
   --synchronous-full         fsync every commit (survives power loss; slower)
   --wal-cap-mib N            once the write-ahead log is this large, new queries wait (at most
                              2 s) for the running ones to end so that it can start over

@@ -40,6 +40,7 @@ struct ServerConfig {
   std::string corsOrigin;                ///< cors-origin: Access-Control-Allow-Origin (off)
   std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
   int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
+  int groupCommitGatherMicros = 0;       ///< group-commit-gather-us: wait for more (0: no wait)
   bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
   int walCapMiB = 1024;                  ///< wal-cap-mib: the log gate's cap (0: no gate)
   int realtimePriority = 5;       ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)

@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
     wo.maxBatch = config.groupCommitMaxBatch;
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;  // 4 KiB pages
     wo.realtimePriority = config.realtimePriority;
+    wo.gather = std::chrono::microseconds(config.groupCommitGatherMicros);
     rkg::storage::WriterQueue::configureStore(wo, so);
     rkg::storage::QuadStore store(config.db, so);
     rkg::storage::WriterQueue writer(store, wo);

@@ -251,6 +251,11 @@ void WriterQueue::loop() {
           wake_.wait(lock);
       }
       if (queue_.empty()) return;  // stopping and drained
+      if (options_.gather.count() > 0 && !stopping_ &&
+          static_cast<int>(queue_.size()) < maxBatch_) {
+        wake_.wait_for(lock, options_.gather,
+                       [&] { return stopping_ || static_cast<int>(queue_.size()) >= maxBatch_; });
+      }
       busy_ = true;
       while (!queue_.empty() && static_cast<int>(batch.size()) < maxBatch_) {
         batch.push_back(std::move(queue_.front()));

@@ -62,6 +62,10 @@ class WriterQueue {
   struct Options {
     /// At most this many writes share a commit.
     int maxBatch = 64;
+    /// Once a write arrives at an idle writer, wait this long for more before committing (0:
+    /// commit at once). Every commit rewrites each B-tree page it touches whole into the log;
+    /// ticks a millisecond apart that share a commit share those pages.
+    std::chrono::microseconds gather{0};
     /// The log gate (0: off). Readers that never pause keep SQLite from ever starting the
     /// write-ahead log over, so it grows with every commit and every reader's page look-up
     /// gets slower. Once the log holds this many pages, snapshots taken through read() wait

@@ -45,6 +45,7 @@ struct Config {
   int readerNice = 19;       // rkgd runs its query threads at nice 19 and SCHED_IDLE
   bool readerIdle = true;    // (server/detail/query_pool.h)
   int walCapMiB = 1024;      // rkgd's default log gate (storage/writer_queue.h)
+  int gatherMicros = 0;      // WriterQueue::Options::gather
   int checkpointPages = -1;  // -1: the store's default background checkpoint threshold
   int realtimePriority = 5;  // rkgd's default realtime-priority (writer and executor threads)
   bool fullScans = false;
@@ -72,6 +73,7 @@ void usage() {
       "                     off, the store's own restarting checkpoints instead)\n"
       "  --realtime-priority N  SCHED_FIFO priority of the writer and the ticking thread, as\n"
       "                     rkgd's realtime-priority (default 5; 0: the normal class)\n"
+      "  --gather-us N      the writer waits this long for more writes before a commit (0)\n"
       "  --checkpoint-pages N  the store's background checkpoint threshold in log pages\n"
       "                     (default: StoreOptions' own)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
@@ -114,6 +116,8 @@ Config parse(int argc, char** argv) {
       c.walCapMiB = std::stoi(value());
     } else if (a == "--realtime-priority") {
       c.realtimePriority = std::stoi(value());
+    } else if (a == "--gather-us") {
+      c.gatherMicros = std::stoi(value());
     } else if (a == "--checkpoint-pages") {
       c.checkpointPages = std::stoi(value());
     } else if (a == "--full-scans") {
@@ -285,6 +289,7 @@ int main(int argc, char** argv) {
     wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
     wo.maxBatch = 256;
     wo.realtimePriority = config.realtimePriority;
+    wo.gather = std::chrono::microseconds(config.gatherMicros);
     storage::WriterQueue::configureStore(wo, so);
     if (config.checkpointPages >= 0) so.backgroundCheckpointPages = config.checkpointPages;
     storage::QuadStore store(path, so);
@@ -309,8 +314,11 @@ int main(int argc, char** argv) {
     options.maxTicksPerTask = ticks;
     std::vector<std::uint32_t> tickNanos;
     tickNanos.reserve(ticks + 1);
-    std::atomic<std::int64_t> treeMillis{0};  // tree time of the latest tick, for %NOW%
+    std::atomic<std::int64_t> treeMillis{0};    // tree time of the latest tick, for %NOW%
+    std::vector<Clock::time_point> tickStarts;  // for lateness against the first tick's schedule
+    tickStarts.reserve(ticks + 1);
     options.tickTimer = [&](std::chrono::nanoseconds d) {
+      tickStarts.push_back(Clock::now() - d);
       tickNanos.push_back(
           static_cast<std::uint32_t>(std::min<std::int64_t>(d.count(), UINT32_MAX)));
       treeMillis = std::llround(static_cast<double>(tickNanos.size()) * 1000.0 / config.rate);
@@ -421,6 +429,21 @@ int main(int argc, char** argv) {
         s.latencyQuantile(0.5) / 1000, s.latencyQuantile(0.99) / 1000,
         s.latencyQuantile(1.0) / 1000, queryMicros.size(), quantile(queryMicros, 0.99) / 1000,
         s.cpuBegin + s.cpuEncode + s.cpuInsert + s.cpuCommit, cpu);
+    if (config.paced && tickStarts.size() > 1) {
+      // How late each tick started against the schedule of the first (due every 1/rate s).
+      std::vector<std::uint32_t> lateMicros;
+      lateMicros.reserve(tickStarts.size());
+      for (std::size_t n = 0; n < tickStarts.size(); ++n) {
+        const auto due = tickStarts[0] + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(n / config.rate));
+        const auto late =
+            std::chrono::duration_cast<std::chrono::microseconds>(tickStarts[n] - due).count();
+        lateMicros.push_back(static_cast<std::uint32_t>(std::clamp<std::int64_t>(late, 0, 1e9)));
+      }
+      std::printf("  tick start lateness p50 %.3f ms, p99 %.3f ms, max %.2f ms\n",
+                  quantile(lateMicros, 0.5) / 1000, quantile(lateMicros, 0.99) / 1000,
+                  quantile(lateMicros, 1.0) / 1000);
+    }
     const storage::WriterQueue::GateStats gate = queue.gateStats();
     std::printf(
         "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s, "

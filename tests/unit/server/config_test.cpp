@@ -167,6 +167,7 @@ TEST(Config, UsageListsEveryKeyAsAFlag) {
                            "--group-commit-batch",
                            "--synchronous-full",
                            "--realtime-priority",
+                           "--group-commit-gather-us",
                            "--log-level",
                            "--scene",
                            "--scenes-dir",

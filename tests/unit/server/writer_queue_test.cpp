@@ -255,3 +255,24 @@ TEST(WriterQueue, SqliteKeepsNoMemoryStatistics) {
   EXPECT_EQ(ts.store->read().count({}), 100u);
   EXPECT_EQ(sqlite3_memory_used(), 0);
 }
+
+TEST(WriterQueue, GatherWaitsForMoreWritesUntilABatchIsFull) {
+  TempStore ts;
+  WriterQueue::Options options;
+  options.maxBatch = 3;
+  options.gather = std::chrono::seconds(20);  // a full batch ends the wait long before
+  WriterQueue q(*ts.store, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::future<void>> done;
+  for (int i = 0; i < 3; ++i) done.push_back(q.submit(insertOne(i)));
+  for (auto& f : done) f.get();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  EXPECT_EQ(q.stats().commits, 1u);  // the first write waited for the other two
+  EXPECT_EQ(ts.store->read().count({}), 3u);
+  // Stopping does not wait out the window: a lone write commits at once.
+  auto lone = q.submit(insertOne(3));
+  q.stop();
+  lone.get();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  EXPECT_EQ(ts.store->read().count({}), 4u);
+}
