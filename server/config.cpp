@@ -107,6 +107,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.loadDir = v;
   } else if (key == "group-commit-batch") {
     c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
+  } else if (key == "cheap-query-us") {
+    c.cheapQueryMicros = parseNumber<std::uint32_t>(key, v, 0, 1000000);
   } else if (key == "group-commit-gather-us") {
     c.groupCommitGatherMicros = parseNumber<int>(key, v, 0, 1000000);
   } else if (key == "wal-cap-mib") {
@@ -223,6 +225,9 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
                              order (default 0: one per core); each runs at SCHED_IDLE
   --query-nice-only          query threads at nice 19 instead of SCHED_IDLE (queries get more
                              of a CPU that writes keep busy; writes wait longer for it)
+  --cheap-query-us N         a query whose last run on a query thread took at most N us of
+                             CPU (and answered at most 64 KiB) runs on the HTTP thread next
+                             time, skipping the hand-off (default 1000; 0: never)
   --retry-after S            the Retry-After of a 503 (default 1)
   --threads N                HTTP worker threads; each open connection holds one (default 64)
   --keep-alive-requests N    requests on one connection before it is closed (default 1000)

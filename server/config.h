@@ -22,27 +22,28 @@ class ConfigError : public std::runtime_error {
 /// (`key = value` in the file, `--key value` on the command line; booleans take
 /// true/false/yes/no/on/off/1/0 in the file and are bare flags on the command line).
 struct ServerConfig {
-  std::string db = "data/rkg.db";        ///< db: the SQLite store file
-  std::string bind = "127.0.0.1";        ///< bind: listen address
-  int port = 7878;                       ///< port: TCP port (0: any free port)
-  std::string tokenFile;                 ///< token-file: bearer tokens, one a line
-  bool readOnly = false;                 ///< read-only: refuse every write
-  bool unionDefaultGraph = false;        ///< union-default-graph: default graph = all graphs
-  std::size_t maxBodyBytes = 64u << 20;  ///< max-body-bytes: larger requests get 413
-  std::uint32_t queryTimeoutMs = 30000;  ///< query-timeout-ms: deadline, then 504 (0: none)
-  std::uint64_t maxResultRows = 0;       ///< max-result-rows: rows per answer (0: no limit)
-  int maxConcurrentQueries = 16;         ///< max-concurrent-queries: beyond, 503
-  int queryThreads = 0;                  ///< query-threads: queries executing at once (0: cores)
-  bool queryNiceOnly = false;            ///< query-nice-only: nice 19, not SCHED_IDLE
-  int retryAfterSeconds = 1;             ///< retry-after: Retry-After of a 503
-  int threads = 64;                      ///< threads: HTTP worker threads (one per connection)
-  int keepAliveRequests = 1000;          ///< keep-alive-requests: requests per connection
-  std::string corsOrigin;                ///< cors-origin: Access-Control-Allow-Origin (off)
-  std::string loadDir;                   ///< load-dir: folder LOAD <file:...> may read (off)
-  int groupCommitMaxBatch = 64;          ///< group-commit-batch: writes sharing a commit
-  int groupCommitGatherMicros = 0;       ///< group-commit-gather-us: wait for more (0: no wait)
-  bool synchronousFull = false;          ///< synchronous-full: fsync every commit (power loss)
-  int walCapMiB = 1024;                  ///< wal-cap-mib: the log gate's cap (0: no gate)
+  std::string db = "data/rkg.db";         ///< db: the SQLite store file
+  std::string bind = "127.0.0.1";         ///< bind: listen address
+  int port = 7878;                        ///< port: TCP port (0: any free port)
+  std::string tokenFile;                  ///< token-file: bearer tokens, one a line
+  bool readOnly = false;                  ///< read-only: refuse every write
+  bool unionDefaultGraph = false;         ///< union-default-graph: default graph = all graphs
+  std::size_t maxBodyBytes = 64u << 20;   ///< max-body-bytes: larger requests get 413
+  std::uint32_t queryTimeoutMs = 30000;   ///< query-timeout-ms: deadline, then 504 (0: none)
+  std::uint64_t maxResultRows = 0;        ///< max-result-rows: rows per answer (0: no limit)
+  int maxConcurrentQueries = 16;          ///< max-concurrent-queries: beyond, 503
+  int queryThreads = 0;                   ///< query-threads: queries executing at once (0: cores)
+  bool queryNiceOnly = false;             ///< query-nice-only: nice 19, not SCHED_IDLE
+  std::uint32_t cheapQueryMicros = 1000;  ///< cheap-query-us: HTTP-thread runs (0: none)
+  int retryAfterSeconds = 1;              ///< retry-after: Retry-After of a 503
+  int threads = 64;                       ///< threads: HTTP worker threads (one per connection)
+  int keepAliveRequests = 1000;           ///< keep-alive-requests: requests per connection
+  std::string corsOrigin;                 ///< cors-origin: Access-Control-Allow-Origin (off)
+  std::string loadDir;                    ///< load-dir: folder LOAD <file:...> may read (off)
+  int groupCommitMaxBatch = 64;           ///< group-commit-batch: writes sharing a commit
+  int groupCommitGatherMicros = 0;        ///< group-commit-gather-us: wait for more (0: no wait)
+  bool synchronousFull = false;           ///< synchronous-full: fsync every commit (power loss)
+  int walCapMiB = 1024;                   ///< wal-cap-mib: the log gate's cap (0: no gate)
   int realtimePriority = 5;       ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)
   std::string logLevel = "info";  ///< log-level: error, warn, info, debug
   // The executor's robot, knowledge base and schema graph. An empty directory means the

@@ -40,15 +40,14 @@ constexpr std::size_t kWholeReplyBytes = 64u << 10;
 /// Thrown out of a stream when the client went away, to stop producing.
 struct ClientGone {};
 
-/// A query whose last run took at most this much CPU runs on the HTTP thread, at the HTTP
-/// thread's priority: no hand-off to a query thread and back (each a wake-up of another
-/// thread, tens of microseconds here, and a SCHED_IDLE query thread waits behind any other
-/// work on its core). The bound keeps such runs too short to hold up a write.
-constexpr std::chrono::nanoseconds kCheapCpu = std::chrono::milliseconds(1);
+// A query whose last run took at most cheap-query-us of CPU (default 1 ms) runs on the HTTP
+// thread, at the HTTP thread's priority: no hand-off to a query thread and back (each a
+// wake-up of another thread, tens of microseconds here, and a SCHED_IDLE query thread waits
+// behind any other work on its core). The bound keeps such runs too short to hold up a write.
 /// An HTTP-thread run is judged by wall time (the thread's CPU clock is a system call, two
 /// cost ~4 us here; the steady clock is not), which also counts time other threads had the
-/// core: past this (a scheduler tick of other work on top of kCheapCpu) it is forgotten, and
-/// its next run, on the pool, measures its CPU time again.
+/// core: past this (a scheduler tick of other work on top of the CPU bound) it is forgotten,
+/// and its next run, on the pool, measures its CPU time again.
 constexpr std::chrono::nanoseconds kCheapWall = std::chrono::milliseconds(4);
 /// An HTTP-thread run is stopped (through the query's deadline) after this long and runs
 /// again on the pool: a query that was cheap and is not any more (the data grew) holds the
@@ -308,7 +307,7 @@ Reply Endpoint::query(const QueryRequest& request) {
   limits.maxRows = config_.maxResultRows;
 
   // A query known to be cheap runs here, past the queries waiting for a query thread (it
-  // delays them by about kCheapCpu at most), at most cores - 1 at once so that one core stays
+  // delays them by about cheap-query-us at most), at most cores - 1 at once so that one core stays
   // for writes. Its answer goes out whole; a run that outgrows that, or that took more than
   // kCheapWall, is forgotten (the first, and one stopped at kHereCap, runs again on the pool).
   if (known) {
@@ -366,7 +365,9 @@ Reply Endpoint::query(const QueryRequest& request) {
         bytes += c.size();
         channel->push(c);
       });
-      if (threadCpuTime() - cpu <= kCheapCpu && bytes <= kWholeReplyBytes)
+      if (config_.cheapQueryMicros > 0 &&
+          threadCpuTime() - cpu <= std::chrono::microseconds(config_.cheapQueryMicros) &&
+          bytes <= kWholeReplyBytes)
         cheap_->add(key, static_cast<unsigned>(kind));
     } catch (const detail::ChannelClosed&) {
     } catch (...) {

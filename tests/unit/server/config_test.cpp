@@ -168,6 +168,7 @@ TEST(Config, UsageListsEveryKeyAsAFlag) {
                            "--synchronous-full",
                            "--realtime-priority",
                            "--group-commit-gather-us",
+                           "--cheap-query-us",
                            "--log-level",
                            "--scene",
                            "--scenes-dir",

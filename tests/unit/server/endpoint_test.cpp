@@ -208,9 +208,23 @@ TEST_F(EndpointTest, ACheapQueryRunsOnTheCallingThreadAndALargeAnswerStillStream
   EXPECT_EQ(metrics_.queriesHere.load(), here + 1);
 }
 
+TEST_F(EndpointTest, CheapQueryUsZeroKeepsEveryQueryOnTheQueryThreads) {
+  config_.cheapQueryMicros = 0;
+  rebuild({});
+  ASSERT_EQ(update("INSERT DATA { <http://a> <http://p> \"x\" }").status, 200);
+  const std::string q = "SELECT+%3Fs+%3Fo+WHERE+%7B+%3Fs+%3Fp+%3Fo+%7D";
+  const std::uint64_t here = metrics_.queriesHere.load();
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(body(select(q, "text/csv")), "s,o\r\nhttp://a,x\r\n");
+  EXPECT_EQ(metrics_.queriesHere.load(), here);
+}
+
 TEST_F(EndpointTest, ACheapQueryThatGotSlowIsStoppedOnTheCallingThreadAndRunsOnThePool) {
   // Cheap on one triple; a three-way cross product with a filter over 150 once the data grew
   // (3.4 million solutions, far beyond the 20 ms that a run on the calling thread may take).
+  // No query deadline: under a loaded machine (ctest -j2) the SCHED_IDLE query thread can take
+  // tens of seconds of wall time for the 1.5 s of CPU the count needs.
+  config_.queryTimeoutMs = 0;
+  rebuild({});
   const std::string q =
       "SELECT+(COUNT(*)+AS+%3Fn)+WHERE+%7B+%3Fa+%3Chttp://p%3E+%3Fx+.+%3Fb+%3Chttp://p%3E+%3Fy+.+"
       "%3Fc+%3Chttp://p%3E+%3Fz+FILTER(%3Fx+%2B+%3Fy+%2B+%3Fz+%3E+-1)+%7D";
