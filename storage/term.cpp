@@ -3,6 +3,7 @@
 #include "storage/term.h"
 
 #include <array>
+#include <cstdint>
 
 namespace rkg::storage {
 
@@ -35,10 +36,10 @@ namespace {
 
 // Bytes that need an escape: in strings " \ and the controls (DEL too); in IRIREF every byte
 // <= 0x20 and <>"{}|^`\. Everything else, UTF-8 included, is copied in runs.
-constexpr std::array<bool, 256> makeTable(std::string_view specials, int controlsUpTo) {
-  std::array<bool, 256> t{};
-  for (int c = 0; c <= controlsUpTo; ++c) t[c] = true;
-  for (char c : specials) t[static_cast<unsigned char>(c)] = true;
+constexpr std::array<std::uint8_t, 256> makeTable(std::string_view specials, int controlsUpTo) {
+  std::array<std::uint8_t, 256> t{};
+  for (int c = 0; c <= controlsUpTo; ++c) t[c] = 1;
+  for (char c : specials) t[static_cast<unsigned char>(c)] = 1;
   return t;
 }
 constexpr auto kStringSpecial = makeTable("\"\\\x7f", 0x1f);
@@ -53,7 +54,8 @@ void appendHexEscape(std::string& out, unsigned char c) {
 /// Appends s[i..] up to the next special byte; returns that byte's index (or s.size()).
 /// Eight bytes are tested per step with one branch (IRIs and strings rarely need an escape;
 /// the byte-at-a-time loop was most of the N-Triples writer's time).
-size_t copyRun(std::string& out, std::string_view s, size_t i, const std::array<bool, 256>& t) {
+size_t copyRun(std::string& out, std::string_view s, size_t i,
+               const std::array<std::uint8_t, 256>& t) {
   size_t j = i;
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   while (j + 8 <= s.size() && !(t[p[j]] | t[p[j + 1]] | t[p[j + 2]] | t[p[j + 3]] | t[p[j + 4]] |
