@@ -46,6 +46,8 @@ struct WriterQueue::LogCopier {
 
 /// Passes copying fewer pages than this leave a tail short enough to copy holding the writer.
 constexpr int kShortTailPages = 2048;
+/// Tries whose copies could not catch up with the commits before one holds the writer anyway.
+constexpr int kLongTailsBeforeHolding = 4;
 
 WriterQueue::WriterQueue(QuadStore& store, int maxBatch)
     : WriterQueue(store, Options{.maxBatch = maxBatch}) {}
@@ -279,13 +281,31 @@ void WriterQueue::copyLoop() {
     // Most of the log, while commits go on: no snapshot pins it now (new ones wait). Each pass
     // copies what was committed during the one before; stop once that is little, so that
     // the tail copied holding the writer role (and the ticks waiting behind it) is short.
+    bool shortTail = false;
     for (int pass = 0; pass < 8; ++pass) {
       int before = 0, after = 0;
       if (!copyLog(false, &before, &after)) break;
       // (The count starts from zero again after a restart.)
-      if ((after >= before ? after - before : after) < kShortTailPages) break;
+      if ((after >= before ? after - before : after) < kShortTailPages) {
+        shortTail = true;
+        break;
+      }
     }
     lock.lock();
+    if (!shortTail && ++longTails_ < kLongTailsBeforeHolding) {
+      // Commits outpace the copies (a busy disk): holding the writer for what is left would
+      // stall every write for that long (372 ms seen). Open the gate, try again later; after
+      // a few such tries hold anyway, so that the log stays bounded.
+      closed_ = false;
+      gate_.pausedSeconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
+      ++gate_.longTails;
+      nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
+      opened_.notify_all();
+      wake_.notify_all();
+      continue;
+    }
+    longTails_ = 0;
     copyCv_.wait(lock, [&] { return stopping_ || !busy_; });
     if (stopping_) return;
     busy_ = true;  // the writer role: no batch runs, run() callers queue

@@ -96,6 +96,7 @@ class WriterQueue {
     std::uint64_t timeouts = 0;     ///< closes that gave up on a long snapshot
     double pausedSeconds = 0;       ///< wall time the gate was closed, summed
     double longestHoldSeconds = 0;  ///< the longest tail copy holding the writer role
+    std::uint64_t longTails = 0;    ///< tries given up: the copies could not catch up
   };
 
   /// A snapshot taken through read(): a ReadTxn that the log gate waits for. Move-only.
@@ -185,6 +186,7 @@ class WriterQueue {
   // that began in the current epoch, oldReads_ those from before the last timeout (a long
   // query: no close is tried again until they are gone).
   bool closed_ = false;
+  int longTails_ = 0;  ///< consecutive tries whose copies could not catch up (copier thread)
   std::uint64_t reads_ = 0, oldReads_ = 0, epoch_ = 0;
   std::chrono::steady_clock::time_point closedAt_, nextClose_;
   std::condition_variable opened_, copyCv_;

@@ -447,11 +447,11 @@ int main(int argc, char** argv) {
     const storage::WriterQueue::GateStats gate = queue.gateStats();
     std::printf(
         "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s, "
-        "writer held at most %.1f ms; log %llu pages at the end\n",
+        "writer held at most %.1f ms, %llu tries given up; log %llu pages at the end\n",
         config.walCapMiB, static_cast<unsigned long long>(gate.closes),
         static_cast<unsigned long long>(gate.restarts),
         static_cast<unsigned long long>(gate.timeouts), gate.pausedSeconds,
-        1e3 * gate.longestHoldSeconds,
+        1e3 * gate.longestHoldSeconds, static_cast<unsigned long long>(gate.longTails),
         static_cast<unsigned long long>(store.checkpointStats().lastLogPages));
     // What each client query costs on the final history (alone, best of three).
     for (std::size_t k = 0; k < queries.size(); ++k) {
