@@ -32,8 +32,17 @@ struct RdfWriter::Serd {
   }
 };
 
+namespace {
+// Output goes out in chunks of about this size. The buffer is reserved once: grown by
+// doubling it was copied on the way and reached 128 KiB, glibc's mmap threshold, so every
+// answer past 64 KiB touched freshly mapped pages (rkgd, q07: 27 page faults an answer).
+constexpr std::size_t kChunkBytes = 64u << 10;
+constexpr std::size_t kLineSlack = 4u << 10;
+}  // namespace
+
 RdfWriter::RdfWriter(RdfSyntax syntax, Output out, const Prefixes& prefixes)
     : syntax_(syntax), out_(std::move(out)) {
+  buf_.reserve(kChunkBytes + kLineSlack);
   if (syntax_ == RdfSyntax::Turtle || syntax_ == RdfSyntax::TriG) {
     serd_ = std::make_unique<Serd>();
     serd_->env = serd_env_new(nullptr);
@@ -92,7 +101,7 @@ void RdfWriter::write(const TermView& s, const TermView& p, const TermView& o, c
     serd_writer_write_statement(serd_->writer, 0, gn.buf ? &gn : nullptr, &sn, &pn, &on,
                                 dn.buf ? &dn : nullptr, ln.buf ? &ln : nullptr);
   }
-  if (buf_.size() >= (64u << 10)) flush();
+  if (buf_.size() >= kChunkBytes) flush();
 }
 
 void RdfWriter::flush() {
