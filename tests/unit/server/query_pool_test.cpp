@@ -24,27 +24,30 @@ TEST(QueryPool, RunsHereOnTheCallingThreadWhenASlotIsFree) {
 }
 
 TEST(QueryPool, RunsHereWhileEveryPoolThreadIsBusyAndTasksWait) {
-  QueryPool pool(1, 19);
+  // What the pool's tasks use by reference is declared first: the pool (its threads) ends
+  // before them (TSan saw ~promise while the task still returned from wait()).
   std::promise<void> started, release;
   std::shared_future<void> go = release.get_future().share();
+  std::atomic<bool> queuedRan{false};
+  QueryPool pool(1, 19);
   pool.post([&] {
     started.set_value();
     go.wait();
   });
   started.get_future().wait();
-  std::atomic<bool> queuedRan{false};
   pool.post([&] { queuedRan = true; });  // waits for the only pool thread
   std::thread::id ranOn;
   EXPECT_TRUE(pool.tryRunHere(1, [&] { ranOn = std::this_thread::get_id(); }));
   EXPECT_EQ(ranOn, std::this_thread::get_id());
   EXPECT_FALSE(queuedRan);  // the pool thread is still held: the run passed the queue
   release.set_value();
+  while (!queuedRan) std::this_thread::yield();  // then the queued task runs
 }
 
 TEST(QueryPool, AtMostMaxHereRunOnCallersThreads) {
-  QueryPool pool(4, 19);
   std::promise<void> started, release;
   std::shared_future<void> go = release.get_future().share();
+  QueryPool pool(4, 19);
   std::thread caller([&] {
     EXPECT_TRUE(pool.tryRunHere(1, [&] {
       started.set_value();
