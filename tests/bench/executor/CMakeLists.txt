@@ -6,3 +6,7 @@ if(TARGET rkg_executor AND TARGET rkg_query)
   target_link_libraries(rkg_executor_bench PRIVATE rkg_executor rkg_query)
   target_compile_definitions(rkg_executor_bench PRIVATE RKG_SOURCE_DIR="${rkg_source_root}")
 endif()
+
+# The platform's wake-up latency for a periodic SCHED_FIFO thread (no rkg code).
+add_executable(rkg_wake_latency wake_latency.cpp)
+target_link_libraries(rkg_wake_latency PRIVATE Threads::Threads)
