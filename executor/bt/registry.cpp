@@ -83,6 +83,25 @@ NodeType decorator(std::string name, std::string summary, NodeBuilder build,
           std::move(summary)};
 }
 
+/// Running until `duration` of the tree's clock has passed since its run started, then
+/// Success (the virtual clock's time in simulation).
+class SleepAction final : public StatefulAction {
+ public:
+  explicit SleepAction(Clock::Duration duration) : duration_(duration) {}
+  Status onStart(TickContext& ctx) override {
+    until_ = ctx.now() + duration_;
+    return Status::Running;
+  }
+  Status onRunning(TickContext& ctx) override {
+    return ctx.now() >= until_ ? Status::Success : Status::Running;
+  }
+  void onHalted(TickContext&) override {}
+
+ private:
+  Clock::Duration duration_;
+  Clock::TimePoint until_{};
+};
+
 }  // namespace
 
 NodeRegistry NodeRegistry::withBuiltins() {
@@ -144,6 +163,17 @@ NodeRegistry NodeRegistry::withBuiltins() {
                   },
                   {"timeoutMs"}));
 
+  r.addStatefulAction(
+      "Sleep",
+      [](const NodeSpec& spec) {
+        const std::optional<double> ms = spec.params.getDouble("sleepMs");
+        if (!ms) throw BuildError("parameter 'sleepMs' is required");
+        if (!(*ms > 0) || !(*ms < 9e12))
+          throw BuildError("parameter 'sleepMs' must be a positive number of milliseconds");
+        return std::make_unique<SleepAction>(std::chrono::duration_cast<Clock::Duration>(
+            std::chrono::duration<double, std::milli>(*ms)));
+      },
+      std::vector<std::string>{"sleepMs"});
   r.addAction(
       "AlwaysSuccess", [](TickContext&, const NodeParams&) { return Status::Success; }, {},
       std::vector<std::string>{});

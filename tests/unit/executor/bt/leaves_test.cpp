@@ -7,6 +7,21 @@ namespace {
 
 using LeafTest = BtTest;
 
+TEST_F(LeafTest, SleepRunsForItsDurationOnTheTreeClockThenSucceeds) {
+  Tree t = build(N("Sleep", "nap", {}, {{"sleepMs", "2500"}}));
+  EXPECT_EQ(run(t, 3), "RRR");   // ticks at 0 s, 1 s, 2 s
+  EXPECT_EQ(run(t, 1), "S");     // 3 s >= 2.5 s
+  EXPECT_EQ(run(t, 4), "RRRS");  // a new run measures from its own start
+  // Halted while Running, the next run starts over.
+  EXPECT_EQ(run(t, 2), "RR");
+  t.halt();
+  EXPECT_EQ(run(t, 2, std::chrono::milliseconds(1250)), "RR");  // at T and T + 1.25 s
+  EXPECT_EQ(run(t, 1), "S");                                    // T + 2.5 s: done
+  EXPECT_THROW(build(N("Sleep", "nap")), BuildError);
+  EXPECT_THROW(build(N("Sleep", "nap", {}, {{"sleepMs", "0"}})), BuildError);
+  EXPECT_THROW(build(N("Sleep", "nap", {}, {{"sleepMs", "soon"}})), BuildError);
+}
+
 TEST_F(LeafTest, StatefulActionStartsRunsAndIsHaltedOnce) {
   Tree t = build(A("servo", "RRRS"));
   EXPECT_EQ(run(t, 2), "RR");
