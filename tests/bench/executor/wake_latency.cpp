@@ -13,15 +13,20 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-  int priority = 50, count = 20000;
+  int priority = 50, count = 20000, spinMicros = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--priority") {
       priority = std::atoi(argv[i + 1]);
+    } else if (a == "--spin-us") {
+      spinMicros = std::max(0, std::atoi(argv[i + 1]));
     } else if (a == "--count") {
       count = std::max(100, std::atoi(argv[i + 1]));
     } else {
-      std::fprintf(stderr, "rkg_wake_latency [--priority N (50; 0: normal class)] [--count N]\n");
+      std::fprintf(
+          stderr,
+          "rkg_wake_latency [--priority N (50; 0: normal class)] [--count N] [--spin-us N (0: "
+          "sleep to the deadline; N: sleep to N us before it, then poll the clock)]\n");
       return 2;
     }
   }
@@ -41,9 +46,18 @@ int main(int argc, char** argv) {
       due.tv_nsec -= 1000000000;
       ++due.tv_sec;
     }
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr);
+    timespec wake = due;
+    wake.tv_nsec -= spinMicros * 1000L;
+    while (wake.tv_nsec < 0) {
+      wake.tv_nsec += 1000000000;
+      --wake.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
+    while (spinMicros > 0 &&
+           (now.tv_sec < due.tv_sec || (now.tv_sec == due.tv_sec && now.tv_nsec < due.tv_nsec)))
+      clock_gettime(CLOCK_MONOTONIC, &now);
     late.push_back((now.tv_sec - due.tv_sec) * 1000000000L + (now.tv_nsec - due.tv_nsec));
   }
   std::sort(late.begin(), late.end());
