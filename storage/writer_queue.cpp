@@ -45,7 +45,7 @@ struct WriterQueue::LogCopier {
 };
 
 /// Passes copying fewer pages than this leave a tail short enough to copy holding the writer.
-constexpr int kShortTailPages = 2048;
+constexpr int kShortTailPages = 512;
 /// Tries whose copies could not catch up with the commits before one holds the writer anyway.
 constexpr int kLongTailsBeforeHolding = 4;
 
