@@ -235,15 +235,11 @@ void WriterQueue::loop() {
             std::chrono::steady_clock::now() >= closedAt_ + options_.maxPause) {
           // A long snapshot: open again, let the log grow meanwhile, and try again once the
           // snapshots open now have ended.
-          closed_ = false;
           ++gate_.timeouts;
           oldReads_ += reads_;
           reads_ = 0;
           ++epoch_;
-          gate_.pausedSeconds +=
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
-          nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
-          opened_.notify_all();
+          openGate(true);
           continue;
         }
         if (!busy_ && (stopping_ || !queue_.empty())) break;
@@ -296,13 +292,8 @@ void WriterQueue::copyLoop() {
       // Commits outpace the copies (a busy disk): holding the writer for what is left would
       // stall every write for that long (372 ms seen). Open the gate, try again later; after
       // a few such tries hold anyway, so that the log stays bounded.
-      closed_ = false;
-      gate_.pausedSeconds +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
       ++gate_.longTails;
-      nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
-      opened_.notify_all();
-      wake_.notify_all();
+      openGate(true);
       continue;
     }
     longTails_ = 0;
@@ -321,16 +312,18 @@ void WriterQueue::copyLoop() {
     lock.lock();
     gate_.longestHoldSeconds = std::max(gate_.longestHoldSeconds, heldSeconds);
     busy_ = false;
-    closed_ = false;
-    gate_.pausedSeconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - closedAt_).count();
-    if (copied)
-      ++gate_.restarts;
-    else
-      nextClose_ = std::chrono::steady_clock::now() + options_.retryAfter;
-    opened_.notify_all();
-    wake_.notify_all();
+    if (copied) ++gate_.restarts;
+    openGate(!copied);
   }
+}
+
+void WriterQueue::openGate(bool retryLater) {
+  closed_ = false;
+  const auto now = std::chrono::steady_clock::now();
+  gate_.pausedSeconds += std::chrono::duration<double>(now - closedAt_).count();
+  if (retryLater) nextClose_ = now + options_.retryAfter;
+  opened_.notify_all();
+  wake_.notify_all();
 }
 
 void WriterQueue::runBatch(std::deque<Item>& batch) {

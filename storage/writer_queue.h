@@ -167,6 +167,9 @@ class WriterQueue {
   bool enqueue(Item& item);
   /// After a commit: closes the gate when the log is past its cap (mu_ held).
   void checkLog();
+  /// Opens the gate, adds the time it was closed, wakes the snapshots waiting and the writer;
+  /// `retryLater`: no close before Options::retryAfter (mu_ held).
+  void openGate(bool retryLater);
   /// True when the gate is closed and every counted snapshot has ended (mu_ held).
   bool restartDue() const { return closed_ && reads_ == 0 && oldReads_ == 0; }
   /// The copier thread: once the gate is closed and drained, copies the log back (most of it

@@ -67,8 +67,7 @@ struct WalFile {
       // Pieces end on block boundaries of the file, so that no piece ends inside a block.
       const auto pos = start + static_cast<sqlite3_int64>(at);
       n = std::min(kMaxWrite - static_cast<std::size_t>(pos % kBlock), buffer.size() - at);
-      rc = m()->xWrite(real, buffer.data() + at, static_cast<int>(n),
-                       start + static_cast<sqlite3_int64>(at));
+      rc = m()->xWrite(real, buffer.data() + at, static_cast<int>(n), pos);
     }
     buffer.clear();
     flushAt = -1;
