@@ -26,7 +26,7 @@ trap '[[ -n $pid ]] && { kill $pid 2>/dev/null; tail -5 "$work/rkgd.log" >&2; };
   ${RKGD_ARGS:-} 2> "$work/rkgd.log" &
 pid=$!
 python3 - "$port" "$seconds" "$readers" "$rate" <<'PY'
-import http.client, json, sys, threading, time
+import http.client, json, sys, threading, time, urllib.parse
 from datetime import datetime, timedelta, timezone
 
 port, seconds, readers, rate = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
@@ -68,7 +68,6 @@ QUERIES = [
         "kgs:tickIndex ?i FILTER(?t >= %NOW%) } } GROUP BY ?node",
     P + "SELECT (COUNT(*) AS ?n) WHERE { " + G + "{ ?a kgs:nextEvent ?b . ?a sem:hasTimeStamp ?t FILTER(?t >= %NOW%) } }",
 ]
-import urllib.parse
 done = threading.Event()
 lat, failures, rows = [], [0], [0]
 lock = threading.Lock()
