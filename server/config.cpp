@@ -111,6 +111,10 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.cheapQueryMicros = parseNumber<std::uint32_t>(key, v, 0, 1000000);
   } else if (key == "group-commit-gather-us") {
     c.groupCommitGatherMicros = parseNumber<int>(key, v, 0, 1000000);
+  } else if (key == "page-size") {
+    c.pageSize = parseNumber<int>(key, v, 512, 65536);
+    if ((c.pageSize & (c.pageSize - 1)) != 0)
+      throw ConfigError("page-size: " + std::string(v) + " is not a power of two");
   } else if (key == "wal-cap-mib") {
     c.walCapMiB = parseNumber<int>(key, v, 0, 1 << 20);
   } else if (key == "realtime-priority") {
@@ -239,6 +243,9 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
                              share a commit share its log pages (2000 at 1 kHz: a third of
                              the log writes, +1.5 ms per tick). Default 0: commit at once
   --synchronous-full         fsync every commit (survives power loss; slower)
+  --page-size N              page size of a new store file, bytes (power of two, 512-65536;
+                             default 1024: each commit writes every page it touched whole to
+                             the log, and small pages write less; a file keeps its own)
   --wal-cap-mib N            once the write-ahead log is this large, new queries wait (at most
                              2 s) for the running ones to end so that it can start over
                              (default 1024; 0: never wait, the log grows while queries overlap)

@@ -43,6 +43,7 @@ struct ServerConfig {
   int groupCommitMaxBatch = 64;           ///< group-commit-batch: writes sharing a commit
   int groupCommitGatherMicros = 0;        ///< group-commit-gather-us: wait for more (0: no wait)
   bool synchronousFull = false;           ///< synchronous-full: fsync every commit (power loss)
+  int pageSize = 1024;                    ///< page-size: of a new store file, bytes
   int walCapMiB = 1024;                   ///< wal-cap-mib: the log gate's cap (0: no gate)
   int realtimePriority = 5;       ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)
   std::string logLevel = "info";  ///< log-level: error, warn, info, debug

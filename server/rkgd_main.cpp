@@ -112,9 +112,10 @@ int main(int argc, char** argv) {
     so.readOnly = config.readOnly;
     so.synchronousFull = config.synchronousFull;
     so.maxReaders = std::max(4, config.maxConcurrentQueries + 4);
+    so.pageSize = config.pageSize;
     rkg::storage::WriterQueue::Options wo;
     wo.maxBatch = config.groupCommitMaxBatch;
-    wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;  // 4 KiB pages
+    wo.logCapBytes = static_cast<std::uint64_t>(config.walCapMiB) << 20;
     wo.realtimePriority = config.realtimePriority;
     wo.gather = std::chrono::microseconds(config.groupCommitGatherMicros);
     rkg::storage::WriterQueue::configureStore(wo, so);

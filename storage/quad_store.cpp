@@ -201,6 +201,8 @@ Connection::Connection(const std::string& path, const StoreOptions& options, boo
     : db(path, options.readOnly, writer && !options.readOnly ? walBufferVfsName() : nullptr),
       writer_(writer) {
   db.exec("PRAGMA cache_size=-" + std::to_string(options.cacheMiB * 1024));
+  // Before the first table is written (and so the log mode): a file that exists keeps its own.
+  if (writer && !options.readOnly) db.exec("PRAGMA page_size=" + std::to_string(options.pageSize));
   if (writer && options.unjournaled) {
     db.exec("PRAGMA journal_mode=OFF");
     db.exec("PRAGMA synchronous=OFF");
@@ -547,6 +549,12 @@ namespace {
 /// meanwhile).
 constexpr int kRestartWaitMs = 20;
 
+/// A byte threshold in pages of the file (at least one; "none" stays out of reach).
+int pagesOf(std::uint64_t bytes, int pageSize) {
+  const std::uint64_t pages = bytes / static_cast<std::uint64_t>(pageSize);
+  return static_cast<int>(std::clamp<std::uint64_t>(pages, 1, INT32_MAX));
+}
+
 std::int64_t nowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -554,11 +562,12 @@ std::int64_t nowMs() {
 }
 }  // namespace
 
-Checkpointer::Checkpointer(ConnectionPool& pool, const StoreOptions& options)
+Checkpointer::Checkpointer(ConnectionPool& pool, const StoreOptions& options, int pageSize)
     : pool_(pool),
-      threshold_(options.backgroundCheckpointPages),
-      restartPages_(std::max(options.checkpointRestartPages, options.backgroundCheckpointPages)),
-      hardLimit_(std::max(options.checkpointHardLimitPages, options.backgroundCheckpointPages)),
+      pageSize_(pageSize),
+      threshold_(pagesOf(options.backgroundCheckpointBytes, pageSize)),
+      restartPages_(std::max(pagesOf(options.checkpointRestartBytes, pageSize), threshold_)),
+      hardLimit_(std::max(pagesOf(options.checkpointHardLimitBytes, pageSize), threshold_)),
       synchronousFull_(options.synchronousFull),
       thread_([this] { loop(); }) {}
 
@@ -667,6 +676,7 @@ CheckpointStats Checkpointer::stats() const {
   s.inlineRuns = inlineRuns_.load();
   s.pagesCopied = pagesCopied_.load();
   s.lastLogPages = lastLogPages_.load();
+  s.pageSize = static_cast<std::uint64_t>(pageSize_);
   return s;
 }
 
@@ -676,8 +686,10 @@ ConnectionPool::ConnectionPool(std::string path, StoreOptions options)
     hot_ = std::make_unique<HotCache>(options_.hotCacheBytes, options_.hotCacheMinDemand);
   if (!options_.readOnly) {
     writer_ = std::make_unique<Connection>(path_, options_, true);
-    if (options_.backgroundCheckpointPages > 0) {
-      checkpointer_ = std::make_unique<Checkpointer>(*this, options_);
+    if (options_.backgroundCheckpointBytes > 0) {
+      Stmt size(writer_->db.get(), "PRAGMA page_size");
+      const int pageSize = size.step() ? static_cast<int>(size.int64(0)) : 4096;
+      checkpointer_ = std::make_unique<Checkpointer>(*this, options_, pageSize);
       checkpointer_->attach(writer_->db.get());
     }
   } else if (!std::filesystem::exists(path_)) {

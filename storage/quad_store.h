@@ -49,17 +49,22 @@ struct StoreOptions {
   /// For building a brand-new file only: no journal and no fsync until `makeDurable()`.
   /// A crash meanwhile can corrupt the file, so callers build under a temporary name.
   bool unjournaled = false;
+  /// Page size of a new file, bytes (a power of two, 512 to 65536); a file that exists keeps
+  /// its own. A commit writes every B-tree page it touched to the log whole, and a tick's
+  /// few events touch ~30 pages in five indexes: 1 KiB pages write 2.6 times fewer log bytes
+  /// than SQLite's 4 KiB default (executor bench: 63 vs 161 MB/s), for the same query times.
+  int pageSize = 1024;
   /// WAL checkpoints run on a background thread (its own connection) once the log holds
-  /// this many pages, so commits never copy pages back or fsync the main file. 0: SQLite's
+  /// this many bytes, so commits never copy pages back or fsync the main file. 0: SQLite's
   /// automatic checkpoint inside the committing call (every 1000 pages), as before.
-  int backgroundCheckpointPages = 2000;
-  /// At this many log pages a background run also copies the log's tail while holding the
+  std::uint64_t backgroundCheckpointBytes = std::uint64_t{8} << 20;
+  /// With this much in the log a background run also copies the log's tail while holding the
   /// writer role for a moment (a few ms: the tail and two fsyncs), so that the next commit
   /// can restart the log from its beginning instead of growing it.
-  int checkpointRestartPages = 8000;
-  /// Safety net when the background thread is stuck (no run for 1 s): at this many log pages
-  /// the committing call checkpoints itself (passive: it never waits for readers).
-  int checkpointHardLimitPages = 32000;
+  std::uint64_t checkpointRestartBytes = std::uint64_t{32} << 20;
+  /// Safety net when the background thread is stuck (no run for 1 s): with this much in the
+  /// log the committing call checkpoints itself (passive: it never waits for readers).
+  std::uint64_t checkpointHardLimitBytes = std::uint64_t{128} << 20;
   /// Memory for the hot-range cache, bytes (0: off). Read transactions copy the quads of a
   /// predicate that scans keep reading into sorted in-memory arrays, which every read
   /// transaction of the same data version then scans instead of SQLite's B-trees (a quad
@@ -89,6 +94,9 @@ struct CheckpointStats {
   std::uint64_t pagesCopied = 0;   ///< sum over runs of the log pages backfilled after each
   std::uint64_t restarts = 0;      ///< runs that copied the whole log and let it restart
   std::uint64_t lastLogPages = 0;  ///< WAL size (pages) the last commit reported
+  std::uint64_t pageSize = 0;      ///< the file's page size, bytes (0: no checkpointer)
+  /// The log's size at the last commit, bytes (its pages' contents, without frame headers).
+  std::uint64_t lastLogBytes() const { return lastLogPages * pageSize; }
 };
 
 /// Counts for `rkg stats` and the optimizer.

@@ -44,8 +44,8 @@ struct WriterQueue::LogCopier {
   int backfilled = 0;  ///< log pages copied back as of the last checkpoint
 };
 
-/// Passes copying fewer pages than this leave a tail short enough to copy holding the writer.
-constexpr int kShortTailPages = 512;
+/// Passes copying less than this leave a tail short enough to copy holding the writer.
+constexpr std::uint64_t kShortTailBytes = std::uint64_t{2} << 20;
 /// Tries whose copies could not catch up with the commits before one holds the writer anyway.
 constexpr int kLongTailsBeforeHolding = 4;
 
@@ -59,7 +59,7 @@ WriterQueue::WriterQueue(QuadStore& store, Options options)
       thread_([this] { loop(); }) {
   if (options_.realtimePriority > 0)
     realtime_ = setRealtimePriority(thread_.native_handle(), options_.realtimePriority);
-  if (options_.logCapPages > 0) copyThread_ = std::thread([this] { copyLoop(); });
+  if (options_.logCapBytes > 0) copyThread_ = std::thread([this] { copyLoop(); });
 }
 
 WriterQueue::~WriterQueue() { stop(); }
@@ -97,9 +97,9 @@ void WriterQueue::endRead(std::uint64_t epoch) {
 }
 
 void WriterQueue::checkLog() {
-  if (options_.logCapPages == 0 || closed_ || oldReads_ > 0) return;
+  if (options_.logCapBytes == 0 || closed_ || oldReads_ > 0) return;
   const auto now = std::chrono::steady_clock::now();
-  if (now < nextClose_ || store_.checkpointStats().lastLogPages < options_.logCapPages) return;
+  if (now < nextClose_ || store_.checkpointStats().lastLogBytes() < options_.logCapBytes) return;
   closed_ = true;
   closedAt_ = now;
   ++gate_.closes;
@@ -278,11 +278,13 @@ void WriterQueue::copyLoop() {
     // copies what was committed during the one before; stop once that is little, so that
     // the tail copied holding the writer role (and the ticks waiting behind it) is short.
     bool shortTail = false;
+    const std::uint64_t pageSize = std::max<std::uint64_t>(store_.checkpointStats().pageSize, 512);
     for (int pass = 0; pass < 8; ++pass) {
       int before = 0, after = 0;
       if (!copyLog(false, &before, &after)) break;
       // (The count starts from zero again after a restart.)
-      if ((after >= before ? after - before : after) < kShortTailPages) {
+      const auto pages = static_cast<std::uint64_t>(after >= before ? after - before : after);
+      if (pages * pageSize < kShortTailBytes) {
         shortTail = true;
         break;
       }

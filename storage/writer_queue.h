@@ -68,10 +68,10 @@ class WriterQueue {
     std::chrono::microseconds gather{0};
     /// The log gate (0: off). Readers that never pause keep SQLite from ever starting the
     /// write-ahead log over, so it grows with every commit and every reader's page look-up
-    /// gets slower. Once the log holds this many pages, snapshots taken through read() wait
+    /// gets slower. Once the log holds this many bytes, snapshots taken through read() wait
     /// until the ones before them end; a thread of the queue then copies the log back (the
     /// tail holding the writer role) so that the next commit starts it over.
-    std::uint64_t logCapPages = 0;
+    std::uint64_t logCapBytes = 0;
     /// The longest the gate stays closed waiting for earlier snapshots to end; then it opens
     /// again and tries anew after `retryAfter`.
     std::chrono::milliseconds maxPause{2000};
@@ -86,10 +86,11 @@ class WriterQueue {
   /// checkpointer's own restarts are off (each try holds the writer up to 20 ms while queries
   /// run); the gate restarts the log instead.
   static void configureStore(const Options& queue, StoreOptions& store) {
-    if (queue.logCapPages > 0) store.checkpointRestartPages = std::numeric_limits<int>::max();
+    if (queue.logCapBytes > 0)
+      store.checkpointRestartBytes = std::numeric_limits<std::uint64_t>::max();
   }
 
-  /// How the log gate went (see Options::logCapPages).
+  /// How the log gate went (see Options::logCapBytes).
   struct GateStats {
     std::uint64_t closes = 0;       ///< times new snapshots were held back
     std::uint64_t restarts = 0;     ///< times the log was copied back whole (it restarts)
@@ -148,7 +149,7 @@ class WriterQueue {
   bool realtime() const { return realtime_; }
 
   /// A read snapshot of the store that lets the log restart: it waits while the gate is
-  /// closed (see Options::logCapPages; at most about maxPause). Snapshots taken with
+  /// closed (see Options::logCapBytes; at most about maxPause). Snapshots taken with
   /// QuadStore::read() directly are not waited for: a long one only delays a restart.
   Read read();
 

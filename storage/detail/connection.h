@@ -192,7 +192,8 @@ class ConnectionPool;
 /// a log copied to its end restarts from its beginning at the next commit instead of growing.
 class Checkpointer {
  public:
-  Checkpointer(ConnectionPool& pool, const StoreOptions& options);
+  /// `pageSize`: the file's, which turns the options' byte thresholds into log pages.
+  Checkpointer(ConnectionPool& pool, const StoreOptions& options, int pageSize);
   ~Checkpointer();
   Checkpointer(const Checkpointer&) = delete;
   Checkpointer& operator=(const Checkpointer&) = delete;
@@ -205,7 +206,7 @@ class Checkpointer {
   void loop();
 
   ConnectionPool& pool_;
-  const int threshold_, restartPages_, hardLimit_;
+  const int pageSize_, threshold_, restartPages_, hardLimit_;
   const bool synchronousFull_;
   mutable std::mutex mu_;
   std::condition_variable cv_;

@@ -46,7 +46,8 @@ struct Config {
   bool readerIdle = true;    // (server/detail/query_pool.h)
   int walCapMiB = 1024;      // rkgd's default log gate (storage/writer_queue.h)
   int gatherMicros = 0;      // WriterQueue::Options::gather
-  int checkpointPages = -1;  // -1: the store's default background checkpoint threshold
+  int checkpointKiB = -1;    // -1: the store's default background checkpoint threshold
+  int pageSize = 0;          // 0: the store's default page size
   int realtimePriority = 5;  // rkgd's default realtime-priority (writer and executor threads)
   bool fullScans = false;
   bool explain = false;
@@ -74,8 +75,9 @@ void usage() {
       "  --realtime-priority N  SCHED_FIFO priority of the writer and the ticking thread, as\n"
       "                     rkgd's realtime-priority (default 5; 0: the normal class)\n"
       "  --gather-us N      the writer waits this long for more writes before a commit (0)\n"
-      "  --checkpoint-pages N  the store's background checkpoint threshold in log pages\n"
+      "  --checkpoint-kib N the store's background checkpoint threshold, KiB of log\n"
       "                     (default: StoreOptions' own)\n"
+      "  --page-size N      the store file's page size, bytes (default: StoreOptions' own)\n"
       "  --full-scans       clients also run whole-history queries (COUNT, latest per node)\n"
       "  --explain          print each client query's plan on the final history\n"
       "  --unpaced          virtual clock: tick as fast as possible (throughput)\n"
@@ -118,8 +120,10 @@ Config parse(int argc, char** argv) {
       c.realtimePriority = std::stoi(value());
     } else if (a == "--gather-us") {
       c.gatherMicros = std::stoi(value());
-    } else if (a == "--checkpoint-pages") {
-      c.checkpointPages = std::stoi(value());
+    } else if (a == "--checkpoint-kib") {
+      c.checkpointKiB = std::stoi(value());
+    } else if (a == "--page-size") {
+      c.pageSize = std::stoi(value());
     } else if (a == "--full-scans") {
       c.fullScans = true;
     } else if (a == "--explain") {
@@ -286,12 +290,14 @@ int main(int argc, char** argv) {
     storage::keepHeapMemory();
     storage::StoreOptions so;
     storage::WriterQueue::Options wo;
-    wo.logCapPages = static_cast<std::uint64_t>(config.walCapMiB) * 256;
+    wo.logCapBytes = static_cast<std::uint64_t>(config.walCapMiB) << 20;
     wo.maxBatch = 256;
     wo.realtimePriority = config.realtimePriority;
     wo.gather = std::chrono::microseconds(config.gatherMicros);
     storage::WriterQueue::configureStore(wo, so);
-    if (config.checkpointPages >= 0) so.backgroundCheckpointPages = config.checkpointPages;
+    if (config.checkpointKiB >= 0)
+      so.backgroundCheckpointBytes = static_cast<std::uint64_t>(config.checkpointKiB) << 10;
+    if (config.pageSize > 0) so.pageSize = config.pageSize;
     storage::QuadStore store(path, so);
     storage::WriterQueue queue(store, wo);
     executor::OntologyOptions onto;
@@ -440,19 +446,29 @@ int main(int argc, char** argv) {
             std::chrono::duration_cast<std::chrono::microseconds>(tickStarts[n] - due).count();
         lateMicros.push_back(static_cast<std::uint32_t>(std::clamp<std::int64_t>(late, 0, 1e9)));
       }
-      std::printf("  tick start lateness p50 %.3f ms, p99 %.3f ms, max %.2f ms\n",
-                  quantile(lateMicros, 0.5) / 1000, quantile(lateMicros, 0.99) / 1000,
-                  quantile(lateMicros, 1.0) / 1000);
+      // When the worst stalls began (a stall makes the ticks after it late too).
+      std::string stalls;
+      for (std::size_t n = 1; n < lateMicros.size(); ++n)
+        if (lateMicros[n] > 20000 && lateMicros[n - 1] < lateMicros[n] - 10000 &&
+            stalls.size() < 200)
+          stalls += " " + std::to_string(n / config.rate).substr(0, 5) +
+                    "s:" + std::to_string(lateMicros[n] / 1000) + "ms";
+      std::printf(
+          "  tick start lateness p50 %.3f ms, p99 %.3f ms, max %.2f ms; stalls >20 ms at%s\n",
+          quantile(lateMicros, 0.5) / 1000, quantile(lateMicros, 0.99) / 1000,
+          quantile(lateMicros, 1.0) / 1000, stalls.empty() ? " none" : stalls.c_str());
     }
     const storage::WriterQueue::GateStats gate = queue.gateStats();
     std::printf(
         "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s, "
-        "writer held at most %.1f ms, %llu tries given up; log %llu pages at the end\n",
+        "writer held at most %.1f ms, %llu tries given up; log %.1f MiB at the end (pages of %llu "
+        "bytes)\n",
         config.walCapMiB, static_cast<unsigned long long>(gate.closes),
         static_cast<unsigned long long>(gate.restarts),
         static_cast<unsigned long long>(gate.timeouts), gate.pausedSeconds,
         1e3 * gate.longestHoldSeconds, static_cast<unsigned long long>(gate.longTails),
-        static_cast<unsigned long long>(store.checkpointStats().lastLogPages));
+        static_cast<double>(store.checkpointStats().lastLogBytes()) / (1 << 20),
+        static_cast<unsigned long long>(store.checkpointStats().pageSize));
     // What each client query costs on the final history (alone, best of three).
     for (std::size_t k = 0; k < queries.size(); ++k) {
       std::string text = queries[k];

@@ -75,6 +75,15 @@ TEST(Config, CommandLineErrors) {
   EXPECT_TRUE(parseCommandLine({"--help"}).help);
 }
 
+TEST(Config, PageSizeIsAPowerOfTwoInSQLitesRange) {
+  EXPECT_EQ(ServerConfig{}.pageSize, 1024);
+  EXPECT_EQ(parseCommandLine({"--page-size", "4096"}).config.pageSize, 4096);
+  EXPECT_EQ(parseCommandLine({"--page-size", "512"}).config.pageSize, 512);
+  EXPECT_THROW(parseCommandLine({"--page-size", "3000"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--page-size", "256"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--page-size", "131072"}), ConfigError);
+}
+
 TEST(Config, TokenFile) {
   std::string file = tempFile("tokens", "# tokens\n  alpha  \n\nbeta\n");
   auto t = readTokenFile(file);

@@ -200,7 +200,8 @@ std::uint64_t logPagesAfterWritesUnderReaders(QuadStore& store, WriterQueue& q, 
 
 TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
   StoreOptions so;
-  so.checkpointRestartPages = 1 << 30;  // the store's own restarts off: the gate's alone
+  so.checkpointRestartBytes = std::uint64_t{1}
+                              << 40;  // the store's own restarts off: the gate's alone
   // Without the gate the overlapping readers keep the log from ever starting over.
   std::uint64_t ungated = 0;
   {
@@ -211,7 +212,7 @@ TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
   }
   TempStore ts(so);
   WriterQueue::Options o;
-  o.logCapPages = 300;
+  o.logCapBytes = 300 << 10;
   o.retryAfter = std::chrono::milliseconds(1);
   WriterQueue q(*ts.store, o);
   const std::uint64_t gated = logPagesAfterWritesUnderReaders(*ts.store, q, 3000);

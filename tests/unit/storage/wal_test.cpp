@@ -73,11 +73,37 @@ TEST(WalLog, RolledBackTransactionsLeaveNoTrace) {
   EXPECT_EQ(reopened.read().integrityCheck(), "ok");
 }
 
+TEST(WalLog, ANewFileTakesThePageSizeAFileThatExistsKeepsItsOwn) {
+  TempDb db;
+  {
+    StoreOptions o;
+    o.pageSize = 4096;
+    QuadStore store(db.path(), o);
+    commitBatch(store, 0, 12);
+    EXPECT_EQ(store.checkpointStats().pageSize, 4096u);
+  }
+  {
+    QuadStore reopened(db.path());  // the default (1 KiB) does not apply to it
+    EXPECT_EQ(reopened.checkpointStats().pageSize, 4096u);
+    EXPECT_EQ(countQuads(reopened), 12u);
+    commitBatch(reopened, 1, 12);
+    // Thresholds are bytes: the log's size is its pages times the file's page size.
+    const CheckpointStats st = reopened.checkpointStats();
+    EXPECT_GT(st.lastLogPages, 0u);
+    EXPECT_EQ(st.lastLogBytes(), st.lastLogPages * 4096u);
+  }
+  TempDb fresh;
+  QuadStore store(fresh.path());
+  commitBatch(store, 0, 12);
+  EXPECT_EQ(store.checkpointStats().pageSize, 1024u);
+  EXPECT_EQ(store.read().integrityCheck(), "ok");
+}
+
 TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
   TempDb db;
   StoreOptions o;
-  o.backgroundCheckpointPages = 32;
-  o.checkpointRestartPages = 32;
+  o.backgroundCheckpointBytes = 32 << 10;
+  o.checkpointRestartBytes = 32 << 10;
   QuadStore store(db.path(), o);
   for (int b = 0; b < 400; ++b) commitBatch(store, b, 12);
   // Wait until the checkpointer has run and is idle (no run for a while).
@@ -106,8 +132,8 @@ TEST(WalLog, BackgroundCheckpointsLetTheLogRestart) {
 TEST(WalLog, BelowTheRestartThresholdRunsNeverHoldTheWriter) {
   TempDb db;
   StoreOptions o;
-  o.backgroundCheckpointPages = 32;
-  o.checkpointRestartPages = 1000000;
+  o.backgroundCheckpointBytes = 32 << 10;
+  o.checkpointRestartBytes = std::uint64_t{1} << 40;
   QuadStore store(db.path(), o);
   for (int b = 0; b < 200; ++b) commitBatch(store, b, 12);
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -121,8 +147,8 @@ TEST(WalLog, BelowTheRestartThresholdRunsNeverHoldTheWriter) {
 TEST(WalLog, NoCheckpointBelowTheThresholdAndTheLogSizeIsReported) {
   TempDb db;
   StoreOptions o;
-  o.backgroundCheckpointPages = 100000;  // the background never triggers
-  o.checkpointHardLimitPages = 100000;
+  o.backgroundCheckpointBytes = std::uint64_t{1} << 40;  // the background never triggers
+  o.checkpointHardLimitBytes = std::uint64_t{1} << 40;
   QuadStore quiet(db.path(), o);
   for (int b = 0; b < 20; ++b) commitBatch(quiet, b, 12);
   EXPECT_EQ(quiet.checkpointStats().runs, 0u);
@@ -136,8 +162,8 @@ TEST(WalLog, WritesAtTheLogsEndCoverWholeBlocks) {
   // the log file always ends on a block boundary (SQLite's frames alone are 4,120 bytes).
   TempDb db;
   StoreOptions o;
-  o.backgroundCheckpointPages = 100000;  // the log only grows
-  o.checkpointHardLimitPages = 100000;
+  o.backgroundCheckpointBytes = std::uint64_t{1} << 40;  // the log only grows
+  o.checkpointHardLimitBytes = std::uint64_t{1} << 40;
   std::uint64_t expected = 0;
   {
     QuadStore store(db.path(), o);
