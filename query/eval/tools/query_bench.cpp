@@ -120,7 +120,7 @@ class CountingSink final : public query::ResultSink {
 
 int main(int argc, char** argv) {
   std::string db, loadFile, dumpDir;
-  bool unionDefault = false, explain = false, markdown = false, txnPerRun = false;
+  bool unionDefault = false, explain = false, markdown = false, txnPerRun = false, eachRun = false;
   int repeat = 15;
   long hotCacheMiB = -1;
   std::vector<std::string> files;
@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
       dumpDir = argv[++i];
     else if (a == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
+    else if (a == "--each-run")
+      eachRun = true;  // print every run's stage times (first runs after another query)
     else if (a == "--txn-per-run")
       txnPerRun = true;  // a read transaction per run, as the server does (timed with it)
     else if (a == "--hot-cache-mib" && i + 1 < argc)
@@ -150,6 +152,7 @@ int main(int argc, char** argv) {
   if (db.empty()) {
     std::cerr << "usage: rkg_query_bench --db PATH [--load FILE] [--union] [--repeat N] "
                  "[--explain] [--markdown] [--dump DIR] [--hot-cache-mib N] [--txn-per-run] "
+                 "[--each-run] "
                  "QUERY.rq...\n";
     return 2;
   }
@@ -205,7 +208,7 @@ int main(int argc, char** argv) {
       if (!shared) own.emplace(store.read());
       auto st = engine.execute(shared ? *shared : *own, text, options, sink);
       own.reset();
-      if (k == repeat - 1 && explain)
+      if ((k == repeat - 1 && explain) || eachRun)
         std::printf("  parse %.3f ms, optimize %.3f ms, plan %.3f ms, eval %.3f ms\n",
                     st.parseMicros / 1e3, st.optimizeMicros / 1e3, st.planMicros / 1e3,
                     st.evalMicros / 1e3);
