@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,8 @@ file has loaded, so a failed or killed load leaves no store at PATH.
   --graph IRI    put every statement into this named graph
   --format F     nt, nq, ttl or trig (default: from each file's extension)
   --base IRI     base IRI for relative IRIs (default: the file's file:// IRI)
+  --page-size N  page size of a new store, bytes (a power of two, 512-65536; default 1024,
+                 as rkgd's page-size; a store that exists keeps its own)
   --quiet        no progress on stderr
 )";
 
@@ -142,6 +145,12 @@ int cmdLoad(const Args& a) {
       std::filesystem::remove(target + suffix);
   StoreOptions so;
   so.unjournaled = fresh;
+  if (auto it = a.opts.find("page-size"); it != a.opts.end()) {
+    const int size = std::atoi(it->second.c_str());
+    if (size < 512 || size > 65536 || (size & (size - 1)) != 0)
+      throw std::runtime_error("--page-size is a power of two from 512 to 65536");
+    so.pageSize = size;
+  }
   auto store = std::make_unique<QuadStore>(target, so);
   auto t0 = std::chrono::steady_clock::now();
   auto secondsSince = [](auto t) {

@@ -46,3 +46,17 @@ fi
 after=$("$RKG" stats --db "$work/c.db" --check | awk '$1=="quads"{print $2}')
 [ "$before" = "$after" ]
 echo "bad file into an existing store rejected, store unchanged ($after quads)"
+
+# Page size: 1 KiB by default, --page-size for a new store, checked in the file's header
+# (bytes 16-17, big-endian); a bad size is refused before anything is created.
+pagesize() { python3 -c 'import sys; b=open(sys.argv[1],"rb").read(18); print(int.from_bytes(b[16:18],"big"))' "$1"; }
+[ "$(pagesize "$work/a.db")" = 1024 ]
+"$RKG" load --quiet --db "$work/e.db" --page-size 4096 "$work/g.ttl"
+[ "$(pagesize "$work/e.db")" = 4096 ]
+"$RKG" dump --db "$work/e.db" --graph default | sort > "$work/got-e.nq"
+[ "$(wc -l < "$work/got-e.nq")" = "$(wc -l < "$work/want-g.nq")" ]
+if "$RKG" load --quiet --db "$work/f.db" --page-size 3000 "$work/g.ttl" 2> "$work/err"; then
+  echo "page size 3000 accepted" >&2; exit 1
+fi
+grep -q "page-size" "$work/err" && [ ! -e "$work/f.db" ]
+echo "page sizes ok (default 1024, --page-size 4096, 3000 refused)"
