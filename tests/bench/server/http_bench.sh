@@ -11,7 +11,8 @@
 # ENGINES="rkg virtuoso", DATA=/tmp/bench-data/tasks-1000 (generated when missing),
 # RKG_BUILD_DIR (default build/), RKG_BENCH_DIR (the shared kit, default ../shared/bench),
 # PORT=17990, OUT=/tmp/rkg-http-bench (JSON of every phase, logs, the table as report.md),
-# RKGD_ARGS (more rkgd flags, e.g. "--synchronous-full").
+# RKGD_ARGS (more rkgd flags, e.g. "--synchronous-full"), RKG_LOAD_ARGS (more `rkg load`
+# flags, e.g. "--page-size 4096"; the loaded store is kept in OUT and reused).
 # rkgd gets a 600 s query deadline, as the kit gives Virtuoso (MaxQueryExecutionTime=600).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../../.." && pwd)"
@@ -75,7 +76,8 @@ for engine in $ENGINES; do
       db="$OUT/rkg-$(basename "$DATA").db"
       if [ ! -f "$db.base" ]; then
         rm -f "$db.base"*
-        "$build/server/rkg" load --quiet --db "$db.base" "$DATA/history.nq"
+        # shellcheck disable=SC2086
+        "$build/server/rkg" load --quiet --db "$db.base" ${RKG_LOAD_ARGS:-} "$DATA/history.nq"
       fi
       rm -f "$db" "$db-wal" "$db-shm"
       cp "$db.base" "$db"
