@@ -593,7 +593,8 @@ Reply Endpoint::stats() {
   r.body = nlohmann::json{{"quads", s.quads},
                           {"terms", s.terms},
                           {"namedGraphs", s.namedGraphs},
-                          {"fileBytes", s.fileBytes}}
+                          {"fileBytes", s.fileBytes},
+                          {"pageSize", s.pageSize}}
                .dump();
   return r;
 }

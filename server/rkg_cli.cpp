@@ -264,10 +264,12 @@ int cmdStats(const Args& a) {
   QuadStore store(requireDb(a), so);
   ReadTxn txn = store.read();
   StoreStats s = txn.stats();
-  std::printf("quads         %llu\nterms         %llu\nnamed graphs  %llu\nfile bytes    %llu\n",
-              static_cast<unsigned long long>(s.quads), static_cast<unsigned long long>(s.terms),
-              static_cast<unsigned long long>(s.namedGraphs),
-              static_cast<unsigned long long>(s.fileBytes));
+  std::printf(
+      "quads         %llu\nterms         %llu\nnamed graphs  %llu\nfile bytes    %llu\n"
+      "page size     %llu\n",
+      static_cast<unsigned long long>(s.quads), static_cast<unsigned long long>(s.terms),
+      static_cast<unsigned long long>(s.namedGraphs), static_cast<unsigned long long>(s.fileBytes),
+      static_cast<unsigned long long>(s.pageSize));
   if (!s.predicates.empty()) std::printf("\npredicate quads subjects objects\n");
   size_t shown = 0;
   for (const auto& p : s.predicates) {

@@ -941,6 +941,7 @@ StoreStats Snapshot::stats() const {
   s.terms = one("SELECT count(*) FROM terms");
   s.namedGraphs = one("SELECT count(*) FROM graphs");
   s.fileBytes = one("SELECT page_count * page_size FROM pragma_page_count(), pragma_page_size()");
+  s.pageSize = one("SELECT page_size FROM pragma_page_size()");
   detail::Stmt st(conn_->db.get(),
                   "SELECT p, quads, subjects, objects FROM pstats ORDER BY quads DESC");
   while (st.step())

@@ -105,6 +105,7 @@ struct StoreStats {
   std::uint64_t terms = 0;
   std::uint64_t namedGraphs = 0;
   std::uint64_t fileBytes = 0;
+  std::uint64_t pageSize = 0;  ///< the file's page size, bytes
   /// Per predicate: (predicate id, quads, distinct subjects, distinct objects), from analyze().
   struct Predicate {
     TermId p;

@@ -53,6 +53,7 @@ pagesize() { python3 -c 'import sys; b=open(sys.argv[1],"rb").read(18); print(in
 [ "$(pagesize "$work/a.db")" = 1024 ]
 "$RKG" load --quiet --db "$work/e.db" --page-size 4096 "$work/g.ttl"
 [ "$(pagesize "$work/e.db")" = 4096 ]
+[ "$("$RKG" stats --db "$work/e.db" | awk '$1=="page"{print $3}')" = 4096 ]
 "$RKG" dump --db "$work/e.db" --graph default | sort > "$work/got-e.nq"
 [ "$(wc -l < "$work/got-e.nq")" = "$(wc -l < "$work/want-g.nq")" ]
 if "$RKG" load --quiet --db "$work/f.db" --page-size 3000 "$work/g.ttl" 2> "$work/err"; then

@@ -22,6 +22,7 @@ else:
 assert json.loads(body)["status"] == "ok", body
 stats = json.loads(urllib.request.urlopen(f"http://127.0.0.1:{port}/stats").read())
 assert stats["quads"] > 100, stats  # the schema graph
+assert stats["pageSize"] == 1024, stats  # a new store: rkgd's default page-size
 def ask(q):
     url = f"http://127.0.0.1:{port}/sparql?" + urllib.parse.urlencode({"query": q})
     req = urllib.request.Request(url, headers={"Accept": "application/sparql-results+json"})
