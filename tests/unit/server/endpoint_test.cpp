@@ -224,6 +224,9 @@ TEST_F(EndpointTest, ACheapQueryThatGotSlowIsStoppedOnTheCallingThreadAndRunsOnT
   // No query deadline: under a loaded machine (ctest -j2) the SCHED_IDLE query thread can take
   // tens of seconds of wall time for the 1.5 s of CPU the count needs.
   config_.queryTimeoutMs = 0;
+  // The one-triple runs must count as cheap even under AddressSanitizer (there they took more
+  // than the 1 ms default of CPU); the 20 ms cap on a calling-thread run is what is tested.
+  config_.cheapQueryMicros = 50000;
   rebuild({});
   const std::string q =
       "SELECT+(COUNT(*)+AS+%3Fn)+WHERE+%7B+%3Fa+%3Chttp://p%3E+%3Fx+.+%3Fb+%3Chttp://p%3E+%3Fy+.+"
