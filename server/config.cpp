@@ -2,6 +2,8 @@
 // Parsing rkgd's config file and command line into a ServerConfig.
 #include "server/config.h"
 
+#include "storage/quad_store.h"
+
 #include <charconv>
 #include <fstream>
 #include <initializer_list>
@@ -113,7 +115,7 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.groupCommitGatherMicros = parseNumber<int>(key, v, 0, 1000000);
   } else if (key == "page-size") {
     c.pageSize = parseNumber<int>(key, v, 512, 65536);
-    if ((c.pageSize & (c.pageSize - 1)) != 0)
+    if (!storage::isValidPageSize(c.pageSize))
       throw ConfigError("page-size: " + std::string(v) + " is not a power of two");
   } else if (key == "wal-cap-mib") {
     c.walCapMiB = parseNumber<int>(key, v, 0, 1 << 20);

@@ -146,10 +146,10 @@ int cmdLoad(const Args& a) {
   StoreOptions so;
   so.unjournaled = fresh;
   if (auto it = a.opts.find("page-size"); it != a.opts.end()) {
-    const int size = std::atoi(it->second.c_str());
-    if (size < 512 || size > 65536 || (size & (size - 1)) != 0)
+    const long size = std::atol(it->second.c_str());
+    if (!isValidPageSize(size))
       throw std::runtime_error("--page-size is a power of two from 512 to 65536");
-    so.pageSize = size;
+    so.pageSize = static_cast<int>(size);
   }
   auto store = std::make_unique<QuadStore>(target, so);
   auto t0 = std::chrono::steady_clock::now();

@@ -940,8 +940,15 @@ StoreStats Snapshot::stats() const {
   s.quads = one("SELECT count(*) FROM quads");
   s.terms = one("SELECT count(*) FROM terms");
   s.namedGraphs = one("SELECT count(*) FROM graphs");
-  s.fileBytes = one("SELECT page_count * page_size FROM pragma_page_count(), pragma_page_size()");
-  s.pageSize = one("SELECT page_size FROM pragma_page_size()");
+  {
+    detail::Stmt size(conn_->db.get(),
+                      "SELECT page_count * page_size, page_size FROM pragma_page_count(), "
+                      "pragma_page_size()");
+    if (size.step()) {
+      s.fileBytes = static_cast<std::uint64_t>(size.int64(0));
+      s.pageSize = static_cast<std::uint64_t>(size.int64(1));
+    }
+  }
   detail::Stmt st(conn_->db.get(),
                   "SELECT p, quads, subjects, objects FROM pstats ORDER BY quads DESC");
   while (st.step())

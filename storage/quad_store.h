@@ -49,10 +49,10 @@ struct StoreOptions {
   /// For building a brand-new file only: no journal and no fsync until `makeDurable()`.
   /// A crash meanwhile can corrupt the file, so callers build under a temporary name.
   bool unjournaled = false;
-  /// Page size of a new file, bytes (a power of two, 512 to 65536); a file that exists keeps
-  /// its own. A commit writes every B-tree page it touched to the log whole, and a tick's
-  /// few events touch ~30 pages in five indexes: 1 KiB pages write 2.6 times fewer log bytes
-  /// than SQLite's 4 KiB default (executor bench: 63 vs 161 MB/s), for the same query times.
+  /// Page size of a new file, bytes (isValidPageSize); a file that exists keeps its own. A commit
+  /// writes every B-tree page it touched to the log whole, and a tick's few events touch ~30 pages
+  /// in five indexes: 1 KiB pages write 2.6 times fewer log bytes than SQLite's 4 KiB default
+  /// (executor bench: 63 vs 161 MB/s), for the same query times.
   int pageSize = 1024;
   /// WAL checkpoints run on a background thread (its own connection) once the log holds
   /// this many bytes, so commits never copy pages back or fsync the main file. 0: SQLite's
@@ -86,6 +86,11 @@ struct HotCacheStats {
   std::uint64_t refused = 0;  ///< builds refused by the memory cap
   std::uint64_t resets = 0;   ///< times the arrays were dropped for a newer data version
 };
+
+/// The page sizes SQLite accepts: a power of two from 512 to 65536 bytes (it ignores others).
+constexpr bool isValidPageSize(long bytes) {
+  return bytes >= 512 && bytes <= 65536 && (bytes & (bytes - 1)) == 0;
+}
 
 /// Counts of the background checkpointer (for metrics and tests).
 struct CheckpointStats {

@@ -278,7 +278,7 @@ void WriterQueue::copyLoop() {
     // copies what was committed during the one before; stop once that is little, so that
     // the tail copied holding the writer role (and the ticks waiting behind it) is short.
     bool shortTail = false;
-    const std::uint64_t pageSize = std::max<std::uint64_t>(store_.checkpointStats().pageSize, 512);
+    const std::uint64_t pageSize = store_.checkpointStats().pageSize;
     for (int pass = 0; pass < 8; ++pass) {
       int before = 0, after = 0;
       if (!copyLog(false, &before, &after)) break;

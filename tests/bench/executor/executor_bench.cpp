@@ -459,6 +459,7 @@ int main(int argc, char** argv) {
           quantile(lateMicros, 1.0) / 1000, stalls.empty() ? " none" : stalls.c_str());
     }
     const storage::WriterQueue::GateStats gate = queue.gateStats();
+    const storage::CheckpointStats log = store.checkpointStats();
     std::printf(
         "  log gate (cap %d MiB): %llu closes, %llu restarts, %llu timeouts, readers held %.2f s, "
         "writer held at most %.1f ms, %llu tries given up; log %.1f MiB at the end (pages of %llu "
@@ -467,8 +468,8 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(gate.restarts),
         static_cast<unsigned long long>(gate.timeouts), gate.pausedSeconds,
         1e3 * gate.longestHoldSeconds, static_cast<unsigned long long>(gate.longTails),
-        static_cast<double>(store.checkpointStats().lastLogBytes()) / (1 << 20),
-        static_cast<unsigned long long>(store.checkpointStats().pageSize));
+        static_cast<double>(log.lastLogBytes()) / (1 << 20),
+        static_cast<unsigned long long>(log.pageSize));
     // What each client query costs on the final history (alone, best of three).
     for (std::size_t k = 0; k < queries.size(); ++k) {
       std::string text = queries[k];

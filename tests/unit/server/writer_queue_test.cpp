@@ -200,8 +200,8 @@ std::uint64_t logPagesAfterWritesUnderReaders(QuadStore& store, WriterQueue& q, 
 
 TEST(WriterQueue, TheLogGateLetsTheLogRestartWhileReadersOverlap) {
   StoreOptions so;
-  so.checkpointRestartBytes = std::uint64_t{1}
-                              << 40;  // the store's own restarts off: the gate's alone
+  // The store's own restarts off: the gate's alone.
+  so.checkpointRestartBytes = std::uint64_t{1} << 40;
   // Without the gate the overlapping readers keep the log from ever starting over.
   std::uint64_t ungated = 0;
   {
