@@ -8,6 +8,12 @@ add_library(rkg_storage
   iri.cpp
   term_id.cpp
   quad_store.cpp
+  transaction.cpp
+  detail/scan.cpp
+  detail/connection.cpp
+  detail/hot_cache.cpp
+  detail/checkpointer.cpp
+  detail/connection_pool.cpp
   bulk_loader.cpp
   detail/sqlite.cpp
   detail/wal_vfs.cpp
