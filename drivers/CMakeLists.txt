@@ -16,6 +16,8 @@ add_library(rkg_drivers
   sim/sim_arm.cpp
   sim/sim_camera.cpp
   sim/sim_world.cpp
+  sim/sim_workcell.cpp
+  safety/safety_driver.cpp
 )
 # Eigen and OpenCV appear in public headers (camera.h's cv::Mat, the simulator's poses).
 target_link_libraries(rkg_drivers
@@ -29,3 +31,14 @@ set(RKG_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes" CACHE INTERNAL "Simulato
 if(RKG_WITH_KORTEX)
   add_subdirectory(kortex)
 endif()
+
+# The factory names every driver, so it sits above them: rkg_drivers, and MuJoCo / Kortex when
+# they are built (generator expressions: their targets may be defined after this file).
+add_library(rkg_driver_factory factory.cpp)
+target_link_libraries(rkg_driver_factory
+  PUBLIC rkg_drivers
+  PRIVATE nlohmann_json::nlohmann_json
+          $<TARGET_NAME_IF_EXISTS:rkg_drivers_mujoco> $<TARGET_NAME_IF_EXISTS:rkg_kortex>)
+target_compile_definitions(rkg_driver_factory PRIVATE
+  $<$<TARGET_EXISTS:rkg_drivers_mujoco>:RKG_WITH_MUJOCO_DRIVER>
+  $<$<TARGET_EXISTS:rkg_kortex>:RKG_WITH_KORTEX>)

@@ -6,14 +6,16 @@ add_executable(rkg_drivers_tests
   scene_test.cpp
   sim_arm_test.cpp
   sim_camera_test.cpp
+  safety_driver_test.cpp
 )
-target_link_libraries(rkg_drivers_tests PRIVATE rkg_drivers GTest::gtest_main)
+target_link_libraries(rkg_drivers_tests PRIVATE rkg_driver_factory GTest::gtest_main)
 target_compile_definitions(rkg_drivers_tests PRIVATE RKG_SCENES_DIR="${RKG_SCENES_DIR}")
 gtest_discover_tests(rkg_drivers_tests DISCOVERY_TIMEOUT 60)
 
 # Each public header compiles on its own (drivers, perception, control).
 set(rkg_control_stack_headers
   drivers/types.h drivers/clock.h drivers/robot_driver.h drivers/camera.h
+  drivers/safety/safety_driver.h drivers/workcell.h drivers/factory.h drivers/sim/sim_workcell.h
   drivers/sim/gen3_kinematics.h drivers/sim/mesh.h drivers/sim/scene.h drivers/sim/gripper.h
   drivers/sim/renderer.h drivers/sim/sim_arm.h drivers/sim/sim_camera.h drivers/sim/sim_world.h
   executor/perception/features.h executor/perception/perception.h
@@ -32,3 +34,8 @@ if(TARGET rkg_control)
   target_link_libraries(rkg_control_stack_header_check PRIVATE rkg_control)
 endif()
 add_dependencies(rkg_drivers_tests rkg_control_stack_header_check)
+
+# The MuJoCo driver's tests, when it is built.
+if(TARGET rkg_drivers_mujoco)
+  add_subdirectory(mujoco)
+endif()
