@@ -14,6 +14,7 @@ add_library(rkg_storage
   detail/hot_cache.cpp
   detail/checkpointer.cpp
   detail/connection_pool.cpp
+  detail/background_error.cpp
   bulk_loader.cpp
   detail/sqlite.cpp
   detail/wal_vfs.cpp

@@ -100,6 +100,8 @@ struct CheckpointStats {
   std::uint64_t restarts = 0;      ///< runs that copied the whole log and let it restart
   std::uint64_t lastLogPages = 0;  ///< WAL size (pages) the last commit reported
   std::uint64_t pageSize = 0;      ///< the file's page size, bytes (0: no checkpointer)
+  /// Runs that failed (a StorageError: logged on stderr, retried at the next request).
+  std::uint64_t errors = 0;
   /// The log's size at the last commit, bytes (its pages' contents, without frame headers).
   std::uint64_t lastLogBytes() const { return lastLogPages * pageSize; }
 };

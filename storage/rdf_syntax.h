@@ -7,10 +7,10 @@
 #include <functional>
 #include <iosfwd>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "storage/error.h"  // SyntaxError
 #include "storage/term.h"
 
 namespace rkg::storage {
@@ -24,15 +24,6 @@ std::optional<RdfSyntax> syntaxFromName(std::string_view name);
 /// The syntax a media type names (application/n-triples, text/turtle, ...), if any.
 std::optional<RdfSyntax> syntaxFromMediaType(std::string_view mediaType);
 std::string_view mediaType(RdfSyntax syntax);
-
-/// Bad RDF input: the message says what is wrong, `line` and `column` (1-based) say where.
-class SyntaxError : public std::runtime_error {
- public:
-  SyntaxError(const std::string& message, unsigned line, unsigned column)
-      : std::runtime_error(message), line(line), column(column) {}
-  unsigned line;
-  unsigned column;
-};
 
 struct ParseOptions {
   RdfSyntax syntax = RdfSyntax::Turtle;

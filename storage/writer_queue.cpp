@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "storage/detail/background_error.h"
 #include "storage/detail/sqlite.h"
 
 namespace rkg::storage {
@@ -125,15 +126,21 @@ bool WriterQueue::copyLog(bool holdWriter, int* backfilledBefore, int* backfille
         if (backfilledAfter != nullptr) *backfilledAfter = copiedPages;
         break;
       }
-      if ((rc & 0xff) != SQLITE_BUSY) break;
+      if ((rc & 0xff) != SQLITE_BUSY) detail::check(copier_->db.get(), rc, "log copy");
       // The store's background checkpointer is copying: it ends soon.
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (hold) hold->rollback();
     if (backfilledAfter != nullptr) copier_->backfilled = *backfilledAfter;
     return copied;
-  } catch (const StorageError&) {
-    copier_.reset();
+  } catch (const StorageError& e) {
+    copier_.reset();  // a new connection at the next try
+    std::uint64_t count;
+    {
+      std::lock_guard lock(mu_);
+      count = ++gate_.copyErrors;
+    }
+    detail::logBackgroundError("rkg-logcopy", "log copy failed", e, count);
     return false;
   }
 }

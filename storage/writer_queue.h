@@ -15,18 +15,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <stdexcept>
 #include <thread>
 
+#include "storage/error.h"  // WriterStopped
 #include "storage/quad_store.h"
 
 namespace rkg::storage {
-
-/// Thrown into the futures of writes submitted after stop().
-class WriterStopped : public std::runtime_error {
- public:
-  WriterStopped() : std::runtime_error("the store is shutting down") {}
-};
 
 /// How one transaction went, for the callers' measurements.
 struct CommitInfo {
@@ -98,6 +92,9 @@ class WriterQueue {
     double pausedSeconds = 0;       ///< wall time the gate was closed, summed
     double longestHoldSeconds = 0;  ///< the longest tail copy holding the writer role
     std::uint64_t longTails = 0;    ///< tries given up: the copies could not catch up
+    /// Copies that failed (a StorageError: logged on stderr; the gate opens, a later close
+    /// tries again on a new connection).
+    std::uint64_t copyErrors = 0;
   };
 
   /// A snapshot taken through read(): a ReadTxn that the log gate waits for. Move-only.

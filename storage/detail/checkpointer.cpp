@@ -3,10 +3,13 @@
 // role for the tail so that the log can restart.
 #include "storage/detail/checkpointer.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
 
+#include "storage/detail/background_error.h"
 #include "storage/detail/connection_pool.h"
 #include "storage/detail/sqlite.h"
 
@@ -76,6 +79,7 @@ int Checkpointer::onCommit(void* arg, sqlite3* db, const char* schema, int logPa
 }
 
 void Checkpointer::loop() {
+  pthread_setname_np(pthread_self(), "rkg-checkpoint");
   std::unique_ptr<Db> db;
   std::int64_t backoffMs = 0, nextRestartMs = 0;
   for (;;) {
@@ -94,7 +98,10 @@ void Checkpointer::loop() {
       }
       int logPages = 0, copied = 0;
       // The bulk of the copy, concurrent with commits and readers.
-      sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages, &copied);
+      // SQLITE_BUSY: another connection is checkpointing (WriterQueue's log copier).
+      int rc = sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &logPages,
+                                         &copied);
+      if (rc != SQLITE_OK && (rc & 0xff) != SQLITE_BUSY) check(db->get(), rc, "checkpoint");
       if (logPages >= restartPages_ && nowMs() >= nextRestartMs) {
         // The tail: with the writer role held no commit lands meanwhile, so the log can be
         // copied to its end; RESTART then waits (briefly) for readers still inside the old
@@ -106,9 +113,10 @@ void Checkpointer::loop() {
           ~Release() { p.releaseWriter(); }
         } release{pool_};
         int copiedAll = 0;
-        int rc = sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_RESTART, &logPages,
-                                           &copiedAll);
+        rc = sqlite3_wal_checkpoint_v2(db->get(), nullptr, SQLITE_CHECKPOINT_RESTART, &logPages,
+                                       &copiedAll);
         if (copiedAll > copied) copied = copiedAll;
+        if (rc != SQLITE_OK && (rc & 0xff) != SQLITE_BUSY) check(db->get(), rc, "restart");
         if (rc == SQLITE_OK) {
           restarts_.fetch_add(1, std::memory_order_relaxed);
           backoffMs = 0;
@@ -120,8 +128,10 @@ void Checkpointer::loop() {
       runs_.fetch_add(1, std::memory_order_relaxed);
       lastRunEndMs_.store(nowMs());
       if (copied > 0) pagesCopied_.fetch_add(static_cast<std::uint64_t>(copied));
-    } catch (const StorageError&) {
+    } catch (const StorageError& e) {
       db.reset();  // retried on the next request; the hard limit still bounds the log
+      logBackgroundError("rkg-checkpoint", "checkpoint failed", e,
+                         errors_.fetch_add(1, std::memory_order_relaxed) + 1);
     }
     // Readers may pin the log so that a run copies little: do not spin on every commit.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -145,6 +155,7 @@ CheckpointStats Checkpointer::stats() const {
   s.pagesCopied = pagesCopied_.load();
   s.lastLogPages = lastLogPages_.load();
   s.pageSize = static_cast<std::uint64_t>(pageSize_);
+  s.errors = errors_.load();
   return s;
 }
 

@@ -44,7 +44,7 @@ class Checkpointer {
   bool stop_ = false;
   std::atomic<bool> pending_{false};
   std::atomic<std::uint64_t> runs_{0}, restarts_{0}, inlineRuns_{0}, pagesCopied_{0},
-      lastLogPages_{0}, commits_{0};
+      lastLogPages_{0}, commits_{0}, errors_{0};
   std::atomic<std::int64_t> lastRunEndMs_{0};  ///< steady clock, ms: the last run's end
   std::thread thread_;
 };

@@ -15,12 +15,16 @@ void configureLibrary() {
   });
 }
 
-void check(sqlite3* db, int rc, std::string_view what) {
-  if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
+StorageError failure(sqlite3* db, int rc, std::string_view what) {
   std::string msg(what);
   msg += ": ";
   msg += db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-  throw StorageError(msg);
+  return StorageError(msg);
+}
+
+void check(sqlite3* db, int rc, std::string_view what) {
+  if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
+  throw failure(db, rc, what);
 }
 
 Stmt::Stmt(sqlite3* db, std::string_view sql) : db_(db) {
@@ -59,11 +63,10 @@ Db::Db(const std::string& path, bool readOnly, const char* vfs) {
               SQLITE_OPEN_NOMUTEX;
   int rc = sqlite3_open_v2(path.c_str(), &db_, flags, vfs);
   if (rc != SQLITE_OK) {
-    std::string msg =
-        "cannot open " + path + ": " + (db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc));
+    StorageError error = failure(db_, rc, "cannot open " + path);  // before the handle closes
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StorageError(msg);
+    throw error;
   }
   sqlite3_busy_timeout(db_, 10000);
   sqlite3_extended_result_codes(db_, 1);
@@ -75,13 +78,7 @@ Db::~Db() {
 
 void Db::exec(std::string_view sql) {
   std::string s(sql);
-  char* err = nullptr;
-  int rc = sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err);
-  if (rc != SQLITE_OK) {
-    std::string msg = s + ": " + (err ? err : sqlite3_errstr(rc));
-    sqlite3_free(err);
-    throw StorageError(msg);
-  }
+  check(db_, sqlite3_exec(db_, s.c_str(), nullptr, nullptr, nullptr), s);
 }
 
 }  // namespace rkg::storage::detail

@@ -12,8 +12,11 @@
 
 namespace rkg::storage::detail {
 
-/// Throws StorageError with sqlite3_errmsg when `rc` is not one of the accepted codes.
+/// Throws StorageError with sqlite3_errmsg when `rc` is not one of the accepted codes
+/// (SQLITE_OK, SQLITE_ROW, SQLITE_DONE). Every SQLite return code is checked through it.
 void check(sqlite3* db, int rc, std::string_view what);
+/// The StorageError check() throws: "what: " and sqlite3_errmsg (sqlite3_errstr without `db`).
+StorageError failure(sqlite3* db, int rc, std::string_view what);
 
 /// The process-wide SQLite settings, applied once before SQLite initializes (every connection
 /// and the VFS shim call it first): no memory statistics, whose one global mutex every
