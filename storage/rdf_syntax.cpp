@@ -48,6 +48,182 @@ std::string_view view(const SerdNode* n) {
            : std::string_view();
 }
 
+/// Counts the nesting of `[`, `(` and `{` in Turtle or TriG text fed to it in pieces, skipping
+/// what serd does not read as structure: IRIs, strings (short and long, with escapes),
+/// comments and escaped characters in names. Where the lexing is unsure (text serd would
+/// refuse anyway, such as an IRI with a space) it goes back to counting: it may count too
+/// much in invalid input, never too little in input serd reads on.
+class NestingScanner {
+ public:
+  explicit NestingScanner(unsigned maxDepth) : max_(maxDepth) {}
+
+  /// Scans the next piece; false once the nesting went past the limit (then see error()).
+  bool feed(const char* p, std::size_t n) {
+    for (std::size_t i = 0; i < n && !failed_; ++i) step(p[i]);
+    return !failed_;
+  }
+  bool failed() const { return failed_; }
+  SyntaxError error() const {
+    return SyntaxError("nesting of [ ], ( ) and { } deeper than the limit max-nesting-depth (" +
+                           std::to_string(max_) + ")",
+                       line_, column_);
+  }
+
+ private:
+  enum class State {
+    Code,
+    Escape,
+    Comment,
+    Iri,
+    Quote1,
+    Quote2,
+    Short,
+    Long,
+    LongQuote1,
+    LongQuote2
+  };
+
+  void step(char c) {
+    // A byte counts for the position before any state decides about it.
+    if (c == '\n') {
+      ++line_;
+      column_ = 0;
+    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+      ++column_;  // columns count characters, not UTF-8 continuation bytes
+    }
+    switch (state_) {
+      case State::Code:
+        code(c);
+        return;
+      case State::Escape:  // the byte after a backslash: data, whatever it is
+        state_ = escapeFrom_;
+        return;
+      case State::Comment:
+        if (c == '\n' || c == '\r') state_ = State::Code;
+        return;
+      case State::Iri:
+        if (c == '>') {
+          state_ = State::Code;
+        } else if (static_cast<unsigned char>(c) <= 0x20 || c == '<' || c == '"' || c == '{' ||
+                   c == '}' || c == '|' || c == '^' || c == '`') {
+          // Not an IRI character: serd stops here, so count from here on.
+          state_ = State::Code;
+          code(c);
+        }
+        return;
+      case State::Quote1:  // one quote: a short string, or the start of "" or """
+        if (c == quote_) {
+          state_ = State::Quote2;
+        } else {
+          state_ = State::Short;
+          inString(c, State::Short);
+        }
+        return;
+      case State::Quote2:  // two quotes: a long string, or an empty short one
+        if (c == quote_) {
+          state_ = State::Long;
+        } else {
+          state_ = State::Code;
+          code(c);
+        }
+        return;
+      case State::Short:
+        inString(c, State::Short);
+        return;
+      case State::Long:
+        inString(c, State::Long);
+        return;
+      case State::LongQuote1:
+        if (c == quote_) {
+          state_ = State::LongQuote2;
+        } else {
+          state_ = State::Long;
+          inString(c, State::Long);
+        }
+        return;
+      case State::LongQuote2:
+        if (c == quote_) {
+          state_ = State::Code;
+        } else {
+          state_ = State::Long;
+          inString(c, State::Long);
+        }
+        return;
+    }
+  }
+
+  void code(char c) {
+    switch (c) {
+      case '#':
+        state_ = State::Comment;
+        return;
+      case '<':
+        state_ = State::Iri;
+        return;
+      case '"':
+      case '\'':
+        quote_ = c;
+        state_ = State::Quote1;
+        return;
+      case '\\':  // an escaped character in a local name (ex:a\( or ex:a\')
+        escapeFrom_ = State::Code;
+        state_ = State::Escape;
+        return;
+      case '[':
+      case '(':
+      case '{':
+        if (++depth_ > max_) failed_ = true;
+        return;
+      case ']':
+      case ')':
+      case '}':
+        if (depth_ > 0) --depth_;
+        return;
+      default:
+        return;
+    }
+  }
+
+  // Inside a string's text (`in`: Short or Long).
+  void inString(char c, State in) {
+    if (c == '\\') {
+      escapeFrom_ = in;
+      state_ = State::Escape;
+    } else if (c == quote_) {
+      state_ = in == State::Short ? State::Code : State::LongQuote1;
+    } else if (in == State::Short && (c == '\n' || c == '\r')) {
+      state_ = State::Code;  // a short string cannot hold a line break: serd stops here
+    }
+  }
+
+  const unsigned max_;
+  unsigned depth_ = 0;
+  unsigned line_ = 1, column_ = 0;
+  bool failed_ = false;
+  State state_ = State::Code, escapeFrom_ = State::Code;
+  char quote_ = '"';
+};
+
+/// The syntaxes that nest (and so are scanned first).
+bool nests(RdfSyntax s) { return s == RdfSyntax::Turtle || s == RdfSyntax::TriG; }
+
+/// A byte source over a FILE* that scans what it hands serd: past the nesting limit it reports
+/// the end of the input, before serd sees the bracket.
+struct ScanningFileSource {
+  std::FILE* file;
+  NestingScanner scanner;
+  static size_t read(void* buf, size_t size, size_t nmemb, void* stream) {
+    auto* s = static_cast<ScanningFileSource*>(stream);
+    const size_t n = std::fread(buf, size, nmemb, s->file);
+    if (!s->scanner.feed(static_cast<const char*>(buf), n * size)) return 0;
+    return n;
+  }
+  static int error(void* stream) {
+    auto* s = static_cast<ScanningFileSource*>(stream);
+    return s->scanner.failed() || std::ferror(s->file) ? 1 : 0;
+  }
+};
+
 /// Per-document parse state shared with serd's C callbacks.
 struct ParseState {
   const ParseOptions* options = nullptr;
@@ -346,13 +522,22 @@ std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseO
   }
   return parseWith(options, sink, [&](ParseState& st) {
     ReaderPtr reader = makeReader(st);
-    return serd_reader_read_file_handle(reader.get(), file,
-                                        reinterpret_cast<const uint8_t*>(name.c_str()));
+    ScanningFileSource src{file, NestingScanner(options.maxNestingDepth)};
+    const SerdStatus status =
+        serd_reader_read_source(reader.get(), ScanningFileSource::read, ScanningFileSource::error,
+                                &src, reinterpret_cast<const uint8_t*>(name.c_str()), 4096);
+    // Before serd's own complaint about the input cut short.
+    if (src.scanner.failed()) throw src.scanner.error();
+    return status;
   });
 }
 
 std::uint64_t parseString(std::string_view text, const ParseOptions& options,
                           const StatementSink& sink) {
+  if (nests(options.syntax)) {
+    NestingScanner scanner(options.maxNestingDepth);
+    if (!scanner.feed(text.data(), text.size())) throw scanner.error();
+  }
   std::string copy(text);  // serd needs a NUL-terminated buffer
   return parseWith(options, sink, [&](ParseState& st) {
     ReaderPtr reader = makeReader(st);

@@ -25,12 +25,20 @@ std::optional<RdfSyntax> syntaxFromName(std::string_view name);
 std::optional<RdfSyntax> syntaxFromMediaType(std::string_view mediaType);
 std::string_view mediaType(RdfSyntax syntax);
 
+/// ParseOptions::maxNestingDepth's default: far deeper than real documents nest, and ~540 KiB
+/// of serd's stack (it takes ~550 bytes a level of [ ], ~330 of ( ); a thread has 8 MiB).
+inline constexpr unsigned kDefaultMaxNestingDepth = 1000;
+
 struct ParseOptions {
   RdfSyntax syntax = RdfSyntax::Turtle;
   /// Base IRI for resolving relative IRIs (empty: none; a relative IRI is then an error).
   std::string baseIri;
   /// Prepended to every blank-node label so that labels are scoped to one document.
   std::string blankPrefix;
+  /// Turtle and TriG: the deepest nesting of `[ ]`, `( )` and `{ }` accepted (serd parses
+  /// them recursively: 30,000 levels overflow a thread's stack). Deeper input is refused
+  /// with a SyntaxError naming the limit, before serd reads the bracket that passes it.
+  unsigned maxNestingDepth = kDefaultMaxNestingDepth;
 };
 
 /// Receives each parsed statement. `graph` has an empty value for the default graph.
