@@ -32,6 +32,22 @@ if(RKG_WITH_KORTEX)
   add_subdirectory(kortex)
 endif()
 
+# The MuJoCo simulator (physics, headless EGL rendering) joins when MuJoCo and EGL are found.
+# Headers and library are looked up directly: Debian 12's mujocoConfig.cmake names a qhull
+# include directory that only libqhull-dev provides.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+find_package(OpenGL QUIET COMPONENTS EGL)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY AND OpenGL_EGL_FOUND)
+  set(rkg_mujoco_default ON)
+else()
+  set(rkg_mujoco_default OFF)
+endif()
+option(RKG_WITH_MUJOCO "Build the MuJoCo simulator driver (libmujoco-dev, EGL)" ${rkg_mujoco_default})
+if(RKG_WITH_MUJOCO)
+  add_subdirectory(mujoco)
+endif()
+
 # The factory names every driver, so it sits above them: rkg_drivers, and MuJoCo / Kortex when
 # they are built (generator expressions: their targets may be defined after this file).
 add_library(rkg_driver_factory factory.cpp)

@@ -34,3 +34,8 @@ if(TARGET rkg_control)
   target_link_libraries(rkg_control_stack_header_check PRIVATE rkg_control)
 endif()
 add_dependencies(rkg_drivers_tests rkg_control_stack_header_check)
+
+# The MuJoCo driver's tests, when it is built.
+if(TARGET rkg_drivers_mujoco)
+  add_subdirectory(mujoco)
+endif()
