@@ -391,10 +391,11 @@ Exit status 0 when the scenario succeeded.
 int cmdSimulate(const Args& a) {
   if (a.help) return std::fputs(kSimulateUsage, stdout), 0;
   if (a.positional.size() != 1) throw std::runtime_error("one SCENARIO.json is needed");
-  rkg::control::Scenario scenario = rkg::control::Scenario::load(a.positional[0]);
-  rkg::robot::SimulateOptions so;
+  rkg::executor::control::Scenario scenario =
+      rkg::executor::control::Scenario::load(a.positional[0]);
+  rkg::executor::robot::SimulateOptions so;
   if (auto it = a.opts.find("mode"); it != a.opts.end()) {
-    so.mode = rkg::control::parseControlMode(it->second);
+    so.mode = rkg::executor::control::parseControlMode(it->second);
     if (!so.mode) throw std::runtime_error("--mode is waypoint or velocity");
   }
   if (auto it = a.opts.find("seed"); it != a.opts.end())
@@ -410,7 +411,7 @@ int cmdSimulate(const Args& a) {
   }
   if (auto it = a.opts.find("max-ticks"); it != a.opts.end()) so.maxTicks = std::stoull(it->second);
   if (auto it = a.opts.find("id"); it != a.opts.end()) so.taskId = it->second;
-  so.scenesDir = rkg::control::defaultScenesDir();
+  so.scenesDir = rkg::executor::control::defaultScenesDir();
   std::filesystem::path temp;
   std::string db;
   if (auto it = a.opts.find("db"); it != a.opts.end()) {
@@ -422,11 +423,11 @@ int cmdSimulate(const Args& a) {
     std::filesystem::create_directories(temp);
     db = (temp / "simulate.db").string();
   }
-  rkg::robot::SimulateResult r;
+  rkg::executor::robot::SimulateResult r;
   {
     rkg::storage::QuadStore store(db);
     try {
-      r = rkg::robot::simulateScenario(scenario, store, so);
+      r = rkg::executor::robot::simulateScenario(scenario, store, so);
     } catch (...) {
       if (!temp.empty()) std::filesystem::remove_all(temp);
       throw;
@@ -452,7 +453,7 @@ int main(int argc, char** argv) {
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
     if (cmd == "simulate") return cmdSimulate(parseArgs(argc, argv, 2, {}));
-    if (cmd == "specify") return rkg::specify::specifyMain(argc - 1, argv + 1);
+    if (cmd == "specify") return rkg::executor::specify::specifyMain(argc - 1, argv + 1);
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {

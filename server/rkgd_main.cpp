@@ -132,9 +132,9 @@ int main(int argc, char** argv) {
     HttpServer server(config, endpoint);
     // The executor ticks submitted tasks and writes their events into the same store.
     std::unique_ptr<rkg::executor::StoreEventWriter> events;
-    std::unique_ptr<rkg::robot::RobotSession> robot;
-    rkg::bt::VirtualClock simClock;
-    std::shared_ptr<rkg::specify::Specifier> specifier;
+    std::unique_ptr<rkg::executor::robot::RobotSession> robot;
+    rkg::executor::bt::VirtualClock simClock;
+    std::shared_ptr<rkg::executor::specify::Specifier> specifier;
     std::unique_ptr<rkg::executor::Executor> executor;
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
@@ -162,17 +162,17 @@ int main(int argc, char** argv) {
       // Tick events and the executor's task-state writes share the one writer queue (and
       // its group commits) with updates and Graph Store writes.
       events = std::make_unique<rkg::executor::StoreEventWriter>(writer);
-      rkg::bt::NodeRegistry registry = rkg::bt::NodeRegistry::withBuiltins();
+      rkg::executor::bt::NodeRegistry registry = rkg::executor::bt::NodeRegistry::withBuiltins();
       rkg::executor::ExecutorOptions eo;
       eo.writerQueue = &writer;
       eo.realtimePriority = writer.realtime() ? config.realtimePriority : 0;
       if (!config.noRobot) {
         // The simulated Gen3 behind the robot action nodes, on the virtual clock.
-        rkg::robot::SessionOptions so;
+        rkg::executor::robot::SessionOptions so;
         so.scenesDir = config.scenesDir;
         so.defaultScene = config.scene;
-        robot = std::make_unique<rkg::robot::RobotSession>(so);
-        rkg::robot::registerRobotActions(registry, *robot);
+        robot = std::make_unique<rkg::executor::robot::RobotSession>(so);
+        rkg::executor::robot::registerRobotActions(registry, *robot);
         eo.virtualClock = &simClock;
         eo.pace = config.simSpeed;
       }
@@ -204,42 +204,43 @@ int main(int argc, char** argv) {
         auto kbReady = std::make_shared<std::once_flag>();
         auto ensureKb = [&store, kbDir, kbReady] {
           std::call_once(*kbReady, [&] {
-            const std::size_t loaded = rkg::specify::ensureKnowledgeBase(store, kbDir);
+            const std::size_t loaded = rkg::executor::specify::ensureKnowledgeBase(store, kbDir);
             if (loaded > 0)
               log(LogLevel::Info,
                   "knowledge base: loaded " + std::to_string(loaded) + " quads from " + kbDir);
           });
         };
         if (config.loadKb) ensureKb();
-        rkg::specify::SpecifierConfig sc;
+        rkg::executor::specify::SpecifierConfig sc;
         sc.scenesDir =
             config.scenesDir.empty() ? std::string(RKG_SPECIFY_SCENES_DIR) : config.scenesDir;
-        specifier = std::make_shared<rkg::specify::Specifier>(sc);
-        rkg::specify::HookOptions ho;
-        ho.method = *rkg::specify::parseMethod(config.specifyMethod);
-        ho.firstFrame = [specifier](const rkg::task::TaskDescription& t) {
+        specifier = std::make_shared<rkg::executor::specify::Specifier>(sc);
+        rkg::executor::specify::HookOptions ho;
+        ho.method = *rkg::executor::specify::parseMethod(config.specifyMethod);
+        ho.firstFrame = [specifier](const rkg::executor::task::TaskDescription& t) {
           return t.scene.empty() ? cv::Mat() : specifier->renderFrame(t.scene, t.sceneSeed);
         };
-        rkg::specify::HookOptions executorHook = ho;
-        executorHook.onSpecified = rkg::specify::explanationWriter(store);
-        auto hook = rkg::specify::makeSpecifyHook(specifier, executorHook);
-        executor->setSpecifier(
-            [hook, ensureKb, &store](rkg::task::TaskDescription& t, const rkg::storage::Snapshot&) {
-              if (t.tree || t.contextLabel.empty()) return;
-              ensureKb();
-              hook(t, store.read());  // a snapshot that sees the knowledge base just loaded
-            });
-        tasks->setSpecifier([specifier, ho, ensureKb, &store, robotSession = robot.get()](
-                                rkg::task::TaskDescription& t, const rkg::storage::Snapshot&) {
+        rkg::executor::specify::HookOptions executorHook = ho;
+        executorHook.onSpecified = rkg::executor::specify::explanationWriter(store);
+        auto hook = rkg::executor::specify::makeSpecifyHook(specifier, executorHook);
+        executor->setSpecifier([hook, ensureKb, &store](rkg::executor::task::TaskDescription& t,
+                                                        const rkg::storage::Snapshot&) {
+          if (t.tree || t.contextLabel.empty()) return;
           ensureKb();
-          rkg::specify::SubmitResult r =
-              rkg::specify::specifyOnSubmit(*specifier, t, store.read(), ho);
-          // The task graph records the world it will run in.
-          if (r.found && t.scene.empty() && robotSession != nullptr)
-            t.scene = std::filesystem::path(robotSession->chooseScene(t)).filename().string();
-          return rkg::executor::SubmitSpecification{r.found, std::move(r.reason), std::move(r.json),
-                                                    std::move(r.triples)};
+          hook(t, store.read());  // a snapshot that sees the knowledge base just loaded
         });
+        tasks->setSpecifier(
+            [specifier, ho, ensureKb, &store, robotSession = robot.get()](
+                rkg::executor::task::TaskDescription& t, const rkg::storage::Snapshot&) {
+              ensureKb();
+              rkg::executor::specify::SubmitResult r =
+                  rkg::executor::specify::specifyOnSubmit(*specifier, t, store.read(), ho);
+              // The task graph records the world it will run in.
+              if (r.found && t.scene.empty() && robotSession != nullptr)
+                t.scene = std::filesystem::path(robotSession->chooseScene(t)).filename().string();
+              return rkg::executor::SubmitSpecification{r.found, std::move(r.reason),
+                                                        std::move(r.json), std::move(r.triples)};
+            });
       }
       taskRoutes = std::make_unique<TaskRoutes>(*tasks, endpoint);
       server.mountTasks(*taskRoutes);

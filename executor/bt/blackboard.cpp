@@ -2,7 +2,7 @@
 // Blackboard's out-of-line parts: look-ups that do not depend on the value type, and errors.
 #include "executor/bt/blackboard.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 const std::type_info& Blackboard::typeOf(std::string_view key) const {
   auto it = entries_.find(key);
@@ -33,4 +33,4 @@ void Blackboard::throwWrongType(std::string_view key, const std::type_info& stor
                         ", not a " + wanted.name());
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -12,7 +12,7 @@
 
 #include "executor/bt/errors.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// A typed key-value store. Any copyable type can be stored; reading checks the type.
 /// Not synchronised: it belongs to the thread that ticks the tree.
@@ -74,4 +74,4 @@ class Blackboard {
   std::map<std::string, std::any, std::less<>> entries_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -2,11 +2,11 @@
 // The process-wide steady clock.
 #include "executor/bt/clock.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 const SteadyClock& SteadyClock::instance() {
   static const SteadyClock clock;
   return clock;
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

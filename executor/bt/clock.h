@@ -6,7 +6,7 @@
 #include <atomic>
 #include <chrono>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// A monotonic time source. The engine reads it once per root tick.
 class Clock {
@@ -39,4 +39,4 @@ class VirtualClock final : public Clock {
   std::atomic<Duration::rep> ns_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

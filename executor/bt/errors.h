@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// Base of every error the engine throws.
 class BtError : public std::runtime_error {
@@ -32,4 +32,4 @@ class TickError : public BtError {
   using BtError::BtError;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -4,7 +4,7 @@
 
 #include <exception>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 ConditionNode::ConditionNode(Predicate predicate)
     : Node(NodeKind::Condition, Routing::None), predicate_(std::move(predicate)) {}
@@ -45,4 +45,4 @@ Status StatefulActionNode::onTick(TickContext& ctx) {
 
 void StatefulActionNode::onHalt(TickContext& ctx) { action_->onHalted(ctx); }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

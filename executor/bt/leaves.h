@@ -7,7 +7,7 @@
 
 #include "executor/bt/node.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// Checks something and never runs: Success if the predicate holds, else Failure.
 /// An exception from the predicate is a Failure; its message is in lastError().
@@ -65,4 +65,4 @@ class StatefulActionNode final : public Node {
   std::unique_ptr<StatefulAction> action_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -4,7 +4,7 @@
 
 #include "executor/bt/errors.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 Node::Node(NodeKind kind, Routing routing) : kind_(kind), routing_(routing) {}
 
@@ -45,4 +45,4 @@ Status Node::failWith(std::string message) {
   return Status::Failure;
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

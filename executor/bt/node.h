@@ -14,7 +14,7 @@
 #include "executor/bt/status.h"
 #include "executor/bt/trace.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// What a node sees during a tick: the tree's blackboard, the clock, and the time and index of
 /// the current root tick (the same for every node of that tick).
@@ -108,4 +108,4 @@ class Node {
   std::vector<std::unique_ptr<Node>> children_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -7,7 +7,7 @@
 
 #include "executor/bt/errors.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 namespace {
 
 [[noreturn]] void throwBad(std::string_view name, std::string_view expected,
@@ -81,4 +81,4 @@ bool NodeParams::getBool(std::string_view name, bool fallback) const {
   return getBool(name).value_or(fallback);
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

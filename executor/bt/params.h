@@ -11,7 +11,7 @@
 #include <string_view>
 #include <utility>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 class NodeParams {
  public:
@@ -46,4 +46,4 @@ class NodeParams {
   Map entries_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -10,7 +10,7 @@
 #include "executor/bt/detail/decorators.h"
 #include "executor/bt/errors.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 namespace {
 
 std::string describeNode(const NodeSpec& spec, const std::string& path) {
@@ -291,4 +291,4 @@ std::unique_ptr<Node> NodeRegistry::buildNode(const NodeSpec& spec, const std::s
   return node;
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -17,7 +17,7 @@
 #include "executor/bt/spec.h"
 #include "executor/bt/tree.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// Builds one node (without its children, which the registry adds) from its description.
 /// Throw BuildError for bad parameters; the registry prefixes the node's name.
@@ -71,4 +71,4 @@ class NodeRegistry {
   std::map<std::string, NodeType, std::less<>> types_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 namespace {
 
 void appendQuoted(std::string& out, std::string_view s) {
@@ -49,4 +49,4 @@ std::string toString(const NodeSpec& spec) {
   return out;
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -8,7 +8,7 @@
 
 #include "executor/bt/params.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// A node and its subtree.
 struct NodeSpec {
@@ -24,4 +24,4 @@ struct NodeSpec {
 /// and values with spaces, parentheses, quotes or '=' are double-quoted.
 std::string toString(const NodeSpec& spec);
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

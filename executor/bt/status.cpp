@@ -2,7 +2,7 @@
 // Names of statuses, node kinds and routings.
 #include "executor/bt/status.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 std::string_view toString(Status status) {
   switch (status) {
@@ -46,4 +46,4 @@ std::string_view toString(Routing routing) {
   return "?";
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

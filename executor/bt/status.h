@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 /// What a node returned from its last tick. `Idle` means not ticked since the last reset or
 /// halt; a tick never returns it.
@@ -27,4 +27,4 @@ std::string_view toString(Routing routing);
 /// True for Success and Failure.
 constexpr bool isCompleted(Status s) { return s == Status::Success || s == Status::Failure; }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

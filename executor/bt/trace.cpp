@@ -4,7 +4,7 @@
 
 #include "executor/bt/node.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 namespace {
 
 char statusLetter(Status s) {
@@ -109,4 +109,4 @@ std::string TickTrace::toString() const {
   return out;
 }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

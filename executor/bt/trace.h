@@ -12,7 +12,7 @@
 #include "executor/bt/clock.h"
 #include "executor/bt/status.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 class Node;
 
@@ -105,4 +105,4 @@ class TickObserver {
   virtual void onHalt(const TickTrace& trace) { (void)trace; }
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

@@ -2,7 +2,7 @@
 // The root tick, cancellation and the tree's description.
 #include "executor/bt/tree.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 Tree::Tree(std::unique_ptr<Node> root, std::vector<const Node*> nodes, TreeOptions options)
     : root_(std::move(root)),
@@ -71,4 +71,4 @@ NodeSpec describe(const Node& node) {
 
 NodeSpec Tree::spec() const { return describe(*root_); }
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

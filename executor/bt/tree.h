@@ -14,7 +14,7 @@
 #include "executor/bt/spec.h"
 #include "executor/bt/trace.h"
 
-namespace rkg::bt {
+namespace rkg::executor::bt {
 
 struct TreeOptions {
   /// The time source for time-outs and trace times; the steady clock when null. Must outlive
@@ -72,4 +72,4 @@ class Tree {
   TickTrace trace_;
 };
 
-}  // namespace rkg::bt
+}  // namespace rkg::executor::bt

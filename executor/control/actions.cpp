@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Point2& tip) {
   std::optional<double> farthest;
@@ -229,4 +229,4 @@ StepStatus RetreatAction::step() {
 
 void RetreatAction::halt() { stopQuietly(ctx_.robot); }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

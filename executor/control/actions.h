@@ -12,7 +12,7 @@
 
 #include "executor/control/uibvs_controller.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 /// What every action works with.
 struct ActionContext {
@@ -159,4 +159,4 @@ class RetreatAction final : public Action {
   drivers::ReferenceFrame frame_ = drivers::ReferenceFrame::Tool;
 };
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

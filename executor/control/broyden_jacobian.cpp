@@ -5,7 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 BroydenJacobian::BroydenJacobian(int rows, int cols) : j_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
@@ -26,4 +26,4 @@ Eigen::VectorXd BroydenJacobian::step(const Eigen::VectorXd& e, double gain, dou
   return -gain * j_.transpose() * a.ldlt().solve(e);
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 class BroydenJacobian {
  public:
@@ -33,4 +33,4 @@ class BroydenJacobian {
   Eigen::MatrixXd j_;
 };
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 const char* constraintName(ConstraintType t) {
   switch (t) {
@@ -131,4 +131,4 @@ std::string ConstraintSpec::describe() const {
          ")";
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

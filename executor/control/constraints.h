@@ -11,7 +11,7 @@
 
 #include "executor/perception/features.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 using perception::Line2;
 using perception::Point2;
@@ -66,4 +66,4 @@ struct ConstraintSpec {
   std::string describe() const;
 };
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -14,7 +14,7 @@
 
 #include "drivers/sim/sim_world.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 namespace {
 using nlohmann::json;
@@ -401,4 +401,4 @@ std::string ScenarioResult::toJson() const {
   return j.dump();
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -12,7 +12,7 @@
 
 #include "executor/control/actions.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 class ScenarioError : public std::runtime_error {
  public:
@@ -92,4 +92,4 @@ ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options =
 /// The folder of the scene files shipped with the simulator (drivers/scenes).
 std::string defaultScenesDir();
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

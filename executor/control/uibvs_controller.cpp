@@ -10,7 +10,7 @@
 #include "drivers/pose_eigen.h"
 #include "executor/control/broyden_jacobian.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 const char* stepStatusName(StepStatus s) {
   switch (s) {
@@ -472,4 +472,4 @@ std::vector<double> UibvsController::jacobian() const {
 
 void UibvsController::setReuseJacobian(bool reuse) { impl_->reuse = reuse; }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -14,7 +14,7 @@
 #include "executor/control/constraints.h"
 #include "executor/perception/perception.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 /// The result of one step, as a behaviour-tree action node reports it.
 enum class StepStatus { Running, Success, Failure };
@@ -116,4 +116,4 @@ class UibvsController {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

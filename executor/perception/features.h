@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace rkg::perception {
+namespace rkg::executor::perception {
 
 /// A point in pixels (u right, v down).
 struct Point2 {
@@ -34,4 +34,4 @@ struct FeatureRef {
 
 inline constexpr const char* kGripper = "gripper";
 
-}  // namespace rkg::perception
+}  // namespace rkg::executor::perception

@@ -12,7 +12,7 @@
 
 #include "executor/perception/detail/segmentation.h"
 
-namespace rkg::perception {
+namespace rkg::executor::perception {
 
 ColorModel ColorModel::fromRgb(int r, int g, int b, int hueTolerance) {
   cv::Mat px(1, 1, CV_8UC3, cv::Scalar(b, g, r)), hsv;
@@ -597,4 +597,4 @@ std::optional<double> Perception::surroundDepth(const std::string& object, doubl
   return quantile(d, std::clamp(q, 0.0, 1.0));
 }
 
-}  // namespace rkg::perception
+}  // namespace rkg::executor::perception

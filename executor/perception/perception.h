@@ -12,7 +12,7 @@
 #include "drivers/camera.h"
 #include "executor/perception/features.h"
 
-namespace rkg::perception {
+namespace rkg::executor::perception {
 
 /// An HSV window (OpenCV ranges: hue 0-179, saturation and value 0-255). Hue wraps around.
 struct ColorModel {
@@ -91,4 +91,4 @@ class Perception {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace rkg::perception
+}  // namespace rkg::executor::perception

@@ -11,7 +11,7 @@
 
 #include "executor/bt/errors.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 namespace {
 
@@ -289,4 +289,4 @@ void registerRobotActions(bt::NodeRegistry& registry, RobotSession& session) {
       std::vector<std::string>{"distance", "speed", "direction", "frame", "targets"});
 }
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

@@ -11,7 +11,7 @@
 #include "executor/control/constraints.h"
 #include "executor/robot/robot_session.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 /// Registers the robot action types on `registry`; the nodes act through `session` (which must
 /// outlive every tree built from the registry). Types and parameters (all optional unless
@@ -45,4 +45,4 @@ control::ConstraintSpec parseConstraint(std::string_view type, std::string_view 
 /// The `points` form of a constraint (inverse of parseConstraint for its operands).
 std::string formatPoints(const control::ConstraintSpec& constraint);
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

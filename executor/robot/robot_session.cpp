@@ -18,7 +18,7 @@
 #include "executor/control/scenario.h"
 #include "executor/robot/robot_actions.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 namespace fs = std::filesystem;
 using control::StepStatus;
@@ -486,4 +486,4 @@ std::optional<double> RobotSession::objectHeight(const std::string& object) {
 double RobotSession::heldExtent() const { return impl_->heldExtent; }
 void RobotSession::setHeldExtent(double metres) { impl_->heldExtent = metres; }
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

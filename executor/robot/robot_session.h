@@ -18,7 +18,7 @@ namespace rkg::drivers::sim {
 class SimWorld;
 }
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 /// How a session builds its worlds and what Servo nodes default to.
 struct SessionOptions {
@@ -157,4 +157,4 @@ class RobotSession final : public executor::TaskEnvironment {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

@@ -14,7 +14,7 @@
 #include "executor/executor.h"
 #include "executor/robot/robot_actions.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 namespace {
 
@@ -284,4 +284,4 @@ std::string SimulateResult::toJson() const {
   return j.dump();
 }
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

@@ -13,7 +13,7 @@
 #include "executor/task/task_graph.h"
 #include "storage/quad_store.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 
 /// The tree of a scenario script: sequence -> Sequence, parallel -> Parallel of Servo nodes
 /// (all must succeed), constraints -> Servo (constraint, points, tolerance, weight, axes),
@@ -62,4 +62,4 @@ struct SimulateResult {
 SimulateResult simulateScenario(const control::Scenario& scenario, storage::QuadStore& store,
                                 const SimulateOptions& options = {});
 
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

@@ -27,6 +27,9 @@ if(TARGET rkg_query AND TARGET rkg_storage AND TARGET rkg_task)
     RKG_SPECIFY_SCENES_DIR="${RKG_SPECIFY_SCENES}"
     RKG_SPECIFY_KB_DIR="${PROJECT_SOURCE_DIR}/ontology/kb")
 
-  add_executable(rkg-specify rkg_specify_main.cpp)
-  target_link_libraries(rkg-specify PRIVATE rkg_specify)
+  # The executable is `rkg_specify` (executables use underscores); its target needs another
+  # name because the library is the target `rkg_specify`.
+  add_executable(rkg_specify_tool rkg_specify_main.cpp)
+  target_link_libraries(rkg_specify_tool PRIVATE rkg_specify)
+  set_target_properties(rkg_specify_tool PROPERTIES OUTPUT_NAME rkg_specify)
 endif()

@@ -10,7 +10,7 @@
 
 #include "executor/specify/specifier.h"
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 namespace {
 
@@ -117,4 +117,4 @@ int specifyMain(int argc, char** argv) {
   }
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

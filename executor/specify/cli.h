@@ -2,10 +2,10 @@
 // `rkg specify`: specifies a task from the knowledge base and prints constraints and explanation.
 #pragma once
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// `specify --db PATH "grasp the lemon" [--image FILE] [--method M] [--load-kb DIR]
 /// [--scenes DIR] [--json]`; argv[0] is "specify" (or the program). Returns the exit code.
 int specifyMain(int argc, char** argv);
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -7,7 +7,7 @@
 #include <cctype>
 #include <sstream>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 namespace {
 
@@ -88,4 +88,4 @@ ParsedContext parseContext(std::string_view context, const std::vector<std::stri
   return out;
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// The action and the objects a context names.
 struct ParsedContext {
@@ -24,4 +24,4 @@ ParsedContext parseContext(std::string_view context, const std::vector<std::stri
 /// Lower case, ASCII.
 std::string lowerCase(std::string_view text);
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

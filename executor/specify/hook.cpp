@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 bool applySpecification(const Specification& spec, task::TaskDescription& task) {
   if (!spec.found || !spec.tree) return false;
@@ -86,4 +86,4 @@ TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier, Hook
   };
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

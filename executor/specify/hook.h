@@ -11,7 +11,7 @@
 #include "executor/task/task_graph.h"
 #include "storage/quad_store.h"
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// The executor's hook type (executor::SpecifyHook, executor/executor.h).
 using TaskSpecifyHook = std::function<void(task::TaskDescription&, const storage::Snapshot&)>;
@@ -59,4 +59,4 @@ SubmitResult specifyOnSubmit(const Specifier& specifier, task::TaskDescription& 
 std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
                                 const SpecifierConfig& config = {});
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

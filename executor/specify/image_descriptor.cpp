@@ -11,7 +11,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 namespace {
 
@@ -155,4 +155,4 @@ std::vector<std::pair<std::string, double>> ImageIndex::rank(const cv::Mat& bgr)
   return out;
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// The descriptor of one frame: two unit-length parts.
 struct ImageDescriptor {
@@ -43,4 +43,4 @@ class ImageIndex {
 /// The colour part alone (no vocabulary needed).
 std::vector<float> colourHistogram(const cv::Mat& bgr);
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The standalone `rkg-specify` tool (until `rkg specify` dispatches to specifyMain).
+// The standalone `rkg_specify` tool (`rkg specify` runs the same specifyMain).
 #include "executor/specify/cli.h"
 
-int main(int argc, char** argv) { return rkg::specify::specifyMain(argc, argv); }
+int main(int argc, char** argv) { return rkg::executor::specify::specifyMain(argc, argv); }

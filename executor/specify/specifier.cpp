@@ -18,7 +18,7 @@
 #include "drivers/sim/sim_world.h"
 #endif
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 namespace {
 
@@ -598,4 +598,4 @@ std::size_t loadKnowledgeBase(storage::QuadStore& store, const std::string& kbDi
   return r.added;
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

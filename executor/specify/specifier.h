@@ -24,7 +24,7 @@
 #include "query/engine.h"
 #include "storage/quad_store.h"
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// How a specification is looked up.
 enum class Method {
@@ -153,4 +153,4 @@ nlohmann::json toJson(const Specification& spec);
 std::size_t loadKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
                               const SpecifierConfig& config = {});
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

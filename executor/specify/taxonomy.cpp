@@ -8,7 +8,7 @@
 
 #include "executor/specify/context_parser.h"
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 void Taxonomy::addLabel(std::string matched, std::string_view label, bool preferred) {
   const std::string key = lowerCase(label);
@@ -134,4 +134,4 @@ ConceptMatch Taxonomy::canonicalize(std::string_view mention, const std::set<std
   return out;
 }
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 
 /// One taxonomy link on a canonicalization path, as the triple that holds in the taxonomy
 /// (so it may be traversed against its direction).
@@ -63,4 +63,4 @@ class Taxonomy {
   std::multimap<std::string, std::size_t> byNode_;  // node -> links touching it
 };
 
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 using nlohmann::json;
 
@@ -216,4 +216,4 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
   return task;
 }
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

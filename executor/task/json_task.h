@@ -7,7 +7,7 @@
 
 #include "executor/task/task_graph.h"
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 /// Parses a JSON task submission:
 /// ```json
@@ -31,4 +31,4 @@ TaskDescription parseJsonTask(std::string_view json, const Vocabulary& vocabular
 /// The id a JSON submission asks for ("" if none), without validating the rest.
 std::string requestedJsonId(std::string_view json);
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

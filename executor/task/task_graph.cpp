@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 using storage::Term;
 
@@ -455,4 +455,4 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
   return task;
 }
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

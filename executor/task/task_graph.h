@@ -14,7 +14,7 @@
 #include "executor/task/triples.h"
 #include "executor/task/vocabulary.h"
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 /// An invalid task graph or task description. `node()` is the IRI (or JSON path) of the
 /// offending resource, `problem()` what is wrong with it; what() is "<node>: <problem>".
@@ -101,4 +101,4 @@ class TaskGraphCodec {
   const bt::NodeRegistry* registry_;
 };
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

@@ -6,7 +6,7 @@
 
 #include "executor/task/task_graph.h"
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 using storage::Term;
 
@@ -84,4 +84,4 @@ std::vector<Triple> TripleSet::sorted() const {
   return out;
 }
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

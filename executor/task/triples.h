@@ -12,7 +12,7 @@
 #include "storage/quad_store.h"
 #include "storage/term.h"
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 /// One triple of owning terms.
 struct Triple {
@@ -53,4 +53,4 @@ class TripleSet {
   std::multimap<storage::Term, std::size_t, std::less<>> bySubject_;
 };
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace rkg::task {
+namespace rkg::executor::task {
 
 /// Fixed namespaces.
 inline constexpr std::string_view kSem = "http://semanticweb.cs.vu.nl/2009/11/sem/";
@@ -66,4 +66,4 @@ class Vocabulary {
 /// The part of an IRI after its last '#' or '/' (the whole IRI if neither occurs).
 std::string_view localName(std::string_view iri);
 
-}  // namespace rkg::task
+}  // namespace rkg::executor::task

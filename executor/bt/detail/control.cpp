@@ -2,7 +2,7 @@
 // Sequence, fallback and parallel.
 #include "executor/bt/detail/control.h"
 
-namespace rkg::bt::detail {
+namespace rkg::executor::bt::detail {
 
 ChainNode::ChainNode(Status continueOn, bool reactive)
     : Node(NodeKind::Control, Routing::Sequential), continueOn_(continueOn), reactive_(reactive) {}
@@ -70,4 +70,4 @@ Status ParallelNode::finish(TickContext& ctx, Status result) {
 
 void ParallelNode::onHalt(TickContext& ctx) { finish(ctx, Status::Idle); }
 
-}  // namespace rkg::bt::detail
+}  // namespace rkg::executor::bt::detail

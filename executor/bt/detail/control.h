@@ -8,7 +8,7 @@
 
 #include "executor/bt/node.h"
 
-namespace rkg::bt::detail {
+namespace rkg::executor::bt::detail {
 
 /// Sequence and fallback, which are duals: both tick their children left to right and move on
 /// while a child returns `continueOn` (Success for a sequence, Failure for a fallback); the
@@ -55,4 +55,4 @@ class ParallelNode final : public Node {
   std::vector<std::uint8_t> completed_;
 };
 
-}  // namespace rkg::bt::detail
+}  // namespace rkg::executor::bt::detail

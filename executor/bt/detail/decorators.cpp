@@ -2,7 +2,7 @@
 // Inverter, ForceSuccess/ForceFailure, Retry, Repeat and Timeout.
 #include "executor/bt/detail/decorators.h"
 
-namespace rkg::bt::detail {
+namespace rkg::executor::bt::detail {
 
 InverterNode::InverterNode() : Node(NodeKind::Decorator, Routing::Single) {}
 
@@ -93,4 +93,4 @@ void TimeoutNode::onHalt(TickContext& ctx) {
   started_ = false;
 }
 
-}  // namespace rkg::bt::detail
+}  // namespace rkg::executor::bt::detail

@@ -8,7 +8,7 @@
 #include "executor/bt/clock.h"
 #include "executor/bt/node.h"
 
-namespace rkg::bt::detail {
+namespace rkg::executor::bt::detail {
 
 /// Success ⇄ Failure; Running passes through.
 class InverterNode final : public Node {
@@ -72,4 +72,4 @@ class TimeoutNode final : public Node {
   bool started_ = false;
 };
 
-}  // namespace rkg::bt::detail
+}  // namespace rkg::executor::bt::detail

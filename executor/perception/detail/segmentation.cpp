@@ -9,7 +9,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace rkg::perception::detail {
+namespace rkg::executor::perception::detail {
 
 namespace {
 double dist(const Point2& a, const Point2& b) { return std::hypot(a.u - b.u, a.v - b.v); }
@@ -277,4 +277,4 @@ void keepOrder(Point2& a, Point2& b, const Point2& prevA, const Point2& prevB) {
   if (dist(a, prevB) + dist(b, prevA) < dist(a, prevA) + dist(b, prevB)) std::swap(a, b);
 }
 
-}  // namespace rkg::perception::detail
+}  // namespace rkg::executor::perception::detail

@@ -10,7 +10,7 @@
 
 #include "executor/perception/perception.h"
 
-namespace rkg::perception::detail {
+namespace rkg::executor::perception::detail {
 
 /// Binary mask (CV_8U, 255 inside) of the pixels of `hsv` inside the colour window, its hue
 /// range narrowed to [hue - below, hue + above] (see hueWindows).
@@ -79,4 +79,4 @@ inline int gripperTop(int rows) { return rows * 11 / 20; }
 /// Swaps the pair when that matches the previous pair better (stable line orientation).
 void keepOrder(Point2& a, Point2& b, const Point2& prevA, const Point2& prevB);
 
-}  // namespace rkg::perception::detail
+}  // namespace rkg::executor::perception::detail

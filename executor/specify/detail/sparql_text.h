@@ -7,7 +7,7 @@
 
 #include "executor/specify/specifier.h"
 
-namespace rkg::specify::detail {
+namespace rkg::executor::specify::detail {
 
 /// `<iri>` with characters SPARQL forbids in IRI references escaped.
 inline std::string iriRef(std::string_view iri) {
@@ -54,4 +54,4 @@ inline std::string kbFilter(const SpecifierConfig& c) {
   return "FILTER(STRSTARTS(STR(?g), " + stringLiteral(c.knowledgePrefix) + "))";
 }
 
-}  // namespace rkg::specify::detail
+}  // namespace rkg::executor::specify::detail

@@ -11,7 +11,7 @@
 
 namespace {
 
-using namespace rkg::bt;
+using namespace rkg::executor::bt;
 
 /// A long-running action (think: a constraint being servoed): Running forever.
 class Servo final : public StatefulAction {

@@ -18,7 +18,7 @@
 
 namespace {
 
-using rkg::specify::Method;
+using rkg::executor::specify::Method;
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
   int status = 0;
   {
     rkg::storage::QuadStore store((dir / "kb.db").string());
-    rkg::specify::SpecifierConfig config;
+    rkg::executor::specify::SpecifierConfig config;
     config.scenesDir = RKG_SPECIFY_SCENES_DIR;
-    rkg::specify::loadKnowledgeBase(store, kbDir, config);
+    rkg::executor::specify::loadKnowledgeBase(store, kbDir, config);
     {
       auto txn = store.write();
       rkg::storage::BulkLoader loader(txn);
@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
       loader.finish();
       txn.commit();
     }
-    const rkg::specify::Specifier specifier(config);
-    const rkg::task::TaskGraphCodec codec;
+    const rkg::executor::specify::Specifier specifier(config);
+    const rkg::executor::task::TaskGraphCodec codec;
     const auto snap = store.read();
 
     // The evaluation demonstrations and their ground truth (their own trees).
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       it.scene = r[4]->value;
       it.seed = static_cast<unsigned>(std::stoul(r[5]->value));
       const auto d = codec.fromRdf(specifier.graphTriples(snap, it.graph));
-      it.truth = rkg::specify::constraintSignature(d.combination, *d.tree);
+      it.truth = rkg::executor::specify::constraintSignature(d.combination, *d.tree);
       items.push_back(std::move(it));
     }
     std::cout << "evaluation demonstrations: " << items.size() << "\n";
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       const cv::Mat frame = specifier.renderFrame(it.scene, it.seed);
       std::optional<bool> symbolicHit, imageHit;
       for (const auto& [m, name] : methods) {
-        rkg::specify::SpecifyRequest req;
+        rkg::executor::specify::SpecifyRequest req;
         req.context = it.context;
         req.method = m;
         req.image = frame;

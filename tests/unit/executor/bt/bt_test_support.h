@@ -17,7 +17,7 @@
 #include "executor/bt/registry.h"
 #include "executor/bt/tree.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 
 /// What a scripted action was asked to do. `script` lists each run's results, one letter per
 /// tick (R, S, F), runs separated by '|'; a run's last letter repeats, and the last run
@@ -136,4 +136,4 @@ class BtTest : public ::testing::Test {
   PrintingObserver observer;
 };
 
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -2,7 +2,7 @@
 // Sequence and fallback, with memory and reactive: routing, memory and halting.
 #include "tests/unit/executor/bt/bt_test_support.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using ControlTest = BtTest;
@@ -143,4 +143,4 @@ TEST_F(ControlTest, NestedRunningSubtreesAreHaltedChildrenFirst) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

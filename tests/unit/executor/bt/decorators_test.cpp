@@ -3,7 +3,7 @@
 // virtual clock, and halting through decorators.
 #include "tests/unit/executor/bt/bt_test_support.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using DecoratorTest = BtTest;
@@ -141,4 +141,4 @@ TEST_F(DecoratorTest, CountsMustBePositiveOrMinusOne) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -2,7 +2,7 @@
 // Leaves (stateful actions, simple actions, conditions), the blackboard and the tree's tick.
 #include "tests/unit/executor/bt/bt_test_support.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using LeafTest = BtTest;
@@ -192,4 +192,4 @@ TEST(ClockTest, VirtualClockMovesOnlyWhenTold) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -18,7 +18,7 @@
 #include "storage/rdf_syntax.h"
 #include "storage/term.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -405,4 +405,4 @@ TEST(OntologyTest, TheReadmeExamplesParseAndUseOnlyDeclaredTerms) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

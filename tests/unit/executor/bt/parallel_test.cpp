@@ -2,7 +2,7 @@
 // Parallel: thresholds, completed children, halting of the rest.
 #include "tests/unit/executor/bt/bt_test_support.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using ParallelTest = BtTest;
@@ -100,4 +100,4 @@ TEST_F(ParallelTest, InvalidThresholdsAreRejectedAtBuildTime) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -2,7 +2,7 @@
 // The node registry: validation messages, names and ids, and the description round trip.
 #include "tests/unit/executor/bt/bt_test_support.h"
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using RegistryTest = BtTest;
@@ -136,4 +136,4 @@ TEST_F(RegistryTest, TypeNamesAreSorted) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -5,7 +5,7 @@
 
 #include <utility>
 
-namespace rkg::bt::test {
+namespace rkg::executor::bt::test {
 namespace {
 
 using TraceTest = BtTest;
@@ -207,4 +207,4 @@ TEST_F(TraceTest, ALeafExceptionIsMarkedInTheTrace) {
 }
 
 }  // namespace
-}  // namespace rkg::bt::test
+}  // namespace rkg::executor::bt::test

@@ -7,7 +7,7 @@
 
 #include <random>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 TEST(BroydenJacobian, ConvergesToTheTrueJacobianOfALinearPlant) {
   std::mt19937 rng(3);
@@ -65,4 +65,4 @@ TEST(BroydenJacobian, DampedStepSolvesTheLinearisedProblem) {
   EXPECT_LT(e.dot(m * damped), 0);
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

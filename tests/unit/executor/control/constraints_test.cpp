@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 TEST(Constraints, PointToPointIsTheDifference) {
   const auto e = pointToPointError({100, 200}, {130, 160});
@@ -74,4 +74,4 @@ TEST(Constraints, SpecsValidateTheirOperands) {
   EXPECT_FALSE(parseConstraintType("p2x").has_value());
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 namespace {
 Scenario scenario(const std::string& name) {
@@ -195,4 +195,4 @@ TEST(Scenario, ExpectationIsCheckedAgainstTheScene) {
   EXPECT_FALSE(r.success);
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

@@ -9,7 +9,7 @@
 
 #include "drivers/sim/sim_world.h"
 
-namespace rkg::control {
+namespace rkg::executor::control {
 
 namespace {
 using drivers::sim::SimWorld;
@@ -176,4 +176,4 @@ TEST(UibvsController, HaltStopsTheArm) {
   EXPECT_EQ(c.step(), StepStatus::Failure);
 }
 
-}  // namespace rkg::control
+}  // namespace rkg::executor::control

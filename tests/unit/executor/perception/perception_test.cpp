@@ -12,7 +12,7 @@
 #include "drivers/sim/sim_world.h"
 #include "executor/perception/detail/segmentation.h"
 
-namespace rkg::perception {
+namespace rkg::executor::perception {
 
 namespace {
 using drivers::sim::SimWorld;
@@ -329,4 +329,4 @@ TEST(Perception, MostlyOutOfViewAtTheImageBorder) {
   EXPECT_FALSE(p.mostlyOutOfView("nothing"));
 }
 
-}  // namespace rkg::perception
+}  // namespace rkg::executor::perception

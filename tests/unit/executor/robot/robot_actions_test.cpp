@@ -10,7 +10,7 @@
 #include "executor/robot/robot_actions.h"
 #include "executor/task/json_task.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 namespace {
 
 struct Rig {
@@ -179,4 +179,4 @@ TEST(RobotActions, SceneChosenByTheTreesObjects) {
 }
 
 }  // namespace
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

@@ -7,7 +7,7 @@
 
 #include "executor/robot/scenario_task.h"
 
-namespace rkg::robot {
+namespace rkg::executor::robot {
 namespace {
 
 namespace fs = std::filesystem;
@@ -86,4 +86,4 @@ TEST(ScenarioTask, UnmetExpectationIsNoSuccess) {
 }
 
 }  // namespace
-}  // namespace rkg::robot
+}  // namespace rkg::executor::robot

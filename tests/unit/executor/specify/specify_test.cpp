@@ -23,11 +23,11 @@
 #include <type_traits>
 
 #include "executor/executor.h"
-static_assert(std::is_same_v<rkg::executor::SpecifyHook, rkg::specify::TaskSpecifyHook>,
+static_assert(std::is_same_v<rkg::executor::SpecifyHook, rkg::executor::specify::TaskSpecifyHook>,
               "makeSpecifyHook plugs into Executor::setSpecifier");
 #endif
 
-namespace rkg::specify {
+namespace rkg::executor::specify {
 namespace {
 
 const std::string kKb = RKG_SPECIFY_KB_DIR;
@@ -355,4 +355,4 @@ TEST(SpecifyCli, PrintsConstraintsAndExplanation) {
 }
 
 }  // namespace
-}  // namespace rkg::specify
+}  // namespace rkg::executor::specify

@@ -9,7 +9,7 @@
 #include "executor/task/json_task.h"
 #include "storage/rdf_syntax.h"
 
-namespace rkg::task {
+namespace rkg::executor::task {
 namespace {
 
 using storage::Term;
@@ -288,4 +288,4 @@ TEST(JsonTask, SceneTravelsAsTheInitialFrame) {
 }
 
 }  // namespace
-}  // namespace rkg::task
+}  // namespace rkg::executor::task
