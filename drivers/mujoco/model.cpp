@@ -190,12 +190,12 @@ class Writer {
             "specular=\"0 0 0\"/>\n"
          << "  </visual>\n"
          << "  <asset>\n"
-         << "    <texture name=\"table_tex\" type=\"2d\" builtin=\"checker\" width=\"256\" "
+         // A speckled surface (no grid lines that perception could take for edges).
+         << "    <texture name=\"table_tex\" type=\"2d\" builtin=\"flat\" width=\"256\" "
             "height=\"256\" rgb1=\""
-         << vec({tr, tg, tb}) << "\" rgb2=\"" << vec({tr * 0.93, tg * 0.93, tb * 0.93})
-         << "\" mark=\"random\" random=\"0.06\" markrgb=\"" << vec({tr * 0.8, tg * 0.8, tb * 0.8})
-         << "\"/>\n"
-         << "    <material name=\"table_mat\" texture=\"table_tex\" texrepeat=\"12 12\" "
+         << vec({tr, tg, tb}) << "\" mark=\"random\" random=\"0.12\" markrgb=\""
+         << vec({tr * 0.9, tg * 0.9, tb * 0.9}) << "\"/>\n"
+         << "    <material name=\"table_mat\" texture=\"table_tex\" texrepeat=\"6 6\" "
             "texuniform=\"false\" specular=\"0.1\"/>\n"
          << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.6 0.65\" "
             "rgb2=\"0.25 0.27 0.3\" width=\"64\" height=\"64\"/>\n"

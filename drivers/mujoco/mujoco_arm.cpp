@@ -123,6 +123,7 @@ void MujocoArm::latch(Fault f, const std::string& why) {
   fault_ = f;
   faultWhy_ = why;
   mode_ = Mode::Idle;
+  braking_ = true;
 }
 
 void MujocoArm::sendJointVelocities(std::span<const double> v) {
@@ -249,6 +250,7 @@ void MujocoArm::clearFaults() {
   fault_ = Fault::None;
   faultWhy_.clear();
   mode_ = Mode::Idle;
+  braking_ = false;
   qRef_ = joints();
   qdRef_.setZero();
 }
@@ -328,8 +330,15 @@ void MujocoArm::control(double dt) {
   // The reference: the commanded speed reached within the acceleration limit (a hard stop at
   // the stop deceleration when faulted), integrated, and held inside the position limits.
   const Vector7 cmd = fault_ == Fault::None ? command(q) : Vector7::Zero();
-  const double a = (fault_ == Fault::None ? options_.maxAcceleration : options_.stopDeceleration);
-  for (int j = 0; j < 7; ++j) {
+  const double a = options_.maxAcceleration;
+  // Braking after a fault: the reference is where the arm is, at rest, so the servo only damps
+  // (twice its damping) until the arm stands still; then it holds there.
+  if (braking_) {
+    qRef_ = q;
+    qdRef_.setZero();
+    if (qd.cwiseAbs().maxCoeff() < 1e-4) braking_ = false;
+  }
+  for (int j = 0; j < 7 && !braking_; ++j) {
     qdRef_[j] += std::clamp(cmd[j] - qdRef_[j], -a * dt, a * dt);
     qRef_[j] += qdRef_[j] * dt;
     const sim::JointLimit& l = sim::Gen3Kinematics::limits()[j];
@@ -343,7 +352,7 @@ void MujocoArm::control(double dt) {
   for (int j = 0; j < 7; ++j) {
     const bool large = j < 4;
     const double kp = large ? options_.kpLarge : options_.kpSmall;
-    const double kd = large ? options_.kdLarge : options_.kdSmall;
+    const double kd = (large ? options_.kdLarge : options_.kdSmall) * (braking_ ? 2 : 1);
     d->ctrl[act_[j]] = kp * (qRef_[j] - q[j]) + kd * (qdRef_[j] - qd[j]) + d->qfrc_bias[dof_[j]];
   }
   // Gripper: the fingers' reference runs to the target at the gripper's speed; their servos

@@ -105,6 +105,7 @@ class MujocoArm final : public RobotDriver {
 
   Fault fault_ = Fault::None;
   std::string faultWhy_;
+  bool braking_ = false;  ///< after a fault, until the arm stands still
 };
 
 }  // namespace rkg::drivers::mujoco

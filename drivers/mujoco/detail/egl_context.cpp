@@ -44,18 +44,25 @@ EGLDisplay sharedDisplay() {
 
 EglContext::EglContext() {
   EGLDisplay d = sharedDisplay();
-  const EGLint configAttributes[] = {EGL_RED_SIZE,   8,  EGL_GREEN_SIZE,      8,
-                                     EGL_BLUE_SIZE,  8,  EGL_ALPHA_SIZE,      8,
-                                     EGL_DEPTH_SIZE, 24, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+  // Surfaceless: the framebuffer is MuJoCo's own, so any config that renders OpenGL into a
+  // pbuffer will do, or none at all where EGL_KHR_no_config_context is offered.
+  const EGLint configAttributes[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_DEPTH_SIZE,
+                                     24,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
                                      EGL_NONE};
-  EGLConfig config = nullptr;
+  EGLConfig config = EGL_NO_CONFIG_KHR;
   EGLint count = 0;
-  // Surfaceless: any config that renders OpenGL will do; the framebuffer is MuJoCo's own.
-  if (eglChooseConfig(d, configAttributes, &config, 1, &count) != EGL_TRUE || count < 1) {
-    const EGLint any[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-    if (eglChooseConfig(d, any, &config, 1, &count) != EGL_TRUE || count < 1)
-      throw std::runtime_error("no EGL config renders OpenGL");
-  }
+  if (eglChooseConfig(d, configAttributes, &config, 1, &count) != EGL_TRUE || count < 1)
+    config = EGL_NO_CONFIG_KHR;
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) throw std::runtime_error("eglBindAPI(OpenGL) failed");
   EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
   if (c == EGL_NO_CONTEXT) throw std::runtime_error("eglCreateContext failed");

@@ -2,6 +2,8 @@
 # MuJoCo driver tests: the model's kinematics against the DH reference, contact grasping, the
 # RobotDriver commands, and the headless camera's projection and depth.
 add_executable(rkg_drivers_mujoco_tests
+  arm_test.cpp
+  camera_test.cpp
   model_test.cpp
 )
 target_link_libraries(rkg_drivers_mujoco_tests PRIVATE rkg_drivers_mujoco ${MUJOCO_LIBRARY}
