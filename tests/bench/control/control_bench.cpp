@@ -27,19 +27,19 @@
 namespace {
 
 using namespace rkg;
-using control::ControlMode;
+using executor::control::ControlMode;
 
-control::Scenario loadScenario(const std::string& name) {
-  return control::Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/" + name + ".json");
+executor::control::Scenario loadScenario(const std::string& name) {
+  return executor::control::Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/" + name + ".json");
 }
 
-control::ScenarioResult runOne(const std::string& name, ControlMode mode, unsigned seed,
-                               const std::string& recordDir = "") {
-  control::RunOptions o;
+executor::control::ScenarioResult runOne(const std::string& name, ControlMode mode, unsigned seed,
+                                         const std::string& recordDir = "") {
+  executor::control::RunOptions o;
   o.mode = mode;
   o.seed = seed;
   o.recordDir = recordDir;
-  return control::runScenario(loadScenario(name), o);
+  return executor::control::runScenario(loadScenario(name), o);
 }
 
 struct RowStats {
@@ -53,7 +53,7 @@ RowStats runRow(const std::string& name, ControlMode mode, unsigned firstSeed, i
   RowStats s;
   for (int i = 0; i < runs; ++i) {
     const unsigned seed = firstSeed + static_cast<unsigned>(i);
-    const control::ScenarioResult r = runOne(name, mode, seed);
+    const executor::control::ScenarioResult r = runOne(name, mode, seed);
     ++s.runs;
     s.wall += r.wallSeconds;
     if (r.success) {
@@ -136,7 +136,8 @@ void table3(int attempts) {
       cells[m++] =
           std::to_string(s.successes) + "/" + std::to_string(s.runs) + (pass ? " pass" : " fail");
       for (const auto& f : s.failures)
-        notes.push_back(std::string(row.scenario) + " " + control::controlModeName(mode) + " " + f);
+        notes.push_back(std::string(row.scenario) + " " + executor::control::controlModeName(mode) +
+                        " " + f);
     }
     std::printf("| %s | %s | %s | %s | %d%% | %s |\n", row.task, row.context, cells[0].c_str(),
                 cells[1].c_str(), score, row.paper);
@@ -173,26 +174,28 @@ double percentile(std::vector<double> v, double q) {
 
 void stepBench(int steps, const std::string& csv) {
   drivers::sim::SimWorld world(
-      drivers::sim::Scene::load(control::defaultScenesDir() + "/marker_pen.json"));
+      drivers::sim::Scene::load(executor::control::defaultScenesDir() + "/marker_pen.json"));
   PrerenderedCamera camera(world.camera());
-  std::vector<perception::ObjectModel> models;
+  std::vector<executor::perception::ObjectModel> models;
   for (const char* name : {"pen", "apple"}) {
     const auto* o = world.scene().find(name);
-    perception::ObjectModel m;
+    executor::perception::ObjectModel m;
     m.name = name;
-    m.color = perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1], o->mainColor[0]);
+    m.color = executor::perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1],
+                                                        o->mainColor[0]);
     models.push_back(m);
   }
-  perception::Perception perception(models);
-  control::ControllerOptions o;
+  executor::perception::Perception perception(models);
+  executor::control::ControllerOptions o;
   o.mode = ControlMode::Velocity;
-  o.axes = {control::MotorAxis::Vx, control::MotorAxis::Vy, control::MotorAxis::Wz};
+  o.axes = {executor::control::MotorAxis::Vx, executor::control::MotorAxis::Vy,
+            executor::control::MotorAxis::Wz};
   o.tolerance = 0.01;  // keep servoing: the pen moves on, the controller follows
   o.timeout = 1e9;
   o.divergenceFrames = 1 << 30;
-  using control::ConstraintSpec;
-  using control::ConstraintType;
-  using control::Operand;
+  using executor::control::ConstraintSpec;
+  using executor::control::ConstraintType;
+  using executor::control::Operand;
   const std::vector<ConstraintSpec> constraints{
       ConstraintSpec::make(ConstraintType::PointToPoint, Operand::point("gripper", "grasp_point"),
                            Operand::point("pen", "centroid")),
@@ -203,7 +206,7 @@ void stepBench(int steps, const std::string& csv) {
       ConstraintSpec::make(ConstraintType::LineToLine, Operand::line("pen", "axis"),
                            Operand::line("gripper", "slot")),
   };
-  control::UibvsController controller(world.arm(), camera, world.clock(), perception, o);
+  executor::control::UibvsController controller(world.arm(), camera, world.clock(), perception, o);
   controller.start(constraints);
   std::vector<double> wall, cpu;
   auto& pen = world.scene().at("pen");
@@ -219,10 +222,10 @@ void stepBench(int steps, const std::string& csv) {
     const int before = controller.report().steps;
     const double c0 = threadCpuSeconds();
     const auto w0 = std::chrono::steady_clock::now();
-    const control::StepStatus s = controller.step();
+    const executor::control::StepStatus s = controller.step();
     const auto w1 = std::chrono::steady_clock::now();
     const double c1 = threadCpuSeconds();
-    if (s != control::StepStatus::Running) {
+    if (s != executor::control::StepStatus::Running) {
       std::fprintf(stderr, "controller stopped: %s\n", controller.report().reason.c_str());
       break;
     }
@@ -265,7 +268,7 @@ int main(int argc, char** argv) {
   try {
     if (what == "run" && argc > 2) {
       const ControlMode mode =
-          argc > 3 ? control::parseControlMode(argv[3]).value_or(ControlMode::Velocity)
+          argc > 3 ? executor::control::parseControlMode(argv[3]).value_or(ControlMode::Velocity)
                    : ControlMode::Velocity;
       const auto r = runOne(argv[2], mode, static_cast<unsigned>(intArg(argc, argv, 4, 0)),
                             argc > 5 ? argv[5] : "");

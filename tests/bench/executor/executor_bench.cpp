@@ -154,26 +154,28 @@ Config parse(int argc, char** argv) {
 }
 
 /// A simulated action: Running for `running` ticks of each run, then Success.
-class SimAction final : public bt::StatefulAction {
+class SimAction final : public executor::bt::StatefulAction {
  public:
   explicit SimAction(std::int64_t running) : running_(running) {}
-  bt::Status onStart(bt::TickContext&) override {
+  executor::bt::Status onStart(executor::bt::TickContext&) override {
     left_ = running_;
     return step();
   }
-  bt::Status onRunning(bt::TickContext&) override { return step(); }
-  void onHalted(bt::TickContext&) override {}
+  executor::bt::Status onRunning(executor::bt::TickContext&) override { return step(); }
+  void onHalted(executor::bt::TickContext&) override {}
 
  private:
-  bt::Status step() { return left_-- > 0 ? bt::Status::Running : bt::Status::Success; }
+  executor::bt::Status step() {
+    return left_-- > 0 ? executor::bt::Status::Running : executor::bt::Status::Success;
+  }
   std::int64_t running_, left_ = 0;
 };
 
-bt::NodeRegistry registry() {
-  bt::NodeRegistry r = bt::NodeRegistry::withBuiltins();
+executor::bt::NodeRegistry registry() {
+  executor::bt::NodeRegistry r = executor::bt::NodeRegistry::withBuiltins();
   r.addStatefulAction(
       "Sim",
-      [](const bt::NodeSpec& spec) {
+      [](const executor::bt::NodeSpec& spec) {
         return std::make_unique<SimAction>(spec.params.getInt("running", 0));
       },
       std::vector<std::string>{"running"});
@@ -308,7 +310,7 @@ int main(int argc, char** argv) {
     executor::StoreEventWriter writer(queue, config.mode == "group"
                                                  ? executor::StoreEventWriter::Mode::GroupCommit
                                                  : executor::StoreEventWriter::Mode::PerTick);
-    bt::VirtualClock virtualClock;
+    executor::bt::VirtualClock virtualClock;
     executor::ExecutorOptions options;
     options.writerQueue = &queue;
     if (!config.paced) options.virtualClock = &virtualClock;
