@@ -1,9 +1,17 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
 # The README's test command: install what is missing, build with warnings as errors,
-# run every test (unit, conformance, integration) through ctest.
+# run every test (unit, conformance, integration) through ctest, then list what was skipped
+# and why. The W3C suites are found through RKG_W3C_DIR (default ../shared/w3c beside the
+# checkout); without them their tests are skipped, not failed.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${RKG_BUILD_DIR:-$root/build}"
 RKG_BUILD_DIR="$build" bash "$root/deploy/build.sh" -DRKG_WERROR=ON -DRKG_BUILD_TESTS=ON
-ctest --test-dir "$build" --output-on-failure -j"${RKG_JOBS:-$(nproc)}" --timeout 900
+junit="$build/Testing/ctest-junit.xml"
+rm -f "$junit"
+status=0
+ctest --test-dir "$build" --output-on-failure -j"${RKG_JOBS:-$(nproc)}" --timeout 900 \
+  --output-junit "$junit" || status=$?
+python3 "$root/deploy/skipped_tests.py" "$junit" || true
+exit "$status"

@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: MIT
 # End-to-end tests of the binaries: they run the real `rkg` and `rkgd` on data from the
-# shared history generator.
-set(RKG_BENCH_DIR "${CMAKE_SOURCE_DIR}/../shared/bench" CACHE PATH "Shared benchmark kit")
-set(env "RKG=$<TARGET_FILE:rkg>;RKGD=$<TARGET_FILE:rkgd>;RKG_BENCH_DIR=${RKG_BENCH_DIR}")
+# repository's own history generator (tests/data/gen_history.py).
+set(env "RKG=$<TARGET_FILE:rkg>;RKGD=$<TARGET_FILE:rkgd>;RKG_GEN_HISTORY=${CMAKE_SOURCE_DIR}/tests/data/gen_history.py")
 foreach(t cli_roundtrip cli_crash cli_simulate rkgd_smoke service_syscalls)
   add_test(NAME integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(integration.${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 600

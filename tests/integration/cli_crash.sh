@@ -5,7 +5,7 @@
 set -euo pipefail
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-python3 "$RKG_BENCH_DIR/gen_history.py" --tasks 300 --out "$work/data" --no-nt >/dev/null
+python3 "$RKG_GEN_HISTORY" --tasks 300 --out "$work/data" >/dev/null
 total=$(LC_ALL=C sort -u "$work/data/history.nq" | wc -l)
 echo '<http://example.org/s> <http://example.org/p> "seed" .' > "$work/seed.nt"
 

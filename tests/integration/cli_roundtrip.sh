@@ -5,7 +5,7 @@
 set -euo pipefail
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-python3 "$RKG_BENCH_DIR/gen_history.py" --tasks 30 --out "$work/data" --no-nt >/dev/null
+python3 "$RKG_GEN_HISTORY" --tasks 30 --out "$work/data" >/dev/null
 export LC_ALL=C
 sort -u "$work/data/history.nq" > "$work/want.nq"
 
@@ -22,7 +22,7 @@ cmp "$work/want.nq" "$work/got2.nq"
 echo "trig round trip ok"
 
 # One graph as Turtle, loaded back into that graph.
-g="http://example.org/kgr#graph_task_00007"
+g="https://w3id.org/rkg/graph/history/task_7"
 "$RKG" dump --db "$work/a.db" --graph "$g" --format ttl --out "$work/g.ttl"
 "$RKG" load --quiet --db "$work/c.db" --graph "$g" "$work/g.ttl"
 grep -F "<$g> ." "$work/want.nq" > "$work/want-g.nq"

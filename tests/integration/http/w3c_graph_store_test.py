@@ -83,7 +83,7 @@ def run_test(server, g, test):
 
 def main():
     if not os.path.exists(MANIFEST):
-        print("SKIP: no W3C suite at", MANIFEST)
+        print(f"SKIP: no W3C suite at {MANIFEST}; set RKG_W3C_DIR to the folder holding sparql11/")
         return 77
     g = rdflib.Graph().parse(MANIFEST, format="turtle")
     manifest = next(g.subjects(RDF.type, MF.Manifest))
