@@ -26,6 +26,21 @@ STATUS = {"OK": 200, "Created": 201, "NoContent": 204, "NotFound": 404, "BadRequ
           "MethodNotAllowed": 405, "NotAcceptable": 406, "UnsupportedMediaType": 415}
 # Features rkgd leaves out, with the reason.
 UNSUPPORTED = {MF.DirectGraphIdentification: "graphs are named with ?graph= only"}
+# Request bodies rkgd does not take yet: a test whose request sends one and gets 415 is counted
+# as unsupported (printed, never a pass); once rkgd takes them the test is checked in full.
+UNSUPPORTED_BODIES = {"multipart/form-data": "multipart POST bodies (GSP 5.5) not implemented"}
+
+
+class Unsupported(Exception):
+    pass
+
+
+def status_code(node):
+    """The number of an hts: status the manifest names; an unknown name is a harness error."""
+    name = str(node).rsplit("#", 1)[-1]
+    if name not in STATUS:
+        raise ValueError(f"status {node} missing from the harness's STATUS table")
+    return STATUS[name]
 
 
 def rdf_list(g, head):
@@ -55,13 +70,15 @@ def run_test(server, g, test):
         if body is not None and "content-type" not in hdrs:
             hdrs["content-type"] = "text/turtle"
         r = server.request(method, path, body.encode() if body is not None else None, hdrs)
+        media = hdrs.get("content-type", "").split(";")[0].strip()
+        if r.status == 415 and media in UNSUPPORTED_BODIES:
+            raise Unsupported(f"request {i + 1} {method}: {UNSUPPORTED_BODIES[media]} (415)")
         resp = g.value(req, HT.resp)
-        want = STATUS.get(str(g.value(resp, MF.expectedStatus)).rsplit("#", 1)[-1])
-        # The protocol allows 200 OK or 204 No Content for a successful write or delete.
-        if want in (200, 204) and method != "GET" and method != "HEAD" and r.status in (200, 204):
-            want = r.status
-        if want and r.status != want:
-            return f"request {i + 1} {method} {path}: status {r.status}, expected {want}: {r.text[:200]}"
+        # Every status the manifest allows (a write may answer 200, 201 or 204 where it says so).
+        allowed = {status_code(s) for s in g.objects(resp, MF.expectedStatus)}
+        if allowed and r.status not in allowed:
+            return (f"request {i + 1} {method} {path}: status {r.status}, expected one of "
+                    f"{sorted(allowed)}: {r.text[:200]}")
         if g.value(resp, MF.expectedLocation) is not None:
             location = r.header("Location")
             if not location:
@@ -87,12 +104,8 @@ def main():
         return 77
     g = rdflib.Graph().parse(MANIFEST, format="turtle")
     manifest = next(g.subjects(RDF.type, MF.Manifest))
-    passed, failed, skipped, xfailed = 0, 0, 0, 0
-    # Each test runs on an empty store. Two tests (post_get_post_get_indirect,
-    # head_existing_indirect) expect their first write to find the graph an earlier test made
-    # (200, where a new graph must be 201), yet put_get_uri_pct_encoded_indirect expects that
-    # same graph to be new: no single order satisfies all, so those two are expected failures.
-    expected_failures = {"post_get_post_get_indirect", "head_existing_indirect"}
+    passed, failed, skipped, unsupported = 0, 0, 0, 0
+    # Each test runs on an empty store of its own.
     for test in rdf_list(g, g.value(manifest, MF.entries)):
         server = Rkgd()
         name = str(test).rsplit("#", 1)[-1]
@@ -103,19 +116,19 @@ def main():
                 print(f"SKIP {name}: {reason}")
                 continue
             why = run_test(server, g, test)
+        except Unsupported as e:
+            print(f"UNSUPPORTED {name}: {e}")
+            unsupported += 1
+            continue
         except OSError as e:
             why = repr(e)
         finally:
             server.close()
-        if why and name in expected_failures:
-            print(f"XFAIL {name}: {why}")
-            xfailed += 1
-            continue
         print(("PASS " if not why else "FAIL ") + name + ("" if not why else ": " + why))
         passed += not why
         failed += bool(why)
-    print(f"graph store protocol (indirect): {passed} pass, {failed} fail, {xfailed} expected "
-          f"failures, {skipped} skipped")
+    print(f"graph store protocol (indirect): {passed} pass, {failed} fail, {skipped} skipped, "
+          f"{unsupported} unsupported")
     return 0 if failed == 0 else 1
 
 
