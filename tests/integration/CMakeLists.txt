@@ -8,6 +8,13 @@ foreach(t cli_roundtrip cli_crash cli_simulate rkgd_smoke service_syscalls)
                                                    SKIP_RETURN_CODE 77)
 endforeach()
 
+# Crash safety (issue 20): rkgd killed with SIGKILL during acknowledged writes while readers
+# query, RKG_CRASH_CYCLES times (default 12, ~30 s); uses http/rkgd_harness.py.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME integration.crash_safety
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety/crash_safety_test.py)
+set_tests_properties(integration.crash_safety PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+
 # HTTP protocol tests against a started rkgd.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/http/CMakeLists.txt)
   add_subdirectory(http)
