@@ -17,6 +17,8 @@ namespace rkg::drivers::mujoco {
 
 namespace {
 
+constexpr int kNoiseMargin = 48;  // pixels by which the noise bank exceeds the frame
+
 int halfExtent(double principal, int size) {
   return static_cast<int>(std::ceil(std::max(principal, size - principal) - 1e-9));
 }
@@ -67,6 +69,8 @@ struct MujocoCamera::Gl {
     camera.type = mjCAMERA_FIXED;
     camera.fixedcamid = cameraId;
     mjv_makeScene(m, &scene, 2000);
+    // The camera looks at the table; the skybox would only cost fragment work.
+    scene.flags[mjRND_SKYBOX] = 0;
     mjr_makeContext(m, &context, mjFONTSCALE_50);
     mjr_setBuffer(mjFB_OFFSCREEN, &context);
     if (context.currentBuffer != mjFB_OFFSCREEN)
@@ -90,6 +94,11 @@ MujocoCamera::MujocoCamera(MujocoWorld& world, SimClock& clock, const CameraOpti
                       "MujocoCamera: intrinsics need square pixels (fx == fy) and a positive size");
   const int id = mj_name2id(world_.model(), mjOBJ_CAMERA, ModelNames::kCamera);
   if (id < 0) throw DriverError(Fault::Communication, "MuJoCo model has no wrist camera");
+  cv::RNG rng(options_.seed);
+  colorNoise_.create(k.height + kNoiseMargin, k.width + kNoiseMargin, CV_16SC3);
+  rng.fill(colorNoise_, cv::RNG::NORMAL, 0, options_.colorNoise);
+  depthNoise_.create(k.height + kNoiseMargin, k.width + kNoiseMargin, CV_32F);
+  rng.fill(depthNoise_, cv::RNG::NORMAL, 0, options_.depthNoise);
   try {
     gl_ = std::make_unique<Gl>(world_.model(), id);
   } catch (const std::exception& e) {
@@ -199,13 +208,14 @@ Frame MujocoCamera::render(const std::vector<double>& qpos, long /*slot*/) {
 
 void MujocoCamera::addNoise(Frame& f) {
   const CameraOptions& o = options_;
+  // Noise comes from a bank drawn once (a margin wider than the frame), read at a random
+  // offset each frame: drawing 1.2 million normal samples per frame would cost milliseconds.
+  std::uniform_int_distribution<int> offset(0, kNoiseMargin - 1);
+  const cv::Rect window(offset(rng_), offset(rng_), f.color.cols, f.color.rows);
   if (o.colorNoise > 0) {
-    cv::Mat noise(f.color.size(), CV_16SC3);
-    cv::RNG rng(rng_());
-    rng.fill(noise, cv::RNG::NORMAL, 0, o.colorNoise);
     cv::Mat wide;
     f.color.convertTo(wide, CV_16SC3);
-    wide += noise;
+    wide += colorNoise_(window);
     wide.convertTo(f.color, CV_8UC3);
   }
   const int w = f.depth.cols, h = f.depth.rows;
@@ -228,12 +238,7 @@ void MujocoCamera::addNoise(Frame& f) {
       cv::circle(holes, {ux(rng_), uy(rng_)}, ur(rng_), cv::Scalar(1), cv::FILLED);
   }
   // Noise grows with the square of the distance, as a stereo camera's does.
-  if (o.depthNoise > 0) {
-    cv::Mat noise(f.depth.size(), CV_32F);
-    cv::RNG rng(rng_());
-    rng.fill(noise, cv::RNG::NORMAL, 0, o.depthNoise);
-    f.depth += f.depth.mul(f.depth).mul(noise);
-  }
+  if (o.depthNoise > 0) f.depth += f.depth.mul(f.depth).mul(depthNoise_(window));
   f.depth.setTo(0, holes);
 }
 

@@ -32,7 +32,8 @@ struct CameraOptions {
   int edgeHoleWidth = 3;       ///< pixels of hole left of a nearer surface's edge
   double speckleRate = 0.001;  ///< fraction of pixels starting a small random hole
   bool shadows = true;
-  unsigned seed = 1;  ///< noise and drops; the world sets it from its seed
+  int shadowSize = 1024;  ///< shadow map resolution (texels a side)
+  unsigned seed = 1;      ///< noise and drops; the world sets it from its seed
 
   static Eigen::Isometry3d defaultMount();
   /// Vertical field of view and the size of the rendered image, of which the frame is a
@@ -88,6 +89,7 @@ class MujocoCamera final : public Camera {
   long sequence_ = 0;
   bool ideal_ = false;
   std::mt19937 rng_;
+  cv::Mat colorNoise_, depthNoise_;  ///< noise banks, read at a random offset per frame
 };
 
 }  // namespace rkg::drivers::mujoco

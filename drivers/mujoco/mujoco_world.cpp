@@ -43,7 +43,7 @@ MujocoWorld::MujocoWorld(const std::string& sceneJson, const WorldOptions& optio
   mo.cameraFovyDeg = cam.renderFovyDeg();
   mo.renderWidth = cam.renderWidth();
   mo.renderHeight = cam.renderHeight();
-  mo.shadowSize = cam.shadows ? 1024 : 0;
+  mo.shadowSize = cam.shadows ? cam.shadowSize : 0;
   mo.seed = options.seed;
   mjcf_ = buildMjcf(sceneJson, scene_, mo, options.gripper, options.armModel);
   model_ = loadFromString(mjcf_);
