@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "storage/iri.h"
+
 namespace rkg::server {
 namespace {
 
@@ -60,24 +62,9 @@ bool isTrue(const std::optional<std::string>& v) {
   return v && (*v == "true" || *v == "1" || *v == "yes" || v->empty());
 }
 
-bool isAbsoluteIri(std::string_view iri) {
-  auto colon = iri.find(':');
-  if (colon == 0 || colon == std::string_view::npos) return false;
-  if (!std::isalpha(static_cast<unsigned char>(iri[0]))) return false;
-  for (std::size_t i = 0; i < colon; ++i) {
-    char c = iri[i];
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '+' && c != '-' && c != '.')
-      return false;
-  }
-  return std::none_of(iri.begin(), iri.end(), [](char c) {
-    return c == ' ' || c == '<' || c == '>' || c == '"' || c == '{' || c == '}' || c == '|' ||
-           c == '\\' || c == '^' || c == '`' || static_cast<unsigned char>(c) < 0x20;
-  });
-}
-
 void checkIris(const std::vector<std::string>& iris, std::string_view param) {
   for (const auto& i : iris)
-    if (!isAbsoluteIri(i))
+    if (!storage::isAbsoluteIri(i))
       throw ProtocolError(400, std::string(param) + ": '" + i + "' is not an absolute IRI");
 }
 
@@ -219,7 +206,7 @@ GraphStoreRequest parseGraphStoreRequest(const HttpRequest& r) {
     throw ProtocolError(400, "name the graph: ?graph=IRI or ?default");
   g.createGraph = !graph && !dflt;
   g.requestIri = requestIri(r);
-  if (graph && !isAbsoluteIri(*graph))
+  if (graph && !storage::isAbsoluteIri(*graph))
     throw ProtocolError(400, "graph: '" + *graph + "' is not an absolute IRI");
   g.graph = graph;
   g.contentType = mediaTypeOf(r.header("content-type"));

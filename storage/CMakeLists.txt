@@ -7,6 +7,7 @@ add_library(rkg_storage
   isomorphism.cpp
   iri.cpp
   term_id.cpp
+  clock.cpp
   quad_store.cpp
   transaction.cpp
   detail/scan.cpp

@@ -94,6 +94,16 @@ bool hasIriScheme(std::string_view iri) {
   return false;
 }
 
+bool isAbsoluteIri(std::string_view iri) {
+  if (!hasIriScheme(iri)) return false;
+  for (char c : iri) {
+    if (static_cast<unsigned char>(c) <= 0x20 || c == '<' || c == '>' || c == '"' || c == '{' ||
+        c == '}' || c == '|' || c == '^' || c == '`' || c == '\\')
+      return false;
+  }
+  return true;
+}
+
 std::string resolveIri(std::string_view baseIri, std::string_view refIri) {
   Parts r = split(refIri), b = split(baseIri);
   Parts t;

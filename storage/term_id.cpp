@@ -4,6 +4,8 @@
 
 #include <charconv>
 
+#include "storage/clock.h"
+
 namespace rkg::storage {
 
 namespace {
@@ -23,34 +25,6 @@ bool digits(std::string_view s, size_t pos, size_t n, int& out) {
     out = out * 10 + (s[i] - '0');
   }
   return true;
-}
-
-// Days from 1970-01-01 of a proleptic Gregorian date (H. Hinnant's algorithm).
-std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
-
-void civilFromDays(std::int64_t z, int& y, unsigned& m, unsigned& d) {
-  z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const unsigned doe = static_cast<unsigned>(z - era * 146097);
-  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const unsigned mp = (5 * doy + 2) / 153;
-  d = doy - (153 * mp + 2) / 5 + 1;
-  m = mp < 10 ? mp + 3 : mp - 9;
-  y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2));
-}
-
-unsigned daysInMonth(int y, unsigned m) {
-  static const unsigned dm[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-  return m == 2 && leap ? 29 : dm[m - 1];
 }
 
 std::optional<TermId> inlineInteger(std::string_view s) {
@@ -136,7 +110,7 @@ Term inlineTerm(TermId id) {
       int frac = static_cast<int>(ms - secs * 1000);
       std::int64_t days = secs >= 0 ? secs / 86400 : (secs - 86399) / 86400;
       int sod = static_cast<int>(secs - days * 86400);
-      int y;
+      std::int64_t y;
       unsigned m, d;
       civilFromDays(days, y, m, d);
       // Written by hand: snprintf cost ~3,000 instructions a term (CONSTRUCT answers

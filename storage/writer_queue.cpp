@@ -4,26 +4,16 @@
 
 #include <malloc.h>
 #include <pthread.h>
-#include <time.h>
 
 #include <algorithm>
 #include <thread>
 #include <vector>
 
+#include "storage/clock.h"
 #include "storage/detail/background_error.h"
 #include "storage/detail/sqlite.h"
 
 namespace rkg::storage {
-namespace {
-
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
-}  // namespace
-
 void keepHeapMemory() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest; fixing it also stops the adapting
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

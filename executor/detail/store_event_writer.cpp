@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 // StoreEventWriter: each tick batch is one write of the store's writer queue, so tick events
 // are group-committed together with every other write and never interleave with them.
-#include <time.h>
-
 #include <algorithm>
 #include <condition_variable>
 #include <exception>
@@ -11,6 +9,7 @@
 #include <tuple>
 
 #include "executor/conceptualizer.h"
+#include "storage/clock.h"
 
 namespace rkg::executor {
 
@@ -19,12 +18,6 @@ namespace {
 /// A private queue lets this many ticks share a commit (a backlog commits in steps of this
 /// size, so the latency of the ticks behind it is bounded by one step).
 constexpr int kOwnQueueMaxBatch = 256;
-
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
 
 std::uint32_t micros(std::chrono::steady_clock::duration d) {
   return static_cast<std::uint32_t>(
@@ -53,7 +46,7 @@ struct StoreEventWriter::Impl {
   /// The write of one batch. It runs on the committing thread, possibly twice (a replay after
   /// another write of its transaction failed): everything it needs is in `batch`.
   static void write(const EventBatch& batch, storage::WriteTxn& txn, double cpu[2]) {
-    const double c0 = threadCpuSeconds();
+    const double c0 = storage::threadCpuSeconds();
     // The dictionary look-ups go through the connection's term cache, which a rollback
     // clears, so a replayed batch never sees ids of a transaction that did not commit.
     std::vector<storage::TermId> shared(batch.shared->terms.size(), 0);
@@ -74,10 +67,10 @@ struct StoreEventWriter::Impl {
     std::sort(quads.begin(), quads.end(), [](const storage::Quad& a, const storage::Quad& b) {
       return std::tie(a.s, a.p, a.o, a.g) < std::tie(b.s, b.p, b.o, b.g);
     });
-    const double c1 = threadCpuSeconds();
+    const double c1 = storage::threadCpuSeconds();
     for (const storage::Quad& q : quads) txn.insert(q);
     cpu[0] += c1 - c0;
-    cpu[1] += threadCpuSeconds() - c1;
+    cpu[1] += storage::threadCpuSeconds() - c1;
   }
 
   /// The batch is committed or failed: account it, release its room in the backlog.

@@ -5,7 +5,13 @@
 #include <charconv>
 #include <cstdint>
 
+#include "storage/clock.h"
+
 namespace rkg::query::expr {
+
+using storage::civilFromDays;
+using storage::daysFromCivil;
+using storage::daysInMonth;
 
 __extension__ typedef __int128 i128;
 
@@ -128,19 +134,6 @@ std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
   return q;
 }
 
-void civilFromDays(std::int64_t z, std::int64_t& y, unsigned& m, unsigned& d) {
-  z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const std::int64_t doe = z - era * 146097;
-  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  y = yoe + era * 400;
-  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const std::int64_t mp = (5 * doy + 2) / 153;
-  d = static_cast<unsigned>(doy - (153 * mp + 2) / 5 + 1);
-  m = static_cast<unsigned>(mp < 10 ? mp + 3 : mp - 9);
-  if (m <= 2) ++y;
-}
-
 void appendPadded(std::string& out, std::int64_t v, int width) {
   char buf[24];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -192,24 +185,6 @@ Duration durationFromAtto(i128 t, std::int64_t months, DurationKind kind) {
 }
 
 }  // namespace
-
-std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const std::int64_t yoe = y - era * 400;
-  const std::int64_t doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
-  const std::int64_t doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + doe - 719468;
-}
-
-unsigned daysInMonth(std::int64_t y, unsigned m) {
-  static constexpr unsigned kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  if (m == 2) {
-    bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-    return leap ? 29 : 28;
-  }
-  return kDays[m - 1];
-}
 
 DateTime::Instant DateTime::instant(int defaultTzMinutes) const {
   std::int64_t days = kind == TemporalKind::Time ? daysFromCivil(1972, 12, 31) : daysFromCivil(year, month, day);

@@ -84,8 +84,4 @@ std::optional<DateTime> addDuration(const DateTime& a, const Duration& d, int si
 /// Duration + duration of the same kind (sign -1 subtracts).
 std::optional<Duration> addDurations(const Duration& a, const Duration& b, int sign);
 
-/// Days since 1970-01-01 of a proleptic Gregorian date.
-std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d);
-unsigned daysInMonth(std::int64_t y, unsigned m);
-
 }  // namespace rkg::query::expr

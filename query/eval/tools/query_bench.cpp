@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 // In-process query latency tool: loads a file into a store (optional), then runs query files
 // through the engine several times and prints the median latency and row count of each.
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,16 +12,13 @@
 
 #include "query/engine.h"
 #include "storage/bulk_loader.h"
+#include "storage/clock.h"
 
 using namespace rkg;
 
 namespace {
 
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
-}
+double threadCpuMs() { return storage::threadCpuSeconds() * 1e3; }
 
 // JSON string escaping for the dump files.
 void appendJson(std::string& out, std::string_view s) {

@@ -45,3 +45,15 @@ TEST(Iri, Utf8Validation) {
   EXPECT_FALSE(isValidUtf8("\xC0\x80"));      // overlong
   EXPECT_FALSE(isValidUtf8("\xE2\x82"));      // truncated
 }
+
+TEST(Iri, AbsoluteIrisHaveASchemeAndNoExcludedCharacters) {
+  EXPECT_TRUE(isAbsoluteIri("http://example.org/a#b"));
+  EXPECT_TRUE(isAbsoluteIri("urn:x:y"));
+  EXPECT_TRUE(isAbsoluteIri("a+b-c.d:e"));
+  EXPECT_FALSE(isAbsoluteIri("relative/path"));
+  EXPECT_FALSE(isAbsoluteIri("1http://a"));
+  for (std::string_view bad :
+       {"http://a b", "http://a<b", "http://a>", "http://\"", "http://{", "http://}", "http://|",
+        "http://^", "http://`", "http://a\\b", "http://a\nb", "http://a\tb"})
+    EXPECT_FALSE(isAbsoluteIri(bad)) << bad;
+}
