@@ -538,6 +538,18 @@ std::uint64_t parseString(std::string_view text, const ParseOptions& options,
     NestingScanner scanner(options.maxNestingDepth);
     if (!scanner.feed(text.data(), text.size())) throw scanner.error();
   }
+  // serd reads a string up to its first NUL: a NUL inside would cut the document short
+  // silently, and an empty string makes it read past its end (serd 0.30.16).
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
+    const std::string_view before = text.substr(0, nul);
+    const auto line = static_cast<unsigned>(std::count(before.begin(), before.end(), '\n')) + 1;
+    const auto lineStart = before.rfind('\n');
+    const auto column =
+        static_cast<unsigned>(lineStart == std::string_view::npos ? nul + 1 : nul - lineStart);
+    throw SyntaxError("a NUL byte (not allowed in RDF text; write \\u0000 in a string)", line,
+                      column);
+  }
+  if (text.empty()) return 0;
   std::string copy(text);  // serd needs a NUL-terminated buffer
   return parseWith(options, sink, [&](ParseState& st) {
     ReaderPtr reader = makeReader(st);

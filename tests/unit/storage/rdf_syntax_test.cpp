@@ -116,3 +116,25 @@ TEST_P(WriterRoundTrip, ParsesBackToAnIsomorphicDataset) {
 INSTANTIATE_TEST_SUITE_P(AllSyntaxes, WriterRoundTrip,
                          ::testing::Values(RdfSyntax::NTriples, RdfSyntax::NQuads,
                                            RdfSyntax::Turtle, RdfSyntax::TriG));
+
+TEST(RdfSyntax, AnEmptyDocumentHasNoStatementsInEverySyntax) {
+  // serd 0.30.16 reads past the end of an empty string: parseString must not hand it one.
+  for (RdfSyntax s : {RdfSyntax::NTriples, RdfSyntax::NQuads, RdfSyntax::Turtle, RdfSyntax::TriG})
+    EXPECT_TRUE(parseQuads("", s).empty());
+}
+
+TEST(RdfSyntax, ANulByteIsAnErrorWithItsPosition) {
+  // serd stops at a NUL: without the check the rest of the document would be dropped silently.
+  const std::string doc = std::string("<http://s> <http://p> <http://o> .\n<http://s> ") + '\0' +
+                          "<http://p> <http://o2> .\n";
+  for (RdfSyntax s : {RdfSyntax::NTriples, RdfSyntax::Turtle}) {
+    try {
+      parseQuads(doc, s);
+      FAIL() << "expected a syntax error";
+    } catch (const SyntaxError& e) {
+      EXPECT_EQ(e.line, 2u);
+      EXPECT_EQ(e.column, 12u);
+      EXPECT_NE(std::string(e.what()).find("NUL"), std::string::npos) << e.what();
+    }
+  }
+}
