@@ -13,6 +13,7 @@ add_library(rkg_drivers_mujoco
   mujoco_world.cpp
   mujoco_arm.cpp
   mujoco_camera.cpp
+  mujoco_workcell.cpp
   detail/egl_context.cpp
 )
 target_link_libraries(rkg_drivers_mujoco

@@ -5,6 +5,7 @@ add_executable(rkg_drivers_mujoco_tests
   arm_test.cpp
   camera_test.cpp
   model_test.cpp
+  workcell_test.cpp
 )
 target_link_libraries(rkg_drivers_mujoco_tests PRIVATE rkg_drivers_mujoco ${MUJOCO_LIBRARY}
                       GTest::gtest_main)

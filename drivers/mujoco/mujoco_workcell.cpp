@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// The MuJoCo simulator behind the Workcell interface; the safety layer watches every step.
+#include "drivers/mujoco/mujoco_workcell.h"
+
+namespace rkg::drivers::mujoco {
+
+MujocoWorkcell::MujocoWorkcell(const std::string& scenePath, unsigned seed,
+                               const safety::SafetyLimits& limits, const WorldOptions& options) {
+  WorldOptions wo = options;
+  wo.seed = seed;
+  world_ = MujocoWorld::fromFile(scenePath, wo);
+  safety_ = std::make_unique<safety::SafetyDriver>(world_->arm(), world_->clock(), limits);
+  // Registered after the world's physics stepper: each step moves the arm, then the envelope
+  // looks at it.
+  stepper_ = world_->clock().addStepper([this](double) { safety_->watch(); });
+}
+
+MujocoWorkcell::~MujocoWorkcell() { world_->clock().removeStepper(stepper_); }
+
+std::string MujocoWorkcell::heldObject() const { return world_->arm().heldObject(); }
+
+bool MujocoWorkcell::isInside(const std::string& object, const std::string& container) const {
+  return world_->scene().isInside(object, container);
+}
+
+std::string MujocoWorkcell::containerOf(const std::string& object) const {
+  return world_->scene().containerOf(object);
+}
+
+}  // namespace rkg::drivers::mujoco
