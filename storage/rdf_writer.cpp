@@ -4,6 +4,8 @@
 
 #include <serd/serd.h>
 
+#include <algorithm>
+
 namespace rkg::storage {
 
 namespace {
@@ -17,6 +19,33 @@ const uint8_t* u8(std::string_view s) { return reinterpret_cast<const uint8_t*>(
 
 SerdNode node(SerdType type, std::string_view s) {
   return serd_node_from_substring(type, u8(s), s.size());
+}
+
+bool digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// Whether serd's Turtle writer would write this literal bare (as 5, true, 1.5) although its
+/// lexical form is not Turtle's INTEGER, BOOLEAN or DECIMAL: serd 0.30 writes every
+/// xsd:integer and xsd:boolean bare, and every xsd:decimal with an inner '.', unchecked, so
+/// "01x"^^xsd:integer came out as 01x, which nothing can read back.
+bool serdWouldBreak(std::string_view lex, std::string_view datatype) {
+  constexpr std::string_view kXsd = "http://www.w3.org/2001/XMLSchema#";
+  if (!datatype.starts_with(kXsd)) return false;
+  const std::string_view type = datatype.substr(kXsd.size());
+  std::string_view unsigned_ = lex;
+  if (!unsigned_.empty() && (unsigned_[0] == '+' || unsigned_[0] == '-'))
+    unsigned_.remove_prefix(1);
+  if (type == "integer") return !digits(unsigned_);
+  if (type == "boolean") return lex != "true" && lex != "false";
+  if (type == "decimal") {
+    const auto dot = lex.find('.');
+    if (dot == std::string_view::npos || lex.back() == '.') return false;  // written quoted
+    const auto udot = unsigned_.find('.');
+    const std::string_view whole = unsigned_.substr(0, udot);
+    return (!whole.empty() && !digits(whole)) || !digits(unsigned_.substr(udot + 1));
+  }
+  return false;
 }
 
 }  // namespace
@@ -86,6 +115,23 @@ void RdfWriter::write(const TermView& s, const TermView& p, const TermView& o, c
                                                   : SERD_LITERAL;
       return node(type, sc[slot]);
     };
+    if (o.kind == TermKind::Literal && o.lang.empty() && serdWouldBreak(o.value, o.datatype)) {
+      // Ends serd's abbreviated statement (and graph), then this one in N-Triples form, which
+      // Turtle and TriG read as written; serd starts afresh at the next statement.
+      serd_writer_finish(serd_->writer);
+      const bool inGraph = syntax_ == RdfSyntax::TriG && !g.value.empty();
+      if (inGraph) {
+        appendNTriples(buf_, g);
+        buf_ += " { ";
+      }
+      for (const TermView* t : {&s, &p, &o}) {
+        appendNTriples(buf_, *t);
+        buf_ += ' ';
+      }
+      buf_ += inGraph ? ". }\n" : ".\n";
+      if (buf_.size() >= kChunkBytes) flush();
+      return;
+    }
     SerdNode sn = mk(s, 0), pn = mk(p, 1), on = mk(o, 2);
     SerdNode dn = SERD_NODE_NULL, ln = SERD_NODE_NULL, gn = SERD_NODE_NULL;
     if (o.kind == TermKind::Literal) {

@@ -113,6 +113,33 @@ TEST_P(WriterRoundTrip, ParsesBackToAnIsomorphicDataset) {
   EXPECT_TRUE(isomorphic(input, back, &why)) << why << "\n" << text;
 }
 
+TEST_P(WriterRoundTrip, IllTypedNumbersAndBooleansParseBack) {
+  // serd writes xsd:integer, xsd:boolean and dotted xsd:decimal literals bare, unchecked: an
+  // ill-typed one (a store keeps them as written) must still come out readable. Between
+  // well-typed ones, so that serd's abbreviation is cut and resumed.
+  const RdfSyntax syntax = GetParam();
+  const bool quads = syntax == RdfSyntax::NQuads || syntax == RdfSyntax::TriG;
+  const std::string g = quads ? "ex:g { " : "", end = quads ? " }" : "";
+  auto input = parseQuads(
+      "@prefix ex: <http://e/> . @prefix xsd: <http://www.w3.org/2001/XMLSchema#> .\n" + g +
+          "ex:s ex:p 1 , \"01x\"^^xsd:integer , \"\"^^xsd:integer , 2 ; ex:q true , "
+          "\"TRUE\"^^xsd:boolean , \"1.2.3\"^^xsd:decimal , \"a.5\"^^xsd:decimal , "
+          "\"+.5\"^^xsd:decimal , -0.5 , \"-\"^^xsd:integer , [ ex:r \"x\"^^xsd:integer ] ." +
+          end + "\nex:t ex:p 3 .",
+      syntax == RdfSyntax::Turtle ? RdfSyntax::Turtle : RdfSyntax::TriG);
+  ASSERT_EQ(input.size(), 14u);
+  std::string text;
+  {
+    RdfWriter w(syntax, [&](std::string_view c) { text.append(c); }, {{"ex", "http://e/"}});
+    for (const auto& q : input)
+      w.write(q.subject.view(), q.predicate.view(), q.object.view(), q.graph.view());
+  }
+  std::vector<TermQuad> back;
+  ASSERT_NO_THROW(back = parseQuads(text, syntax)) << text;
+  std::string why;
+  EXPECT_TRUE(isomorphic(input, back, &why)) << why << "\n" << text;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllSyntaxes, WriterRoundTrip,
                          ::testing::Values(RdfSyntax::NTriples, RdfSyntax::NQuads,
                                            RdfSyntax::Turtle, RdfSyntax::TriG));
