@@ -311,7 +311,8 @@ class Writer {
       out_ << in << "  <geom name=\"" << pad << "\" type=\"box\" size=\""
            << vec({t / 2, g.padHalfWidth, g.fingerLength / 2}) << "\""
            << rgbaAttr(Rgba{0.19, 0.19, 0.2, 1}) << " mass=\"0.05\" friction=\"" << fmt(g.friction)
-           << " 0.02 0.0001\" condim=\"4\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\""
+           << " 0.02 0.0001\" condim=\"4\" solmix=\"100\" solref=\"0.004 1\" solimp=\"0.95 0.99 "
+              "0.001\""
            << kGripperBits << "/>\n";
       out_ << in << "</body>\n";
     }

@@ -134,5 +134,62 @@ TEST(MujocoModel, OpenGripperLeavesTheCanOnTheTable) {
   EXPECT_TRUE(arm.heldObject().empty());
 }
 
+TEST(MujocoModel, EachGraspableObjectCanBePickedFromAboveByFriction) {
+  struct Case {
+    const char* scene;
+    const char* object;
+    double width;  ///< across the fingers (m)
+  };
+  for (const Case& c :
+       {Case{"marker_pen.json", "pen", 0.015}, Case{"lemon_bowl.json", "lemon", 0.05},
+        Case{"composition_fruits.json", "candy", 0.025}, Case{"teabag_mug.json", "teabag", 0.045},
+        Case{"apple_basket.json", "apple", 0.072}}) {
+    SCOPED_TRACE(c.object);
+    MujocoWorld world(sceneText(c.scene), noCamera());
+    MujocoArm& arm = world.arm();
+    const Eigen::Isometry3d pose = world.objectPose(c.object);
+    const Eigen::Vector3d at = pose.translation();
+    // Fingers across the object's y axis (its short one), pads at its middle but the tips
+    // never below the table.
+    const double yaw = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)) + std::numbers::pi / 2;
+    const double z = std::max(at.z(), 0.011);
+    const auto above = [&](double height) {
+      return toPose(fromRpy({at.x(), at.y(), height}, 180 * kDeg, 0, yaw));
+    };
+    arm.moveToPose(above(0.2));
+    arm.moveToPose(above(z));
+    arm.setGripper(1.0);
+    EXPECT_EQ(arm.heldObject(), c.object);
+    EXPECT_NEAR(arm.gripperOpening(), c.width, 0.006);
+    arm.moveToPose(above(0.2));
+    EXPECT_NEAR(world.objectPose(c.object).translation().z() - at.z(), 0.2 - z, 0.02);
+    EXPECT_EQ(arm.heldObject(), c.object);
+  }
+}
+
+TEST(MujocoModel, TheDrawerSlidesWhenItsHandleIsPulledAndCarriesTheBall) {
+  MujocoWorld world(sceneText("drawer_ball.json"), noCamera());
+  MujocoArm& arm = world.arm();
+  const auto at = [](double x, double z) {
+    return toPose(fromRpy({x, 0.08, z}, 180 * kDeg, 0, 0));
+  };
+  // The fingers pre-closed to fit the 14 mm gap between the handle and the drawer's front.
+  arm.setGripper(0.79);
+  arm.moveToPose(at(0.52, 0.2));
+  arm.moveToPose(at(0.52, 0.064));
+  arm.setGripper(1.0);
+  EXPECT_EQ(arm.heldObject(), "drawer");
+  MoveOptions slow;
+  slow.maxLinearSpeed = 0.05;
+  arm.moveToPose(at(0.40, 0.064), slow);
+  sim::Scene& scene = world.scene();
+  EXPECT_NEAR(scene.find("drawer")->joint->position, 0.12, 0.01);
+  EXPECT_TRUE(scene.isInside("tennis_ball", "drawer"));
+  EXPECT_NEAR(world.objectPose("tennis_ball").translation().x(), 0.60 - 0.12, 0.015);
+  // Its travel ends at the joint's limit (0.16 m): pulling further holds the arm back.
+  EXPECT_THROW(arm.moveToPose(at(0.30, 0.064), slow), DriverError);
+  EXPECT_LE(world.scene().find("drawer")->joint->position, 0.165);
+}
+
 }  // namespace
 }  // namespace rkg::drivers::mujoco
