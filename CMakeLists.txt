@@ -16,6 +16,7 @@ option(RKG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(RKG_BUILD_TESTS "Build the test suite" ON)
 option(RKG_WITH_KORTEX "Build the real Kinova Kortex driver (needs the Kortex SDK)" OFF)
 set(RKG_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+option(RKG_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see tests/fuzz/README.md)" OFF)
 # For partial builds while a module is being written: e.g. -DRKG_ONLY="storage;server".
 set(RKG_ONLY "" CACHE STRING "Build only these module folders (empty: all)")
 
@@ -36,6 +37,16 @@ endif()
 if(RKG_SANITIZE)
   add_compile_options(-fsanitize=${RKG_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${RKG_SANITIZE})
+endif()
+if(RKG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RKG_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Everything is instrumented for coverage and sanitized; a UB report stops the run like a
+  # crash. Only the fuzz targets link libFuzzer's main (-fsanitize=fuzzer, tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(PkgConfig REQUIRED)

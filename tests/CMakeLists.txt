@@ -35,3 +35,8 @@ foreach(dir unit/storage unit/query unit/drivers unit/executor unit/server confo
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# libFuzzer targets (tests/fuzz/README.md), only in a clang build with RKG_FUZZ.
+if(RKG_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
