@@ -20,6 +20,7 @@ add_library(rkg_server
   engine_query_service.cpp
   http_server.cpp
   task_routes.cpp
+  detail/connection_hub.cpp
 )
 target_link_libraries(rkg_server
   PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query rkg_executor
