@@ -2,6 +2,10 @@
 // The MuJoCo simulator behind the Workcell interface; the safety layer watches every step.
 #include "drivers/mujoco/mujoco_workcell.h"
 
+#include <mutex>
+
+#include "drivers/mujoco/detail/egl_context.h"
+
 namespace rkg::drivers::mujoco {
 
 MujocoWorkcell::MujocoWorkcell(const std::string& scenePath, unsigned seed,
@@ -25,6 +29,19 @@ bool MujocoWorkcell::isInside(const std::string& object, const std::string& cont
 
 std::string MujocoWorkcell::containerOf(const std::string& object) const {
   return world_->scene().containerOf(object);
+}
+
+std::string unavailableReason() {
+  static std::once_flag once;
+  static std::string reason;
+  std::call_once(once, [] {
+    try {
+      detail::EglContext probe;
+    } catch (const std::exception& e) {
+      reason = std::string("no offscreen OpenGL context: ") + e.what();
+    }
+  });
+  return reason;
 }
 
 }  // namespace rkg::drivers::mujoco

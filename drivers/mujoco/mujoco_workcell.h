@@ -42,4 +42,8 @@ class MujocoWorkcell final : public Workcell, private SceneTruth {
   int stepper_ = -1;
 };
 
+/// Empty when MuJoCo can run here with its camera (an offscreen EGL context can be made, checked
+/// once per process), else why not: for choosing the default driver.
+std::string unavailableReason();
+
 }  // namespace rkg::drivers::mujoco

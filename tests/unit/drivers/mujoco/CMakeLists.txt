@@ -12,3 +12,18 @@ target_link_libraries(rkg_drivers_mujoco_tests PRIVATE rkg_drivers_mujoco ${MUJO
 target_include_directories(rkg_drivers_mujoco_tests SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(rkg_drivers_mujoco_tests PRIVATE RKG_SCENES_DIR="${RKG_SCENES_DIR}")
 gtest_discover_tests(rkg_drivers_mujoco_tests DISCOVERY_TIMEOUT 60)
+
+# Each public header compiles on its own.
+set(rkg_mujoco_headers
+  drivers/mujoco/model.h drivers/mujoco/mujoco_arm.h drivers/mujoco/mujoco_camera.h
+  drivers/mujoco/mujoco_world.h drivers/mujoco/mujoco_workcell.h)
+set(rkg_mujoco_header_sources "")
+foreach(h ${rkg_mujoco_headers})
+  string(MAKE_C_IDENTIFIER ${h} id)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+  file(CONFIGURE OUTPUT ${src} CONTENT "#include \"${h}\"\n")
+  list(APPEND rkg_mujoco_header_sources ${src})
+endforeach()
+add_library(rkg_mujoco_header_check OBJECT ${rkg_mujoco_header_sources})
+target_link_libraries(rkg_mujoco_header_check PRIVATE rkg_drivers_mujoco)
+add_dependencies(rkg_drivers_mujoco_tests rkg_mujoco_header_check)

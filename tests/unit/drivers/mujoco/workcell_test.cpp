@@ -7,6 +7,8 @@
 namespace rkg::drivers::mujoco {
 namespace {
 
+TEST(MujocoWorkcell, RunsHere) { EXPECT_EQ(unavailableReason(), ""); }
+
 TEST(MujocoWorkcell, RunsTheArmBehindTheSafetyLayer) {
   MujocoWorkcell cell(std::string(RKG_SCENES_DIR) + "/lemon_bowl.json", 3,
                       safety::SafetyLimits::gen3());
