@@ -53,16 +53,29 @@ std::string_view view(const SerdNode* n) {
 /// comments and escaped characters in names. Where the lexing is unsure (text serd would
 /// refuse anyway, such as an IRI with a space) it goes back to counting: it may count too
 /// much in invalid input, never too little in input serd reads on.
+///
+/// With an output it also copies the text for serd, repairing what serd 0.30.16 misreads: in a
+/// long string, an escape right after one quote (`"""a"\u0041"""`, `"""a"\\b"""`) is kept as
+/// written (backslash and all) instead of decoded. The quote is written `\"` there (the same
+/// character), so serd decodes the escape after it.
 class NestingScanner {
  public:
   explicit NestingScanner(unsigned maxDepth) : max_(maxDepth) {}
 
-  /// Scans the next piece; false once the nesting went past the limit (then see error()).
-  bool feed(const char* p, std::size_t n) {
-    for (std::size_t i = 0; i < n && !failed_; ++i) step(p[i]);
+  /// Scans the next piece, appending the text for serd to `out` if given; false once the
+  /// nesting went past the limit (then see error()).
+  bool feed(const char* p, std::size_t n, std::string* out = nullptr) {
+    out_ = out;
+    for (std::size_t i = 0; i < n && !failed_; ++i) {
+      step(p[i]);
+      if (out_) out_->push_back(p[i]);
+    }
     return !failed_;
   }
   bool failed() const { return failed_; }
+  /// Whether the last byte given may still be rewritten (a quote inside a long string): a
+  /// streaming caller holds it back.
+  bool undecided() const { return state_ == State::LongQuote1; }
   SyntaxError error() const {
     return SyntaxError("nesting of [ ], ( ) and { } deeper than the limit max-nesting-depth (" +
                            std::to_string(max_) + ")",
@@ -137,6 +150,7 @@ class NestingScanner {
         if (c == quote_) {
           state_ = State::LongQuote2;
         } else {
+          if (c == '\\' && out_ && !out_->empty()) out_->insert(out_->size() - 1, 1, '\\');
           state_ = State::Long;
           inString(c, State::Long);
         }
@@ -197,6 +211,7 @@ class NestingScanner {
   }
 
   const unsigned max_;
+  std::string* out_ = nullptr;
   unsigned depth_ = 0;
   unsigned line_ = 1, column_ = 0;
   bool failed_ = false;
@@ -207,16 +222,42 @@ class NestingScanner {
 /// The syntaxes that nest (and so are scanned first).
 bool nests(RdfSyntax s) { return s == RdfSyntax::Turtle || s == RdfSyntax::TriG; }
 
-/// A byte source over a FILE* that scans what it hands serd: past the nesting limit it reports
-/// the end of the input, before serd sees the bracket.
+/// A byte source over a FILE* that scans (and repairs, see NestingScanner) what it hands
+/// serd: past the nesting limit it reports the end of the input, before serd sees the bracket.
 struct ScanningFileSource {
   std::FILE* file;
   NestingScanner scanner;
+  std::string pending;  // scanned, not yet handed to serd
+  std::size_t at = 0;
+  bool eof = false;
   static size_t read(void* buf, size_t size, size_t nmemb, void* stream) {
     auto* s = static_cast<ScanningFileSource*>(stream);
-    const size_t n = std::fread(buf, size, nmemb, s->file);
-    if (!s->scanner.feed(static_cast<const char*>(buf), n * size)) return 0;
-    return n;
+    const size_t want = size * nmemb;
+    if (want == 0) return 0;
+    char chunk[4096];
+    // Only what is decided goes out: the last byte waits while a rewrite of it may come. And
+    // serd takes a short read for the end of the input, so a read is short only at the end.
+    auto ready = [&] {
+      const size_t left = s->pending.size() - s->at;
+      return left - (left > 0 && s->scanner.undecided() ? 1 : 0);
+    };
+    while (!s->eof && ready() < want) {
+      const size_t n = std::fread(chunk, 1, sizeof chunk, s->file);
+      if (n == 0) {
+        s->eof = true;
+        break;
+      }
+      if (s->at > 0) {
+        s->pending.erase(0, s->at);
+        s->at = 0;
+      }
+      if (!s->scanner.feed(chunk, n, &s->pending)) return 0;
+    }
+    const size_t left = s->pending.size() - s->at;
+    const size_t n = std::min(want, s->eof ? left : ready()) / size * size;
+    std::memcpy(buf, s->pending.data() + s->at, n);
+    s->at += n;
+    return n / size;
   }
   static int error(void* stream) {
     auto* s = static_cast<ScanningFileSource*>(stream);
@@ -522,7 +563,7 @@ std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseO
   }
   return parseWith(options, sink, [&](ParseState& st) {
     ReaderPtr reader = makeReader(st);
-    ScanningFileSource src{file, NestingScanner(options.maxNestingDepth)};
+    ScanningFileSource src{file, NestingScanner(options.maxNestingDepth), {}, 0, false};
     const SerdStatus status =
         serd_reader_read_source(reader.get(), ScanningFileSource::read, ScanningFileSource::error,
                                 &src, reinterpret_cast<const uint8_t*>(name.c_str()), 4096);
@@ -534,10 +575,6 @@ std::uint64_t parseStream(std::FILE* file, const std::string& name, const ParseO
 
 std::uint64_t parseString(std::string_view text, const ParseOptions& options,
                           const StatementSink& sink) {
-  if (nests(options.syntax)) {
-    NestingScanner scanner(options.maxNestingDepth);
-    if (!scanner.feed(text.data(), text.size())) throw scanner.error();
-  }
   // serd reads a string up to its first NUL: a NUL inside would cut the document short
   // silently, and an empty string makes it read past its end (serd 0.30.16).
   if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
@@ -550,7 +587,14 @@ std::uint64_t parseString(std::string_view text, const ParseOptions& options,
                       column);
   }
   if (text.empty()) return 0;
-  std::string copy(text);  // serd needs a NUL-terminated buffer
+  std::string copy;  // serd needs a NUL-terminated buffer
+  if (nests(options.syntax)) {
+    copy.reserve(text.size() + 16);
+    NestingScanner scanner(options.maxNestingDepth);
+    if (!scanner.feed(text.data(), text.size(), &copy)) throw scanner.error();
+  } else {
+    copy.assign(text);
+  }
   return parseWith(options, sink, [&](ParseState& st) {
     ReaderPtr reader = makeReader(st);
     return serd_reader_read_string(reader.get(), reinterpret_cast<const uint8_t*>(copy.c_str()));

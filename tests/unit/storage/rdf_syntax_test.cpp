@@ -165,3 +165,60 @@ TEST(RdfSyntax, ANulByteIsAnErrorWithItsPosition) {
     }
   }
 }
+
+namespace {
+
+std::string objectOf(const std::vector<TermQuad>& q) {
+  return q.size() == 1 ? q[0].object.value : "<" + std::to_string(q.size()) + " quads>";
+}
+
+}  // namespace
+
+TEST(RdfSyntax, AnEscapeRightAfterAQuoteInALongStringIsDecoded) {
+  // serd 0.30.16 alone keeps such an escape as written: "x\"\\u0041y" instead of "x\"Ay".
+  const std::string p = "<http://s> <http://p> ";
+  EXPECT_EQ(objectOf(parseQuads(p + R"("""x"\u0041y""" .)", RdfSyntax::Turtle)), "x\"Ay");
+  EXPECT_EQ(objectOf(parseQuads(p + R"('''x'\\y''' .)", RdfSyntax::Turtle)), "x'\\y");
+  EXPECT_EQ(objectOf(parseQuads(p + R"("""x"\"""" .)", RdfSyntax::TriG)), "x\"\"");
+  EXPECT_EQ(objectOf(parseQuads(p + R"("""x""\ty""" .)", RdfSyntax::Turtle)), "x\"\"\ty");
+  EXPECT_EQ(objectOf(parseQuads(p + R"("x\"\u0041" .)", RdfSyntax::Turtle)), "x\"A");
+  // Through a file, with the quote as the last byte of serd's first 4 KiB read and of ours.
+  for (std::size_t pad : {4096u - 1u, 4096u, 4096u - 2u}) {
+    std::string doc = "# " + std::string(pad - 3 - p.size() - 4, '-') + "\n" + p + "\"\"\"x";
+    ASSERT_EQ(doc.size(), pad);
+    doc += "\"\\u0041y\"\"\" .\n";
+    const std::string path = std::filesystem::temp_directory_path() / "rkg-long-escape.ttl";
+    {
+      std::FILE* f = std::fopen(path.c_str(), "wb");
+      std::fwrite(doc.data(), 1, doc.size(), f);
+      std::fclose(f);
+    }
+    std::vector<std::string> objects;
+    parseFile(path, ParseOptions{RdfSyntax::Turtle, "", ""},
+              [&](const TermView&, const TermView&, const TermView& o, const TermView&) {
+                objects.emplace_back(o.value);
+              });
+    std::filesystem::remove(path);
+    ASSERT_EQ(objects.size(), 1u);
+    EXPECT_EQ(objects[0], "x\"Ay") << pad;
+  }
+}
+
+TEST_P(WriterRoundTrip, QuotesBeforeEscapesInLongStringsParseBack) {
+  // serd writes these as long strings with an escape right after a quote.
+  const RdfSyntax syntax = GetParam();
+  const std::vector<std::string> lexes = {"a\"\\b\nc", "\"\x01\"\n", "C:\\dir \"\\x\"\n'\\'"};
+  std::vector<TermQuad> input;
+  for (const std::string& lex : lexes)
+    input.push_back({Term::iri("http://e/s"), Term::iri("http://e/p"), Term::literal(lex), {}});
+  std::string text;
+  {
+    RdfWriter w(syntax, [&](std::string_view c) { text.append(c); });
+    for (const auto& q : input)
+      w.write(q.subject.view(), q.predicate.view(), q.object.view(), q.graph.view());
+  }
+  std::vector<TermQuad> back;
+  ASSERT_NO_THROW(back = parseQuads(text, syntax)) << text;
+  std::string why;
+  EXPECT_TRUE(isomorphic(input, back, &why)) << why << "\n" << text;
+}
