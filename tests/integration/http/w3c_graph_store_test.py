@@ -3,25 +3,15 @@
 rkgd's /data: each ht:Request is sent as written (its /gsp prefix mapped to /data), and the
 status, the Content-Type and (for RDF bodies) the graph up to blank nodes are checked.
 Needs rdflib (python3-rdflib) to read the manifest; exits 77 (skip) without it or the suite."""
-import os
 import sys
 import urllib.parse
 
-try:
-    import rdflib
-    from rdflib.compare import isomorphic
-    from rdflib.namespace import RDF
-except ImportError as e:
-    print("SKIP:", e)
-    sys.exit(77)
+from w3c_manifest import CNT, HT, MF, headers_of, manifest_entries, rdf_list  # exits 77 without rdflib
 
+import rdflib
+from rdflib.compare import isomorphic
 from rkgd_harness import Rkgd
 
-SUITE = os.environ.get("RKG_W3C_DIR", os.path.join(os.path.dirname(__file__), "../../../../shared/w3c"))
-MANIFEST = os.path.join(SUITE, "sparql11/graph-store-protocol/manifest-indirect.ttl")
-MF = rdflib.Namespace("http://www.w3.org/2001/sw/DataAccess/tests/test-manifest#")
-HT = rdflib.Namespace("http://www.w3.org/2011/http#")
-CNT = rdflib.Namespace("http://www.w3.org/2011/content#")
 STATUS = {"OK": 200, "Created": 201, "NoContent": 204, "NotFound": 404, "BadRequest": 400,
           "MethodNotAllowed": 405, "NotAcceptable": 406, "UnsupportedMediaType": 415}
 # Features rkgd leaves out, with the reason.
@@ -41,15 +31,6 @@ def status_code(node):
     if name not in STATUS:
         raise ValueError(f"status {node} missing from the harness's STATUS table")
     return STATUS[name]
-
-
-def rdf_list(g, head):
-    return list(rdflib.collection.Collection(g, head)) if head else []
-
-
-def headers_of(g, node):
-    return {str(g.value(h, HT.fieldName)).lower(): str(g.value(h, HT.fieldValue))
-            for h in rdf_list(g, g.value(node, HT.headers))}
 
 
 def body_of(g, node):
@@ -99,14 +80,10 @@ def run_test(server, g, test):
 
 
 def main():
-    if not os.path.exists(MANIFEST):
-        print(f"SKIP: no W3C suite at {MANIFEST}; set RKG_W3C_DIR to the folder holding sparql11/")
-        return 77
-    g = rdflib.Graph().parse(MANIFEST, format="turtle")
-    manifest = next(g.subjects(RDF.type, MF.Manifest))
+    g, entries = manifest_entries("sparql11/graph-store-protocol/manifest-indirect.ttl")
     passed, failed, skipped, unsupported = 0, 0, 0, 0
     # Each test runs on an empty store of its own.
-    for test in rdf_list(g, g.value(manifest, MF.entries)):
+    for test in entries:
         server = Rkgd()
         name = str(test).rsplit("#", 1)[-1]
         try:

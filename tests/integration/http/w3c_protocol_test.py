@@ -5,37 +5,19 @@ is sent as written (its /sparql/ prefix mapped to /sparql) and the status class,
 answer, and the answer's format (boolean / tabular / RDF) are checked. Needs rdflib; exits
 77 (skip) without it or the suite."""
 import json
-import os
 import sys
 import urllib.parse
 
-try:
-    import rdflib
-    from rdflib.namespace import RDF, RDFS
-except ImportError as e:
-    print("SKIP:", e)
-    sys.exit(77)
+from w3c_manifest import CNT, HT, MF, headers_of, manifest_entries, rdf_list  # exits 77 without rdflib
 
+import rdflib
+from rdflib.namespace import RDFS
 from rkgd_harness import Rkgd
 
-SUITE = os.environ.get("RKG_W3C_DIR", os.path.join(os.path.dirname(__file__), "../../../../shared/w3c"))
-MANIFEST = os.path.join(SUITE, "sparql11/protocol/manifest.ttl")
-MF = rdflib.Namespace("http://www.w3.org/2001/sw/DataAccess/tests/test-manifest#")
-HT = rdflib.Namespace("http://www.w3.org/2011/http#")
-CNT = rdflib.Namespace("http://www.w3.org/2011/content#")
 UT = rdflib.Namespace("http://www.w3.org/2009/sparql/tests/test-update#")
 HTS = "http://www.w3.org/2011/http-statusCodes#StatusCode"
 RDF_TYPES = ("text/turtle", "application/n-triples", "application/n-quads", "application/trig",
              "application/rdf+xml")
-
-
-def rdf_list(g, head):
-    return list(rdflib.collection.Collection(g, head)) if head else []
-
-
-def headers_of(g, node):
-    return {str(g.value(h, HT.fieldName)).lower(): str(g.value(h, HT.fieldValue))
-            for h in rdf_list(g, g.value(node, HT.headers))}
 
 
 def check_answer(g, resp, r):
@@ -98,13 +80,9 @@ def run_test(server, g, test):
 
 
 def main():
-    if not os.path.exists(MANIFEST):
-        print(f"SKIP: no W3C suite at {MANIFEST}; set RKG_W3C_DIR to the folder holding sparql11/")
-        return 77
-    g = rdflib.Graph().parse(MANIFEST, format="turtle")
-    manifest = next(g.subjects(RDF.type, MF.Manifest))
+    g, entries = manifest_entries("sparql11/protocol/manifest.ttl")
     passed, failed = 0, 0
-    for test in rdf_list(g, g.value(manifest, MF.entries)):
+    for test in entries:
         name = str(test).rsplit("#", 1)[-1]
         server = Rkgd()
         try:
