@@ -4,9 +4,14 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 missing=()
+# What installed packages provide counts as present: e.g. a nodejs from another archive that
+# provides (and conflicts with) Debian's npm.
+provided=$(dpkg-query -W -f='${Status}|${Provides}\n' 2>/dev/null | grep '^install ok installed|' |
+  cut -d'|' -f2 | tr ',' '\n' | sed 's/ *(.*//; s/^ *//' | sort -u)
 while read -r pkg; do
   [[ -z "$pkg" || "$pkg" == \#* ]] && continue
-  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" && continue
+  grep -qxF "$pkg" <<<"$provided" || missing+=("$pkg")
 done < "$here/packages.txt"
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all packages present"

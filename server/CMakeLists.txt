@@ -25,6 +25,7 @@ add_library(rkg_server
 target_link_libraries(rkg_server
   PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query rkg_executor
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 
 add_executable(rkg rkg_cli.cpp)
 target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control rkg_specify)

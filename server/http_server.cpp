@@ -2,6 +2,7 @@
 // Route registration and the translation between httplib's request/response and ours.
 #include "server/http_server.h"
 
+#include "server/console_routes.h"
 #include "server/task_routes.h"
 
 #include <arpa/inet.h>
@@ -366,6 +367,9 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
   });
   s.Get("/stats",
         [this](const httplib::Request&, httplib::Response& res) { apply(endpoint_.stats(), res); });
+  s.Get(R"(/|/ui(/.*)?)", [](const httplib::Request& req, httplib::Response& res) {
+    apply(consoleReply(toRequest(req)), res);
+  });
 }
 
 HttpServer::~HttpServer() = default;

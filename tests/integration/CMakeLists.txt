@@ -24,3 +24,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
   add_subdirectory(robot)
 endif()
+
+# The web console in headless Chromium, when that folder exists.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/console/CMakeLists.txt)
+  add_subdirectory(console)
+endif()

@@ -1,0 +1,314 @@
+// SPDX-License-Identifier: MIT
+// /ui/tasks/{id}: the live task view. The tree is drawn once; statuses change attributes in
+// place, at most ~30 redraws a second however fast the task ticks. The SSE stream says that
+// something happened (tick, current node, root status); the statuses of the other nodes come
+// from the store (the events since the last poll only), so memory stays flat over any run.
+import './common.css';
+import { api, fmtTime, h, header, showError, statusName, throttle } from './common.js';
+import { drawGraph, legend } from './graph.js';
+import { eventGraph, lastTick, loadTree, nodeName, statusesAt, statusesSince, treeGraph } from './tree.js';
+
+header('/ui/tasks');
+const id = decodeURIComponent(location.pathname.split('/').pop());
+const main = document.getElementById('main');
+const FINISHED = ['Succeeded', 'Failed', 'Cancelled'];
+const REDRAW_MS = 33; // ~30 redraws a second at most
+const POLL_MS = 200; // store reads while running at most 5 a second
+
+/// Counters for tests and for measuring (window.rkgStats in the browser's console).
+const stats = { sseEvents: 0, ticks: 0, redraws: 0, polls: 0, lastPollMs: 0 };
+window.rkgStats = stats;
+
+const info = h('div', { class: 'panel', id: 'summary' });
+const liveLine = h('p', { class: 'muted', id: 'live' }, 'connecting…');
+const treeBox = h('div', { id: 'tree' });
+const slider = h('input', { type: 'range', min: 0, max: 0, value: 0, id: 'scrub', disabled: true });
+const sliderLabel = h('span', { id: 'scrub-label' }, 'live');
+const liveButton = h('button', { id: 'go-live', disabled: true }, 'Live');
+const fromInput = h('input', { type: 'number', id: 'from', min: 0, value: 0, style: 'width:6em' });
+const toInput = h('input', { type: 'number', id: 'to', min: 0, value: 0, style: 'width:6em' });
+const figBox = h('div', { id: 'events' });
+main.append(
+  h('h1', {}, `Task ${id}`),
+  info,
+  h('div', { class: 'panel' }, h('h2', {}, 'Behaviour tree'), legend(), liveLine, treeBox),
+  h('div', { class: 'panel' }, h('h2', {}, 'Replay from the store'),
+    h('div', { class: 'scrubber' }, h('span', {}, 'tick'), slider, sliderLabel, liveButton)),
+  h('div', { class: 'panel' }, h('h2', {}, 'Event graph (hasSubEvent, nextEvent, hasConcurrentEvent, statuses)'),
+    h('p', {}, 'ticks ', fromInput, ' to ', toInput, ' ', h('button', { id: 'draw-events', onclick: () => drawEvents() }, 'Draw'),
+      h('span', { class: 'muted' }, ' (at most 10 ticks)')),
+    figBox),
+);
+
+let summary = null;
+let tree = null;
+let drawing = null;
+// node IRI -> {status, tick}: one entry per node, whatever the run's length. A status replaces
+// another only if it is as new (the SSE stream runs ahead of the store's commits).
+const statuses = new Map();
+function setStatus(iri, status, at) {
+  const old = statuses.get(iri);
+  if (!old || at >= old.tick) statuses.set(iri, { status, tick: at });
+}
+let polledUpTo = -1; // the latest tick index whose events were read
+let current = ''; // the Running leaf of the last tick (SSE)
+let rootStatus = '';
+let tick = 0;
+let replaying = false;
+let dirty = false;
+let lastDraw = 0;
+let drawTimer = null;
+
+function renderSummary() {
+  const s = summary;
+  const cancel = FINISHED.includes(s.state) ? null : h('button', { id: 'cancel', onclick: () => cancelTask() }, 'Cancel');
+  info.replaceChildren(
+    h('table', { class: 'grid' },
+      h('tr', {}, ['state', 'context', 'ticks', 'events', 'begin', 'end', 'graphs'].map((c) => h('th', {}, c))),
+      h('tr', {},
+        h('td', { class: `state state-${s.state}`, id: 'state' }, s.state),
+        h('td', {}, s.context ?? ''),
+        h('td', { id: 'ticks' }, String(s.ticks)),
+        h('td', {}, String(s.events)),
+        h('td', {}, fmtTime(s.begin)),
+        h('td', {}, fmtTime(s.end)),
+        h('td', { class: 'muted' }, [s.taskGraph, s.historyGraph, s.knowledgeGraph].filter(Boolean).join('\n')))),
+    s.message ? h('p', { class: 'error' }, s.message) : null,
+    cancel,
+  );
+}
+
+async function cancelTask() {
+  try {
+    summary = await api(`/tasks/${encodeURIComponent(id)}/cancel`, { method: 'POST' });
+    renderSummary();
+  } catch (e) {
+    info.append(h('p', { class: 'error' }, e.message));
+  }
+}
+
+/// Applies what changed since the last frame; called at most every REDRAW_MS.
+function redraw() {
+  drawTimer = null;
+  if (!dirty || !drawing) return;
+  dirty = false;
+  lastDraw = performance.now();
+  stats.redraws++;
+  for (const [iri, s] of statuses) drawing.setStatus(iri, s.status);
+  for (const [iri, el] of drawing.nodes) el.classList.toggle('current', !replaying && tree.nodes.get(iri).name === current);
+  if (!replaying) {
+    liveLine.textContent = FINISHED.includes(summary.state)
+      ? `${summary.state} after ${tick} ticks`
+      : `tick ${tick} · root ${rootStatus || '…'} · running ${current || '…'}`;
+    const ticksCell = document.getElementById('ticks');
+    if (ticksCell) ticksCell.textContent = String(Math.max(tick, summary.ticks));
+  }
+}
+
+function scheduleRedraw() {
+  dirty = true;
+  if (drawTimer) return;
+  drawTimer = setTimeout(redraw, Math.max(0, lastDraw + REDRAW_MS - performance.now()));
+}
+
+/// Reads the statuses of the ticks since the last poll (live mode). One read at a time: a
+/// poll asked for while one runs follows it (so the last one after the end sees every tick).
+let pollChain = Promise.resolve();
+async function readSince() {
+  if (!summary) return;
+  const t0 = performance.now();
+  try {
+    const since = await statusesSince(summary.historyGraph, polledUpTo);
+    stats.polls++;
+    for (const [iri, { status, tick: i }] of since) {
+      if (!replaying) setStatus(iri, status, i);
+      polledUpTo = Math.max(polledUpTo, i);
+    }
+    if (!replaying) scheduleRedraw();
+  } catch (e) {
+    liveLine.textContent = `store read failed: ${e.message}`;
+  } finally {
+    stats.lastPollMs = Math.round(performance.now() - t0);
+  }
+}
+/// Every node's latest status from the store (at start and back from a replay), without
+/// reading the whole history: the last ticks, then older ones only for nodes not in them.
+async function resync() {
+  if (!tree?.root) return;
+  const upTo = Math.max(tick, polledUpTo, summary.ticks);
+  const at = await statusesAt(summary.historyGraph, upTo, [...tree.nodes.keys()]);
+  statuses.clear();
+  for (const [iri, s] of at) {
+    statuses.set(iri, s);
+    polledUpTo = Math.max(polledUpTo, s.tick);
+  }
+  for (const iri of tree.nodes.keys()) if (!statuses.has(iri)) statuses.set(iri, { status: 'Idle', tick: -1 });
+  scheduleRedraw();
+}
+
+function poll() {
+  pollChain = pollChain.then(readSince);
+  return pollChain;
+}
+let pollQueued = false;
+const pollSoon = throttle(() => {
+  if (pollQueued) return; // one waiting behind the running one is enough
+  pollQueued = true;
+  pollChain = pollChain.then(() => {
+    pollQueued = false;
+    return readSince();
+  });
+}, POLL_MS);
+
+function connect() {
+  const source = new EventSource(`/tasks/${encodeURIComponent(id)}/events`);
+  source.addEventListener('tick', (ev) => {
+    stats.sseEvents++;
+    stats.ticks++;
+    const t = JSON.parse(ev.data);
+    tick = t.tick;
+    current = t.currentNode ?? '';
+    rootStatus = t.status ?? '';
+    if (!replaying && tree?.root) setStatus(tree.root, statusName(rootStatus), tick);
+    scheduleRedraw();
+    pollSoon();
+  });
+  source.addEventListener('state', async (ev) => {
+    stats.sseEvents++;
+    const s = JSON.parse(ev.data);
+    if (s.ticks === undefined) {
+      // An event of the executor ({"task", "kind", "state"}): the summary is read again.
+      summary = await api(`/tasks/${encodeURIComponent(id)}`);
+    } else {
+      summary = s;
+    }
+    renderSummary();
+    if (!tree?.root && summary.state !== 'Queued') await loadAndDrawTree();
+    if (FINISHED.includes(summary.state)) {
+      source.close();
+      current = '';
+      await poll();
+      setTimeout(poll, 500); // a last tick committed after the state event
+      await finishReplay();
+    }
+    scheduleRedraw();
+  });
+  source.onerror = () => {
+    if (summary && FINISHED.includes(summary.state)) source.close();
+    else liveLine.textContent = 'event stream interrupted; reconnecting…';
+  };
+}
+
+async function finishReplay() {
+  const last = await lastTick(summary.historyGraph);
+  tick = Math.max(tick, last);
+  slider.max = String(Math.max(0, last));
+  slider.value = slider.max;
+  slider.disabled = last < 0;
+  toInput.value = String(Math.max(0, last));
+  fromInput.value = String(Math.max(0, last - 2));
+  if (!figBox.firstChild && last >= 0) drawEvents();
+}
+
+const replay = throttle(async () => {
+  const k = Number(slider.value);
+  try {
+    const at = await statusesAt(summary.historyGraph, k, [...tree.nodes.keys()]);
+    statuses.clear();
+    for (const iri of tree.nodes.keys()) statuses.set(iri, at.get(iri) ?? { status: 'Idle', tick: -1 });
+    sliderLabel.textContent = `tick ${k}`;
+    liveLine.textContent = `replaying tick ${k} from the store`;
+    scheduleRedraw();
+  } catch (e) {
+    sliderLabel.textContent = e.message;
+  }
+}, 100);
+
+slider.addEventListener('input', () => {
+  replaying = true;
+  liveButton.disabled = FINISHED.includes(summary.state);
+  replay();
+});
+liveButton.addEventListener('click', () => {
+  replaying = false;
+  liveButton.disabled = true;
+  sliderLabel.textContent = 'live';
+  resync();
+});
+// While running, the scrubber's range follows the ticks.
+setInterval(() => {
+  if (summary && !FINISHED.includes(summary.state) && tick > 0) {
+    slider.max = String(tick);
+    slider.disabled = false;
+    if (!replaying) slider.value = String(tick);
+  }
+}, 1000);
+
+async function drawEvents() {
+  const a = Math.max(0, Number(fromInput.value));
+  const b = Math.min(a + 9, Math.max(a, Number(toInput.value)));
+  toInput.value = String(b);
+  try {
+    const { instances, links } = await eventGraph(summary.historyGraph, a, b);
+    const nodes = [];
+    const edges = [];
+    const abstract = new Set();
+    for (const r of instances) {
+      if (!abstract.has(r.node)) {
+        abstract.add(r.node);
+        const n = tree?.nodes.get(r.node);
+        nodes.push({ id: r.node, name: nodeName(r.node, id), label: nodeName(r.node, id), sub: n ? n.cls || n.type : '', kind: 'abstract', status: 'Idle' });
+      }
+      const inst = r.e.slice(r.e.lastIndexOf('_'));
+      nodes.push({ id: r.e, name: nodeName(r.node, id), label: `${nodeName(r.node, id)}${inst}`, sub: statusName(r.s), status: statusName(r.s), kind: 'instance', title: r.e });
+      edges.push({ from: r.node, to: r.e, kind: 'sub', label: 'sem:hasSubEvent' });
+    }
+    const kinds = { nextEvent: 'next', hasConcurrentEvent: 'concurrent', haltedBy: 'halted' };
+    for (const l of links) {
+      const kind = kinds[l.p.slice(l.p.indexOf('#') + 1)];
+      edges.push({ from: l.x, to: l.y, kind, label: `kgs:${l.p.slice(l.p.indexOf('#') + 1)}`, minlen: 0, weight: 0 });
+    }
+    if (!nodes.length) {
+      figBox.replaceChildren(h('p', { class: 'muted' }, `no events in ticks ${a}..${b}`));
+      return;
+    }
+    const g = drawGraph(nodes, edges, { rankdir: 'TB', nodesep: 14, ranksep: 40, className: 'events' });
+    figBox.replaceChildren(
+      h('p', { class: 'muted' }, `${instances.length} tick instances, ${links.length} links · grey: hasSubEvent, blue dashed: nextEvent, purple dotted: hasConcurrentEvent`),
+      g.svg,
+    );
+  } catch (e) {
+    showError(figBox, e);
+  }
+}
+
+async function loadAndDrawTree() {
+  tree = await loadTree(summary.taskGraph, id);
+  if (!tree.root) {
+    treeBox.replaceChildren(h('p', { class: 'muted' }, 'no tree yet (the task is specified when it starts)'));
+    return;
+  }
+  const { nodes, edges } = treeGraph(tree);
+  drawing = drawGraph(nodes, edges, { rankdir: 'TB' });
+  treeBox.replaceChildren(drawing.svg);
+}
+
+async function start() {
+  try {
+    summary = await api(`/tasks/${encodeURIComponent(id)}`);
+    renderSummary();
+    await loadAndDrawTree();
+    tick = summary.ticks;
+    await resync();
+    if (FINISHED.includes(summary.state)) {
+      liveLine.textContent = `${summary.state} after ${summary.ticks} ticks`;
+      await finishReplay();
+    } else {
+      connect();
+    }
+    scheduleRedraw();
+  } catch (e) {
+    showError(treeBox, e);
+  }
+}
+start();
