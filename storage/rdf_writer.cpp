@@ -115,7 +115,13 @@ void RdfWriter::write(const TermView& s, const TermView& p, const TermView& o, c
                                                   : SERD_LITERAL;
       return node(type, sc[slot]);
     };
-    if (o.kind == TermKind::Literal && o.lang.empty() && serdWouldBreak(o.value, o.datatype)) {
+    // serd also cuts a term at a NUL character (U+0000, which "\u0000" in a document gives).
+    auto hasNul = [](const TermView& t) {
+      return t.value.find('\0') != std::string_view::npos ||
+             t.datatype.find('\0') != std::string_view::npos;
+    };
+    if ((o.kind == TermKind::Literal && o.lang.empty() && serdWouldBreak(o.value, o.datatype)) ||
+        hasNul(s) || hasNul(p) || hasNul(o) || hasNul(g)) {
       // Ends serd's abbreviated statement (and graph), then this one in N-Triples form, which
       // Turtle and TriG read as written; serd starts afresh at the next statement.
       serd_writer_finish(serd_->writer);

@@ -204,10 +204,12 @@ TEST(RdfSyntax, AnEscapeRightAfterAQuoteInALongStringIsDecoded) {
   }
 }
 
-TEST_P(WriterRoundTrip, QuotesBeforeEscapesInLongStringsParseBack) {
-  // serd writes these as long strings with an escape right after a quote.
+TEST_P(WriterRoundTrip, QuotesBeforeEscapesInLongStringsAndNulsParseBack) {
+  // serd writes the first three as long strings with an escape right after a quote; it cut
+  // the last at its NUL (U+0000, from "\u0000" in a document).
   const RdfSyntax syntax = GetParam();
-  const std::vector<std::string> lexes = {"a\"\\b\nc", "\"\x01\"\n", "C:\\dir \"\\x\"\n'\\'"};
+  const std::vector<std::string> lexes = {"a\"\\b\nc", "\"\x01\"\n", "C:\\dir \"\\x\"\n'\\'",
+                                          std::string("nul \0 inside", 12)};
   std::vector<TermQuad> input;
   for (const std::string& lex : lexes)
     input.push_back({Term::iri("http://e/s"), Term::iri("http://e/p"), Term::literal(lex), {}});
