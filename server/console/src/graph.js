@@ -19,7 +19,15 @@ export function drawGraph(nodes, edges, { rankdir = 'TB', nodesep = 24, ranksep 
   edges.forEach((e, i) => {
     if (g.hasNode(e.from) && g.hasNode(e.to)) g.setEdge(e.from, e.to, { minlen: e.minlen ?? 1, weight: e.weight ?? 1 }, `e${i}`);
   });
-  dagre.layout(g);
+  // Children (and an event's tick instances) left to right in the order given: consecutive
+  // siblings as dagre's order constraints.
+  const constraints = [];
+  const lastChild = new Map();
+  for (const e of edges.filter((x) => ['child', 'sub'].includes(x.kind ?? 'child'))) {
+    if (lastChild.has(e.from)) constraints.push({ left: lastChild.get(e.from), right: e.to });
+    lastChild.set(e.from, e.to);
+  }
+  dagre.layout(g, { constraints });
   const { width = 100, height = 60 } = g.graph();
   const svg = h('svg', { class: `graph ${className}`, viewBox: `0 0 ${Math.ceil(width)} ${Math.ceil(height)}`, height: Math.ceil(height) });
   svg.append(

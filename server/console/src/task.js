@@ -73,8 +73,7 @@ function renderSummary() {
         h('td', {}, fmtTime(s.begin)),
         h('td', {}, fmtTime(s.end)),
         h('td', { class: 'muted' }, [s.taskGraph, s.historyGraph, s.knowledgeGraph].filter(Boolean).join('\n')))),
-    s.message ? h('p', { class: 'error' }, s.message) : null,
-    cancel,
+    ...[s.message ? h('p', { class: 'error' }, s.message) : null, cancel].filter(Boolean),
   );
 }
 
