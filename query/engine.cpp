@@ -222,11 +222,6 @@ void describeResource(eval::ExecContext& ctx, TermId resource, std::unordered_se
   for (TermId b : blanks) describeResource(ctx, b, done, sent, sink, rows);
 }
 
-struct Prepared {
-  algebra::Query query;
-  eval::Dataset dataset;
-};
-
 }  // namespace
 
 struct QueryEngine::Impl {

@@ -33,16 +33,16 @@ struct QueryOptions {
   /// the query's FROM / FROM NAMED.
   std::vector<std::string> defaultGraphUris;
   std::vector<std::string> namedGraphUris;
-  /// The query fails with eval::DeadlineExceeded past this point.
+  /// The query fails with DeadlineExceeded past this point (query/error.h).
   std::optional<std::chrono::steady_clock::time_point> deadline;
-  /// Set to true by another thread to stop the query (eval::QueryCancelled).
+  /// Set to true by another thread to stop the query (QueryCancelled).
   const std::atomic<bool>* cancel = nullptr;
   /// At most this many solutions (or triples) are sent; 0 means no limit.
   std::uint64_t rowLimit = 0;
   /// Optimizer passes to run.
   opt::Options optimizer;
   /// Store statistics for join ordering; when null the engine uses its own cached copy
-  /// (refreshed every few seconds).
+  /// (refreshed after 5 minutes, or at once after invalidateStatistics()).
   const storage::StoreStats* statistics = nullptr;
 };
 
@@ -130,8 +130,9 @@ class QueryEngine {
   ~QueryEngine();
 
   /// Parses, optimizes, plans and evaluates `sparql` on `snapshot`, streaming the answer to
-  /// `sink`. Throws parse::ParseError (bad query), eval::EvaluationError (including
-  /// DeadlineExceeded / QueryCancelled), storage::StorageError.
+  /// `sink`. Throws the QueryError classes of query/error.h (ParseError for a bad query,
+  /// LimitExceeded, EvaluationError, DeadlineExceeded, QueryCancelled) and
+  /// storage::StorageError.
   QueryStats execute(const storage::Snapshot& snapshot, std::string_view sparql,
                      const QueryOptions& options, ResultSink& sink) const;
 

@@ -6,10 +6,6 @@ find_package(nlohmann_json REQUIRED)
 
 # rkg_server: protocol parsing, configuration, the writer queue and the routes, without main()
 # so that unit tests link it.
-# rkg_update: SPARQL 1.1 Update execution against a write transaction.
-add_library(rkg_update update/update.cpp update/engine_evaluator.cpp)
-target_link_libraries(rkg_update PUBLIC rkg_query_parse rkg_storage PRIVATE rkg_query_eval)
-
 add_library(rkg_server
   config.cpp
   log.cpp
@@ -23,7 +19,7 @@ add_library(rkg_server
   detail/connection_hub.cpp
 )
 target_link_libraries(rkg_server
-  PUBLIC rkg_storage rkg_query_parse rkg_update rkg_query_results rkg_query rkg_executor
+  PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query rkg_executor
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 

@@ -16,10 +16,10 @@
 #include "query/eval/context.h"
 #include "query/parse/parser.h"
 #include "query/results/format.h"
+#include "query/update/update.h"
 #include "server/detail/cheap_queries.h"
 #include "server/detail/chunk_channel.h"
 #include "server/detail/query_pool.h"
-#include "server/update/update.h"
 #include "storage/rdf_syntax.h"
 #include "storage/rdf_writer.h"
 
@@ -164,7 +164,7 @@ Reply errorReply(int status, const std::string& message) {
 }
 
 Reply errorReply(std::exception_ptr error) {
-  using update::UpdateError;
+  using query::UpdateError;
   try {
     std::rethrow_exception(error);
   } catch (const ProtocolError& e) {
@@ -177,10 +177,11 @@ Reply errorReply(std::exception_ptr error) {
     return errorReply(400, "line " + std::to_string(e.line) + ", column " +
                                std::to_string(e.column) + ": " + e.what());
   } catch (const UpdateError& e) {
-    int status = e.kind == UpdateError::Kind::Forbidden        ? 403
-                 : e.kind == UpdateError::Kind::NotImplemented ? 501
-                                                               : 400;
-    return errorReply(status, e.what());
+    return errorReply(e.kind == UpdateError::Kind::Forbidden ? 403 : 400, e.what());
+  } catch (const query::NotImplemented& e) {
+    return errorReply(501, e.what());
+  } catch (const query::LimitExceeded& e) {
+    return errorReply(400, e.what());
   } catch (const NotImplemented& e) {
     return errorReply(501, e.what());
   } catch (const QueryTimeout& e) {
@@ -200,7 +201,7 @@ Reply errorReply(std::exception_ptr error) {
 
 Endpoint::Endpoint(const ServerConfig& config, storage::QuadStore& store,
                    storage::WriterQueue& writer, QueryService& queries,
-                   update::PatternEvaluator* evaluator, std::vector<std::string> tokens,
+                   query::update::PatternEvaluator* evaluator, std::vector<std::string> tokens,
                    Metrics& metrics)
     : config_(config),
       store_(store),
@@ -404,14 +405,15 @@ Reply Endpoint::update(const HttpRequest& http, const UpdateRequest& request) {
   query::parse::Options po;
   po.baseIri = request.baseIri;
   auto parsed = query::parse::parseUpdate(request.text, po);
-  update::UpdateOptions options;
+  query::update::UpdateOptions options;
   options.loadDir = config_.loadDir;
   options.usingGraphs = request.usingGraphs;
   options.usingNamedGraphs = request.usingNamedGraphs;
   options.blankPrefix = freshBlankPrefix();
   options.evaluator = evaluator_;
-  update::UpdateResult result;
-  writer_.run([&](storage::WriteTxn& txn) { result = update::execute(txn, parsed, options); });
+  query::update::UpdateResult result;
+  writer_.run(
+      [&](storage::WriteTxn& txn) { result = query::update::execute(txn, parsed, options); });
   Reply r;
   r.contentType = "application/json";
   r.body = nlohmann::json{{"operations", result.operations},

@@ -16,7 +16,7 @@
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
 
-namespace rkg::server::update {
+namespace rkg::query::update {
 class PatternEvaluator;
 }
 
@@ -50,7 +50,7 @@ class Endpoint {
  public:
   /// `tokens` empty: writes need no token. `evaluator` may be null (no WHERE updates).
   Endpoint(const ServerConfig& config, storage::QuadStore& store, storage::WriterQueue& writer,
-           QueryService& queries, update::PatternEvaluator* evaluator,
+           QueryService& queries, query::update::PatternEvaluator* evaluator,
            std::vector<std::string> tokens, Metrics& metrics);
   /// Waits for queries still running (their replies' streams may be gone already).
   ~Endpoint();
@@ -83,7 +83,7 @@ class Endpoint {
   storage::QuadStore& store_;
   storage::WriterQueue& writer_;
   QueryService& queries_;
-  update::PatternEvaluator* evaluator_;
+  query::update::PatternEvaluator* evaluator_;
   std::vector<std::string> tokens_;
   Metrics& metrics_;
   /// Query threads, kept between queries (starting a thread per query cost more than a

@@ -25,13 +25,13 @@
 #include "executor/specify/hook.h"
 #include "executor/specify/specifier.h"
 #include "executor/task_service.h"
+#include "query/update/engine_evaluator.h"
 #include "server/config.h"
 #include "server/endpoint.h"
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
 #include "server/task_routes.h"
-#include "server/update/engine_evaluator.h"
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
 
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                               "writer and executor threads run in the normal class");
     Metrics metrics;
     auto queries = makeEngineQueryService();
-    auto evaluator = update::makeEngineEvaluator();
+    auto evaluator = rkg::query::update::makeEngineEvaluator();
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
     // The executor ticks submitted tasks and writes their events into the same store.

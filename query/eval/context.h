@@ -7,35 +7,24 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
 
+#include "query/error.h"
 #include "query/expr/functions.h"
 #include "storage/quad_store.h"
 
 namespace rkg::query::eval {
 
+// The old spellings, until server/ names the classes of query/error.h.
+using query::DeadlineExceeded;
+using query::EvaluationError;
+using query::QueryCancelled;
+
 using storage::Term;
 using storage::TermId;
-
-/// A failure while evaluating a query (not an expression error, which is a value).
-class EvaluationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-/// The query ran past its deadline.
-class DeadlineExceeded : public EvaluationError {
- public:
-  DeadlineExceeded() : EvaluationError("query deadline exceeded") {}
-};
-/// The query was cancelled by its caller.
-class QueryCancelled : public EvaluationError {
- public:
-  QueryCancelled() : EvaluationError("query cancelled") {}
-};
 
 /// The RDF dataset a query runs against, as term ids of the store.
 struct Dataset {

@@ -14,75 +14,63 @@ namespace rkg::query::expr {
 
 namespace {
 
-struct BuiltinInfo {
-  Builtin b;
-  std::string_view upper;
-  std::string_view name;
-  Arity arity;
+// The built-ins: keyword, spelling, arity, special form, deterministic.
+constexpr BuiltinSpec kBuiltins[] = {
+    {Builtin::Bound, "BOUND", "BOUND", {1, 1}, true, true},
+    {Builtin::If, "IF", "IF", {3, 3}, true, true},
+    {Builtin::Coalesce, "COALESCE", "COALESCE", {0, kVariadic}, true, true},
+    {Builtin::Exists, "EXISTS", "EXISTS", {1, 1}, true, true},
+    {Builtin::NotExists, "NOT EXISTS", "NOT EXISTS", {1, 1}, true, true},
+    {Builtin::Str, "STR", "STR", {1, 1}, false, true},
+    {Builtin::Lang, "LANG", "LANG", {1, 1}, false, true},
+    {Builtin::LangMatches, "LANGMATCHES", "LANGMATCHES", {2, 2}, false, true},
+    {Builtin::Datatype, "DATATYPE", "DATATYPE", {1, 1}, false, true},
+    {Builtin::Iri, "IRI", "IRI", {1, 1}, false, true},
+    {Builtin::Uri, "URI", "URI", {1, 1}, false, true},
+    {Builtin::BNode, "BNODE", "BNODE", {0, 1}, false, false},
+    {Builtin::Rand, "RAND", "RAND", {0, 0}, false, false},
+    {Builtin::Abs, "ABS", "ABS", {1, 1}, false, true},
+    {Builtin::Ceil, "CEIL", "CEIL", {1, 1}, false, true},
+    {Builtin::Floor, "FLOOR", "FLOOR", {1, 1}, false, true},
+    {Builtin::Round, "ROUND", "ROUND", {1, 1}, false, true},
+    {Builtin::Concat, "CONCAT", "CONCAT", {0, kVariadic}, false, true},
+    {Builtin::Strlen, "STRLEN", "STRLEN", {1, 1}, false, true},
+    {Builtin::Ucase, "UCASE", "UCASE", {1, 1}, false, true},
+    {Builtin::Lcase, "LCASE", "LCASE", {1, 1}, false, true},
+    {Builtin::EncodeForUri, "ENCODE_FOR_URI", "ENCODE_FOR_URI", {1, 1}, false, true},
+    {Builtin::Contains, "CONTAINS", "CONTAINS", {2, 2}, false, true},
+    {Builtin::StrStarts, "STRSTARTS", "STRSTARTS", {2, 2}, false, true},
+    {Builtin::StrEnds, "STRENDS", "STRENDS", {2, 2}, false, true},
+    {Builtin::StrBefore, "STRBEFORE", "STRBEFORE", {2, 2}, false, true},
+    {Builtin::StrAfter, "STRAFTER", "STRAFTER", {2, 2}, false, true},
+    {Builtin::Year, "YEAR", "YEAR", {1, 1}, false, true},
+    {Builtin::Month, "MONTH", "MONTH", {1, 1}, false, true},
+    {Builtin::Day, "DAY", "DAY", {1, 1}, false, true},
+    {Builtin::Hours, "HOURS", "HOURS", {1, 1}, false, true},
+    {Builtin::Minutes, "MINUTES", "MINUTES", {1, 1}, false, true},
+    {Builtin::Seconds, "SECONDS", "SECONDS", {1, 1}, false, true},
+    {Builtin::Timezone, "TIMEZONE", "TIMEZONE", {1, 1}, false, true},
+    {Builtin::Tz, "TZ", "TZ", {1, 1}, false, true},
+    {Builtin::Now, "NOW", "NOW", {0, 0}, false, false},
+    {Builtin::Uuid, "UUID", "UUID", {0, 0}, false, false},
+    {Builtin::StrUuid, "STRUUID", "STRUUID", {0, 0}, false, false},
+    {Builtin::Md5, "MD5", "MD5", {1, 1}, false, true},
+    {Builtin::Sha1, "SHA1", "SHA1", {1, 1}, false, true},
+    {Builtin::Sha256, "SHA256", "SHA256", {1, 1}, false, true},
+    {Builtin::Sha384, "SHA384", "SHA384", {1, 1}, false, true},
+    {Builtin::Sha512, "SHA512", "SHA512", {1, 1}, false, true},
+    {Builtin::StrLang, "STRLANG", "STRLANG", {2, 2}, false, true},
+    {Builtin::StrDt, "STRDT", "STRDT", {2, 2}, false, true},
+    {Builtin::SameTerm, "SAMETERM", "sameTerm", {2, 2}, false, true},
+    {Builtin::IsIri, "ISIRI", "isIRI", {1, 1}, false, true},
+    {Builtin::IsUri, "ISURI", "isURI", {1, 1}, false, true},
+    {Builtin::IsBlank, "ISBLANK", "isBLANK", {1, 1}, false, true},
+    {Builtin::IsLiteral, "ISLITERAL", "isLITERAL", {1, 1}, false, true},
+    {Builtin::IsNumeric, "ISNUMERIC", "isNUMERIC", {1, 1}, false, true},
+    {Builtin::Regex, "REGEX", "REGEX", {2, 3}, false, true},
+    {Builtin::Substr, "SUBSTR", "SUBSTR", {2, 3}, false, true},
+    {Builtin::Replace, "REPLACE", "REPLACE", {3, 4}, false, true},
 };
-
-constexpr BuiltinInfo kBuiltins[] = {
-    {Builtin::Bound, "BOUND", "BOUND", {1, 1}},
-    {Builtin::If, "IF", "IF", {3, 3}},
-    {Builtin::Coalesce, "COALESCE", "COALESCE", {0, kVariadic}},
-    {Builtin::Exists, "EXISTS", "EXISTS", {1, 1}},
-    {Builtin::NotExists, "NOT EXISTS", "NOT EXISTS", {1, 1}},
-    {Builtin::Str, "STR", "STR", {1, 1}},
-    {Builtin::Lang, "LANG", "LANG", {1, 1}},
-    {Builtin::LangMatches, "LANGMATCHES", "LANGMATCHES", {2, 2}},
-    {Builtin::Datatype, "DATATYPE", "DATATYPE", {1, 1}},
-    {Builtin::Iri, "IRI", "IRI", {1, 1}},
-    {Builtin::Uri, "URI", "URI", {1, 1}},
-    {Builtin::BNode, "BNODE", "BNODE", {0, 1}},
-    {Builtin::Rand, "RAND", "RAND", {0, 0}},
-    {Builtin::Abs, "ABS", "ABS", {1, 1}},
-    {Builtin::Ceil, "CEIL", "CEIL", {1, 1}},
-    {Builtin::Floor, "FLOOR", "FLOOR", {1, 1}},
-    {Builtin::Round, "ROUND", "ROUND", {1, 1}},
-    {Builtin::Concat, "CONCAT", "CONCAT", {0, kVariadic}},
-    {Builtin::Strlen, "STRLEN", "STRLEN", {1, 1}},
-    {Builtin::Ucase, "UCASE", "UCASE", {1, 1}},
-    {Builtin::Lcase, "LCASE", "LCASE", {1, 1}},
-    {Builtin::EncodeForUri, "ENCODE_FOR_URI", "ENCODE_FOR_URI", {1, 1}},
-    {Builtin::Contains, "CONTAINS", "CONTAINS", {2, 2}},
-    {Builtin::StrStarts, "STRSTARTS", "STRSTARTS", {2, 2}},
-    {Builtin::StrEnds, "STRENDS", "STRENDS", {2, 2}},
-    {Builtin::StrBefore, "STRBEFORE", "STRBEFORE", {2, 2}},
-    {Builtin::StrAfter, "STRAFTER", "STRAFTER", {2, 2}},
-    {Builtin::Year, "YEAR", "YEAR", {1, 1}},
-    {Builtin::Month, "MONTH", "MONTH", {1, 1}},
-    {Builtin::Day, "DAY", "DAY", {1, 1}},
-    {Builtin::Hours, "HOURS", "HOURS", {1, 1}},
-    {Builtin::Minutes, "MINUTES", "MINUTES", {1, 1}},
-    {Builtin::Seconds, "SECONDS", "SECONDS", {1, 1}},
-    {Builtin::Timezone, "TIMEZONE", "TIMEZONE", {1, 1}},
-    {Builtin::Tz, "TZ", "TZ", {1, 1}},
-    {Builtin::Now, "NOW", "NOW", {0, 0}},
-    {Builtin::Uuid, "UUID", "UUID", {0, 0}},
-    {Builtin::StrUuid, "STRUUID", "STRUUID", {0, 0}},
-    {Builtin::Md5, "MD5", "MD5", {1, 1}},
-    {Builtin::Sha1, "SHA1", "SHA1", {1, 1}},
-    {Builtin::Sha256, "SHA256", "SHA256", {1, 1}},
-    {Builtin::Sha384, "SHA384", "SHA384", {1, 1}},
-    {Builtin::Sha512, "SHA512", "SHA512", {1, 1}},
-    {Builtin::StrLang, "STRLANG", "STRLANG", {2, 2}},
-    {Builtin::StrDt, "STRDT", "STRDT", {2, 2}},
-    {Builtin::SameTerm, "SAMETERM", "sameTerm", {2, 2}},
-    {Builtin::IsIri, "ISIRI", "isIRI", {1, 1}},
-    {Builtin::IsUri, "ISURI", "isURI", {1, 1}},
-    {Builtin::IsBlank, "ISBLANK", "isBLANK", {1, 1}},
-    {Builtin::IsLiteral, "ISLITERAL", "isLITERAL", {1, 1}},
-    {Builtin::IsNumeric, "ISNUMERIC", "isNUMERIC", {1, 1}},
-    {Builtin::Regex, "REGEX", "REGEX", {2, 3}},
-    {Builtin::Substr, "SUBSTR", "SUBSTR", {2, 3}},
-    {Builtin::Replace, "REPLACE", "REPLACE", {3, 4}},
-};
-
-const BuiltinInfo& info(Builtin b) {
-  for (const auto& i : kBuiltins)
-    if (i.b == b) return i;
-  return kBuiltins[0];
-}
 
 // ---- argument classes -------------------------------------------------------------------
 
@@ -369,23 +357,18 @@ std::optional<Term> castFromNumeric(CastTarget target, const Value& v) {
 
 // ---- public -----------------------------------------------------------------------------
 
-std::optional<Builtin> lookupBuiltin(std::string_view upperCaseName) {
-  for (const auto& i : kBuiltins)
-    if (i.upper == upperCaseName) return i.b;
-  return std::nullopt;
+std::span<const BuiltinSpec> builtins() { return kBuiltins; }
+
+const BuiltinSpec* findBuiltin(std::string_view keyword) {
+  for (const auto& s : kBuiltins)
+    if (asciiEqualsIgnoreCase(s.keyword, keyword)) return &s;
+  return nullptr;
 }
 
-std::string_view builtinName(Builtin b) { return info(b).name; }
-Arity builtinArity(Builtin b) { return info(b).arity; }
-
-bool isSpecialForm(Builtin b) {
-  return b == Builtin::Bound || b == Builtin::If || b == Builtin::Coalesce ||
-         b == Builtin::Exists || b == Builtin::NotExists;
-}
-
-bool isNonDeterministic(Builtin b) {
-  return b == Builtin::Rand || b == Builtin::Now || b == Builtin::Uuid || b == Builtin::StrUuid ||
-         b == Builtin::BNode;
+const BuiltinSpec& builtinSpec(Builtin b) {
+  for (const auto& s : kBuiltins)
+    if (s.id == b) return s;
+  return kBuiltins[0];
 }
 
 bool argCompatible(TermView a, TermView b) {

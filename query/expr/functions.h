@@ -77,20 +77,37 @@ enum class Builtin : std::uint8_t {
   Replace,
 };
 
-/// The built-in for an upper-case keyword ("STRLEN", "ISIRI", "SAMETERM", "NOT EXISTS").
-std::optional<Builtin> lookupBuiltin(std::string_view upperCaseName);
-/// The keyword as the grammar spells it ("STRLEN", "isIRI", "sameTerm").
-std::string_view builtinName(Builtin b);
 struct Arity {
   std::uint8_t min;
   std::uint8_t max;  ///< kVariadic: no upper bound (CONCAT, COALESCE)
 };
 inline constexpr std::uint8_t kVariadic = 255;
-Arity builtinArity(Builtin b);
-/// BOUND, IF, COALESCE, EXISTS, NOT EXISTS.
-bool isSpecialForm(Builtin b);
-/// RAND, NOW, UUID, STRUUID, BNODE: not constant-foldable.
-bool isNonDeterministic(Builtin b);
+
+/// One SPARQL built-in (§17.4). `builtins()` is the only table of their names and argument
+/// counts: the parser reads it to parse calls, the planner and evaluator to dispatch them.
+struct BuiltinSpec {
+  Builtin id;
+  std::string_view keyword;   ///< upper case, as the AST carries it ("ISIRI", "NOT EXISTS")
+  std::string_view spelling;  ///< as the grammar spells it ("isIRI", "sameTerm")
+  Arity arity;
+  bool specialForm;    ///< BOUND, IF, COALESCE, EXISTS, NOT EXISTS: evaluated by the evaluator
+  bool deterministic;  ///< false for RAND, NOW, UUID, STRUUID, BNODE: never constant-folded
+};
+std::span<const BuiltinSpec> builtins();
+/// The built-in called `keyword` in any letter case ("strlen", "isIRI"), or nullptr.
+const BuiltinSpec* findBuiltin(std::string_view keyword);
+const BuiltinSpec& builtinSpec(Builtin b);
+
+/// The built-in for an upper-case keyword ("STRLEN", "ISIRI", "SAMETERM", "NOT EXISTS").
+inline std::optional<Builtin> lookupBuiltin(std::string_view upperCaseName) {
+  const BuiltinSpec* s = findBuiltin(upperCaseName);
+  return s && s->keyword == upperCaseName ? std::optional(s->id) : std::nullopt;
+}
+/// The keyword as the grammar spells it ("STRLEN", "isIRI", "sameTerm").
+inline std::string_view builtinName(Builtin b) { return builtinSpec(b).spelling; }
+inline Arity builtinArity(Builtin b) { return builtinSpec(b).arity; }
+inline bool isSpecialForm(Builtin b) { return builtinSpec(b).specialForm; }
+inline bool isNonDeterministic(Builtin b) { return !builtinSpec(b).deterministic; }
 
 /// Per-query state the functions need: base IRI, NOW, random numbers, blank-node scoping
 /// for BNODE(label), and the compiled-regex cache. One per query (not thread-safe).

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "query/expr/functions.h"
 #include "query/parse/detail/lexer.h"
 #include "storage/iri.h"
 
@@ -40,52 +41,18 @@ constexpr std::string_view kRdfFirst = "http://www.w3.org/1999/02/22-rdf-syntax-
 constexpr std::string_view kRdfRest = "http://www.w3.org/1999/02/22-rdf-syntax-ns#rest";
 constexpr std::string_view kRdfNil = "http://www.w3.org/1999/02/22-rdf-syntax-ns#nil";
 
-// Built-in calls of rule [121] BuiltInCall with their argument shapes.
-enum class ArgShape : std::uint8_t {
-  Fixed,     // '(' Expression (',' Expression)* ')' with min..max arguments
-  NilOnly,   // NIL
-  ExprList,  // ExpressionList
-  BoundVar,  // '(' Var ')'
-  BNode,     // '(' Expression ')' | NIL
-};
-struct BuiltinInfo {
-  std::string_view name;
-  ArgShape shape;
-  unsigned min, max;
-};
-constexpr BuiltinInfo kBuiltins[] = {
-    {"STR", ArgShape::Fixed, 1, 1},         {"LANG", ArgShape::Fixed, 1, 1},
-    {"LANGMATCHES", ArgShape::Fixed, 2, 2}, {"DATATYPE", ArgShape::Fixed, 1, 1},
-    {"BOUND", ArgShape::BoundVar, 1, 1},    {"IRI", ArgShape::Fixed, 1, 1},
-    {"URI", ArgShape::Fixed, 1, 1},         {"BNODE", ArgShape::BNode, 0, 1},
-    {"RAND", ArgShape::NilOnly, 0, 0},      {"ABS", ArgShape::Fixed, 1, 1},
-    {"CEIL", ArgShape::Fixed, 1, 1},        {"FLOOR", ArgShape::Fixed, 1, 1},
-    {"ROUND", ArgShape::Fixed, 1, 1},       {"CONCAT", ArgShape::ExprList, 0, 0},
-    {"SUBSTR", ArgShape::Fixed, 2, 3},      {"STRLEN", ArgShape::Fixed, 1, 1},
-    {"REPLACE", ArgShape::Fixed, 3, 4},     {"UCASE", ArgShape::Fixed, 1, 1},
-    {"LCASE", ArgShape::Fixed, 1, 1},       {"ENCODE_FOR_URI", ArgShape::Fixed, 1, 1},
-    {"CONTAINS", ArgShape::Fixed, 2, 2},    {"STRSTARTS", ArgShape::Fixed, 2, 2},
-    {"STRENDS", ArgShape::Fixed, 2, 2},     {"STRBEFORE", ArgShape::Fixed, 2, 2},
-    {"STRAFTER", ArgShape::Fixed, 2, 2},    {"YEAR", ArgShape::Fixed, 1, 1},
-    {"MONTH", ArgShape::Fixed, 1, 1},       {"DAY", ArgShape::Fixed, 1, 1},
-    {"HOURS", ArgShape::Fixed, 1, 1},       {"MINUTES", ArgShape::Fixed, 1, 1},
-    {"SECONDS", ArgShape::Fixed, 1, 1},     {"TIMEZONE", ArgShape::Fixed, 1, 1},
-    {"TZ", ArgShape::Fixed, 1, 1},          {"NOW", ArgShape::NilOnly, 0, 0},
-    {"UUID", ArgShape::NilOnly, 0, 0},      {"STRUUID", ArgShape::NilOnly, 0, 0},
-    {"MD5", ArgShape::Fixed, 1, 1},         {"SHA1", ArgShape::Fixed, 1, 1},
-    {"SHA256", ArgShape::Fixed, 1, 1},      {"SHA384", ArgShape::Fixed, 1, 1},
-    {"SHA512", ArgShape::Fixed, 1, 1},      {"COALESCE", ArgShape::ExprList, 0, 0},
-    {"IF", ArgShape::Fixed, 3, 3},          {"STRLANG", ArgShape::Fixed, 2, 2},
-    {"STRDT", ArgShape::Fixed, 2, 2},       {"SAMETERM", ArgShape::Fixed, 2, 2},
-    {"ISIRI", ArgShape::Fixed, 1, 1},       {"ISURI", ArgShape::Fixed, 1, 1},
-    {"ISBLANK", ArgShape::Fixed, 1, 1},     {"ISLITERAL", ArgShape::Fixed, 1, 1},
-    {"ISNUMERIC", ArgShape::Fixed, 1, 1},   {"REGEX", ArgShape::Fixed, 2, 3},
-};
-
-const BuiltinInfo* findBuiltin(std::string_view word) {
-  for (const auto& b : kBuiltins)
-    if (ieq(b.name, word)) return &b;
-  return nullptr;
+// Built-in calls of rule [121] BuiltInCall come from the one table of built-ins,
+// expr::builtins() (EXISTS and NOT EXISTS are parsed by their own rules).
+// The argument syntax of a built-in follows from its arity: '(' Var ')' for BOUND, NIL for
+// none, an ExpressionList when variadic, NIL or '(' Expression ')' for an optional one (BNODE),
+// else '(' Expression (',' Expression)* ')'.
+enum class ArgShape : std::uint8_t { Fixed, NilOnly, ExprList, BoundVar, Optional };
+ArgShape argShape(const expr::BuiltinSpec& b) {
+  if (b.id == expr::Builtin::Bound) return ArgShape::BoundVar;
+  if (b.arity.max == 0) return ArgShape::NilOnly;
+  if (b.arity.max == expr::kVariadic) return ArgShape::ExprList;
+  if (b.arity.min == 0) return ArgShape::Optional;
+  return ArgShape::Fixed;
 }
 
 bool isAggregateName(std::string_view w) {
@@ -603,7 +570,7 @@ class Parser {
 
   bool atConstraintStart() const {
     return is(TokenKind::LParen) || atIri() ||
-           (is(TokenKind::Name) && (findBuiltin(tok_.text) || isAggregateName(tok_.text) ||
+           (is(TokenKind::Name) && (expr::findBuiltin(tok_.text) || isAggregateName(tok_.text) ||
                                     isKw("EXISTS") || isKw("NOT")));
   }
 
@@ -1413,41 +1380,44 @@ class Parser {
     if (isAggregateName(tok_.text)) return aggregate();
     if (isKw("EXISTS")) return existsFunc();
     if (isKw("NOT")) return notExistsFunc();
-    const BuiltinInfo* b = findBuiltin(tok_.text);
+    const expr::BuiltinSpec* b = expr::findBuiltin(tok_.text);
     if (!b) expected("an expression");
     Expr e;
     e.kind = ExprKind::Builtin;
-    e.name = std::string(b->name);
+    e.name = std::string(b->keyword);
+    const std::string name(b->spelling);
     const Pos at = pos(tok_);
     next();
-    switch (b->shape) {
+    switch (argShape(*b)) {
       case ArgShape::NilOnly:
-        expect(TokenKind::Nil, "'()' after " + std::string(b->name));
+        expect(TokenKind::Nil, "'()' after " + name);
         break;
       case ArgShape::ExprList:
         expressionList(e.args);
         break;
       case ArgShape::BoundVar:
-        expect(TokenKind::LParen, "'(' after BOUND");
+        expect(TokenKind::LParen, "'(' after " + name);
         e.args.push_back(Expr::variable(var()));
         expect(TokenKind::RParen, "')'");
         break;
-      case ArgShape::BNode:
+      case ArgShape::Optional:
         if (accept(TokenKind::Nil)) break;
-        expect(TokenKind::LParen, "'(' or '()' after BNODE");
+        expect(TokenKind::LParen, "'(' or '()' after " + name);
         e.args.push_back(expression());
         expect(TokenKind::RParen, "')'");
         break;
-      case ArgShape::Fixed:
-        expect(TokenKind::LParen, "'(' after " + std::string(b->name));
+      case ArgShape::Fixed: {
+        expect(TokenKind::LParen, "'(' after " + name);
         e.args.push_back(expression());
         while (accept(TokenKind::Comma)) e.args.push_back(expression());
-        if (e.args.size() < b->min || e.args.size() > b->max)
-          errorAt(at, std::string(b->name) + " takes " + std::to_string(b->min) +
-                          (b->max != b->min ? " to " + std::to_string(b->max) : std::string()) +
+        const unsigned min = b->arity.min, max = b->arity.max;
+        if (e.args.size() < min || e.args.size() > max)
+          errorAt(at, name + " takes " + std::to_string(min) +
+                          (max != min ? " to " + std::to_string(max) : std::string()) +
                           " arguments, not " + std::to_string(e.args.size()));
         expect(TokenKind::RParen, "')'");
         break;
+      }
     }
     return e;
   }

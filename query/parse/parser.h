@@ -2,29 +2,18 @@
 // SPARQL 1.1 Query and Update parser: text -> AST (query/parse/ast.h).
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "query/error.h"
 #include "query/parse/ast.h"
 
 namespace rkg::query::parse {
 
-/// A syntax error with the 1-based position of the offending token.
-class ParseError : public std::runtime_error {
- public:
-  ParseError(const std::string& message, unsigned line, unsigned column)
-      : std::runtime_error("line " + std::to_string(line) + ", column " + std::to_string(column) +
-                           ": " + message),
-        line(line),
-        column(column),
-        detail(message) {}
-  unsigned line;
-  unsigned column;
-  std::string detail;  // the message without the position
-};
+// The old spelling, until server/ names rkg::query::ParseError (query/error.h).
+using query::ParseError;
 
 struct Options {
   /// The base IRI relative IRIs resolve against before any BASE (empty: relative IRIs are

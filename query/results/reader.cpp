@@ -9,13 +9,6 @@
 
 namespace rkg::query::results {
 
-ResultsParseError::ResultsParseError(const std::string& message, unsigned line, unsigned column)
-    : std::runtime_error(line ? message + " (line " + std::to_string(line) + ", column " +
-                                    std::to_string(column) + ")"
-                              : message),
-      line(line),
-      column(column) {}
-
 QueryResult readResults(std::string_view text, Format format) {
   switch (format) {
     case Format::Json:

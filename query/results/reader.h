@@ -5,23 +5,15 @@
 
 #include <array>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "query/error.h"
 #include "query/results/format.h"
 #include "query/results/table.h"
 
 namespace rkg::query::results {
-
-/// A malformed results document. `line` and `column` are 1-based, 0 when unknown.
-class ResultsParseError : public std::runtime_error {
- public:
-  ResultsParseError(const std::string& message, unsigned line = 0, unsigned column = 0);
-  unsigned line;
-  unsigned column;
-};
 
 /// Parses a whole document in `format`. Literals always get a datatype (xsd:string for plain
 /// ones, rdf:langString when tagged), as storage::Term requires.

@@ -54,7 +54,7 @@ Outcome runSyntaxTest(const TestEntry& t, bool positive, bool updateType) {
     } else {
       rkg::query::parse::parseQuery(text, options);
     }
-  } catch (const rkg::query::parse::ParseError& e) {
+  } catch (const rkg::query::ParseError& e) {
     if (positive) return {Status::Fail, std::string("rejected: ") + e.what()};
     return {Status::Pass, {}};
   }

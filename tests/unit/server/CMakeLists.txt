@@ -3,7 +3,6 @@ add_executable(rkg_server_tests
   config_test.cpp
   protocol_test.cpp
   writer_queue_test.cpp
-  update_test.cpp
   endpoint_test.cpp
   query_pool_test.cpp
   connection_hub_test.cpp
@@ -17,19 +16,9 @@ add_test(NAME server.systemd_unit_verifies
 set_tests_properties(server.systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 target_compile_definitions(rkg_server_tests PRIVATE RKG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# W3C SPARQL 1.1 Update conformance (approved update-evaluation and update-syntax tests).
-if(EXISTS ${CMAKE_SOURCE_DIR}/tests/conformance/sparql/manifest.h)
-  add_executable(rkg_update_conformance w3c_update_runner.cpp)
-  target_link_libraries(rkg_update_conformance PRIVATE rkg_update rkg_sparql_test_manifest)
-  if(EXISTS ${RKG_W3C_DIR}/sparql11/manifest-sparql11-update.ttl)
-    add_test(NAME server.w3c_update
-             COMMAND rkg_update_conformance ${RKG_W3C_DIR}/sparql11/manifest-sparql11-update.ttl)
-  endif()
-endif()
-
 # Each public header compiles on its own (no hidden include-order dependencies).
 file(GLOB server_headers RELATIVE ${CMAKE_SOURCE_DIR}
-     ${CMAKE_SOURCE_DIR}/server/*.h ${CMAKE_SOURCE_DIR}/server/update/*.h)
+     ${CMAKE_SOURCE_DIR}/server/*.h)
 set(server_header_sources)
 foreach(h ${server_headers})
   string(MAKE_C_IDENTIFIER ${h} id)

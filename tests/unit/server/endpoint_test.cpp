@@ -9,7 +9,7 @@
 #include <atomic>
 #include <filesystem>
 
-#include "server/update/engine_evaluator.h"
+#include "query/update/engine_evaluator.h"
 
 using namespace rkg::server;
 
@@ -26,7 +26,7 @@ class EndpointTest : public ::testing::Test {
     store_ = std::make_unique<rkg::storage::QuadStore>((dir_ / "s.db").string());
     writer_ = std::make_unique<rkg::storage::WriterQueue>(*store_);
     queries_ = makeEngineQueryService();
-    evaluator_ = update::makeEngineEvaluator();
+    evaluator_ = rkg::query::update::makeEngineEvaluator();
     rebuild({});
   }
   void TearDown() override {
@@ -79,7 +79,7 @@ class EndpointTest : public ::testing::Test {
   std::unique_ptr<rkg::storage::QuadStore> store_;
   std::unique_ptr<rkg::storage::WriterQueue> writer_;
   std::unique_ptr<QueryService> queries_;
-  std::unique_ptr<update::PatternEvaluator> evaluator_;
+  std::unique_ptr<rkg::query::update::PatternEvaluator> evaluator_;
   std::unique_ptr<Endpoint> endpoint_;
 };
 

@@ -236,15 +236,14 @@ TEST_F(OperatorsTest, DeadlineAndServiceErrors) {
     :a :p 1 .)");
   QueryOptions late;
   late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  EXPECT_THROW(run(q("SELECT * WHERE { ?s ?p ?o }"), late), eval::DeadlineExceeded);
-  EXPECT_THROW(run(q("SELECT * WHERE { SERVICE <http://remote/> { ?s ?p ?o } }")),
-               eval::EvaluationError);
+  EXPECT_THROW(run(q("SELECT * WHERE { ?s ?p ?o }"), late), DeadlineExceeded);
+  EXPECT_THROW(run(q("SELECT * WHERE { SERVICE <http://remote/> { ?s ?p ?o } }")), EvaluationError);
   expectRows(q("SELECT ?s WHERE { ?s :p 1 SERVICE SILENT <http://remote/> { ?x ?y ?z } }"),
              "?s\n<http://ex/a>\n");
   std::atomic<bool> stop{true};
   QueryOptions cancelled;
   cancelled.cancel = &stop;
-  EXPECT_THROW(run(q("SELECT * WHERE { ?s ?p ?o }"), cancelled), eval::QueryCancelled);
+  EXPECT_THROW(run(q("SELECT * WHERE { ?s ?p ?o }"), cancelled), QueryCancelled);
 }
 
 TEST_F(OperatorsTest, RowLimitTruncates) {

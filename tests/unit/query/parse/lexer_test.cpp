@@ -7,6 +7,7 @@
 #include "query/parse/detail/lexer.h"
 
 using namespace rkg::query::parse;
+using rkg::query::ParseError;
 
 namespace {
 

@@ -14,12 +14,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     auto q = algebra::translate(parse::parseQuery(text));
     (void)algebra::toSse(q);
-  } catch (const parse::ParseError&) {
+  } catch (const ParseError&) {
   }
   try {
     auto u = algebra::translate(parse::parseUpdate(text));
     (void)algebra::toSse(u);
-  } catch (const parse::ParseError&) {
+  } catch (const ParseError&) {
   }
   return 0;
 }

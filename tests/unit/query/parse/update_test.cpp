@@ -6,7 +6,6 @@
 
 using namespace rkg::query;
 using namespace rkg::query::ast;
-using parse::ParseError;
 using parse::parseUpdate;
 
 namespace {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPARQL Update execution on a store: data, WHERE forms, graph management, LOAD confinement.
-#include "server/update/update.h"
+#include "query/update/update.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,11 @@
 #include <fstream>
 
 #include "query/parse/parser.h"
-#include "server/update/engine_evaluator.h"
+#include "query/update/engine_evaluator.h"
 #include "storage/rdf_syntax.h"
 
-using namespace rkg::server::update;
+using namespace rkg::query::update;
+using rkg::query::UpdateError;
 using namespace rkg::storage;
 
 namespace {
@@ -124,12 +125,7 @@ TEST_F(UpdateTest, DeleteWhere) {
 
 TEST_F(UpdateTest, WhereWithoutEvaluatorIsNotImplemented) {
   options_.evaluator = nullptr;
-  try {
-    run("DELETE WHERE { ?s ?p ?o }");
-    FAIL();
-  } catch (const UpdateError& e) {
-    EXPECT_EQ(e.kind, UpdateError::Kind::NotImplemented);
-  }
+  EXPECT_THROW(run("DELETE WHERE { ?s ?p ?o }"), rkg::query::NotImplemented);
 }
 
 TEST_F(UpdateTest, GraphManagement) {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // WHERE clauses of updates: algebra -> optimize -> plan -> solutions, as in query/engine.cpp.
-#include "server/update/engine_evaluator.h"
+#include "query/update/engine_evaluator.h"
 
 #include "query/algebra/algebra.h"
 #include "query/eval/eval.h"
 #include "query/opt/optimizer.h"
 
-namespace rkg::server::update {
+namespace rkg::query::update {
 namespace {
 
 using storage::Term;
@@ -54,4 +54,4 @@ std::unique_ptr<PatternEvaluator> makeEngineEvaluator() {
   return std::make_unique<EngineEvaluator>();
 }
 
-}  // namespace rkg::server::update
+}  // namespace rkg::query::update

@@ -5,29 +5,20 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "query/error.h"
 #include "query/parse/ast.h"
 #include "storage/quad_store.h"
 
-namespace rkg::server::update {
+namespace rkg::query::update {
 
 namespace ast = query::ast;
 
-/// Why an update failed; the HTTP layer maps each kind to a status.
-class UpdateError : public std::runtime_error {
- public:
-  enum class Kind {
-    Invalid,         ///< the request cannot be done as asked (400): missing graph, CREATE twice
-    Forbidden,       ///< LOAD of a refused source (403)
-    NotImplemented,  ///< needs pattern evaluation and none is configured (501)
-  };
-  UpdateError(Kind kind, const std::string& message) : std::runtime_error(message), kind(kind) {}
-  Kind kind;
-};
+// The old spelling, until server/ names rkg::query::UpdateError (query/error.h).
+using query::UpdateError;
 
 /// The RDF dataset a WHERE clause is matched against; an unset list means the store's own
 /// (its default graph, resp. all of its named graphs).
@@ -58,7 +49,7 @@ struct UpdateOptions {
   std::vector<std::string> usingNamedGraphs;
   /// Prepended to blank-node labels so that each request's blank nodes are fresh.
   std::string blankPrefix;
-  /// For DELETE/INSERT ... WHERE and DELETE WHERE; nullptr: those fail with NotImplemented.
+  /// For DELETE/INSERT ... WHERE and DELETE WHERE; nullptr: those throw query::NotImplemented.
   PatternEvaluator* evaluator = nullptr;
 };
 
@@ -77,4 +68,4 @@ UpdateResult execute(storage::WriteTxn& txn, const ast::Update& update,
 /// The path LOAD may read for `iri` (a file: IRI under `loadDir`), or an UpdateError Forbidden.
 std::string loadPath(const std::string& iri, const std::string& loadDir);
 
-}  // namespace rkg::server::update
+}  // namespace rkg::query::update

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "query/parse/parser.h"
-#include "server/update/engine_evaluator.h"
-#include "server/update/update.h"
+#include "query/update/engine_evaluator.h"
+#include "query/update/update.h"
 #include "storage/isomorphism.h"
 #include "storage/rdf_syntax.h"
 #include "tests/conformance/sparql/manifest.h"
@@ -68,7 +68,7 @@ std::string runEvaluation(const conformance::TestEntry& t, const fs::path& work)
   std::string why;
   {
     storage::QuadStore store((work / "s.db").string());
-    auto evaluator = server::update::makeEngineEvaluator();
+    auto evaluator = query::update::makeEngineEvaluator();
     {
       auto txn = store.write();
       for (const auto& q : readQuads(graphFiles(t, *t.action))) {
@@ -88,7 +88,7 @@ std::string runEvaluation(const conformance::TestEntry& t, const fs::path& work)
     }
     query::parse::Options po;
     po.baseIri = request->value;
-    server::update::UpdateOptions uo;
+    query::update::UpdateOptions uo;
     uo.evaluator = evaluator.get();
     uo.blankPrefix = "u_";
     uo.loadDir = fs::path(t.manifest).parent_path().string();
@@ -96,7 +96,7 @@ std::string runEvaluation(const conformance::TestEntry& t, const fs::path& work)
     try {
       auto parsed = query::parse::parseUpdate(text, po);
       auto txn = store.write();
-      server::update::execute(txn, parsed, uo);
+      query::update::execute(txn, parsed, uo);
       txn.commit();
     } catch (const std::exception& e) {
       failed = true;

@@ -4,12 +4,12 @@
 
 #include <memory>
 
-#include "server/update/update.h"
+#include "query/update/update.h"
 
-namespace rkg::server::update {
+namespace rkg::query::update {
 
 /// Matches WHERE clauses with query/eval (optimizer, physical plan, operators) inside the
 /// update's own transaction, so an update sees the effects of the operations before it.
 std::unique_ptr<PatternEvaluator> makeEngineEvaluator();
 
-}  // namespace rkg::server::update
+}  // namespace rkg::query::update

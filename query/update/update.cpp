@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Each SPARQL 1.1 Update operation as reads and writes on the caller's write transaction.
-#include "server/update/update.h"
+#include "query/update/update.h"
 
 #include <algorithm>
 #include <cctype>
@@ -12,7 +12,7 @@
 
 #include "storage/rdf_syntax.h"
 
-namespace rkg::server::update {
+namespace rkg::query::update {
 namespace {
 
 using query::Node;
@@ -30,7 +30,7 @@ struct TermQuad {
 };
 
 [[noreturn]] void invalid(const std::string& msg) {
-  throw UpdateError(UpdateError::Kind::Invalid, msg);
+  throw UpdateError(UpdateError::Kind::Failed, msg);
 }
 
 class Executor {
@@ -230,8 +230,8 @@ class Executor {
 
   void apply(const ast::Modify& m) {
     if (!opts_.evaluator)
-      throw UpdateError(UpdateError::Kind::NotImplemented,
-                        "DELETE/INSERT ... WHERE needs the query engine, which this build lacks");
+      throw NotImplemented(
+          "DELETE/INSERT ... WHERE needs the query engine, which this build lacks");
     std::vector<Solution> solutions;
     opts_.evaluator->evaluate(txn_, m.where, dataset(m),
                               [&](const Solution& s) { solutions.push_back(s); });
@@ -317,4 +317,4 @@ UpdateResult execute(storage::WriteTxn& txn, const ast::Update& update,
   return ex.result;
 }
 
-}  // namespace rkg::server::update
+}  // namespace rkg::query::update
