@@ -4,7 +4,8 @@
 // something happened (tick, current node, root status); the statuses of the other nodes come
 // from the store (the events since the last poll only), so memory stays flat over any run.
 import './common.css';
-import { api, fmtTime, h, header, showError, statusName, throttle } from './common.js';
+import { api, fmtTime, h, header, select, showError, statusName, throttle } from './common.js';
+import { cameraPanel, ROBOT_NODES } from './camera.js';
 import { drawGraph, legend } from './graph.js';
 import { eventGraph, lastTick, loadTree, nodeName, statusesAt, statusesSince, treeGraph } from './tree.js';
 
@@ -41,6 +42,7 @@ main.append(
 );
 
 let summary = null;
+let camera = null; // the camera panel, for tasks that move the robot
 let tree = null;
 let drawing = null;
 // node IRI -> {status, tick}: one entry per node, whatever the run's length. A status replaces
@@ -183,8 +185,10 @@ function connect() {
     }
     renderSummary();
     if (!tree?.root && summary.state !== 'Queued') await loadAndDrawTree();
+    if (summary.state === 'Executing') camera?.start();
     if (FINISHED.includes(summary.state)) {
       source.close();
+      camera?.stop();
       current = '';
       await poll();
       setTimeout(poll, 500); // a last tick committed after the state event
@@ -290,6 +294,13 @@ async function loadAndDrawTree() {
   const { nodes, edges } = treeGraph(tree);
   drawing = drawGraph(nodes, edges, { rankdir: 'TB' });
   treeBox.replaceChildren(drawing.svg);
+  if (!camera && [...tree.nodes.values()].some((n) => ROBOT_NODES.includes(n.type))) {
+    const rate = await select(`SELECT ?r WHERE { GRAPH <${summary.taskGraph}> { ?t kgs:tickRate ?r } } LIMIT 1`);
+    camera = cameraPanel(Number(rate[0]?.r ?? 1));
+    treeBox.closest('.panel').after(camera.el);
+    if (summary.state === 'Executing') camera.start();
+    else camera.once();
+  }
 }
 
 async function start() {
