@@ -3,6 +3,7 @@
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(nlohmann_json REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of bearer tokens, compared in constant time
 
 # rkg_server: protocol parsing, configuration, the writer queue and the routes, without main()
 # so that unit tests link it.
@@ -12,15 +13,19 @@ add_library(rkg_server
   metrics.cpp
   protocol.cpp
   endpoint.cpp
-  parse_only_query_service.cpp
   engine_query_service.cpp
   http_server.cpp
   task_routes.cpp
   detail/connection_hub.cpp
+  detail/query_scheduler.cpp
+  error_mapping.cpp
+  negotiation.cpp
+  reply.cpp
+  thread_policy.cpp
 )
 target_link_libraries(rkg_server
   PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query rkg_executor
-  PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json OpenSSL::Crypto)
 add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 
 add_executable(rkg rkg_cli.cpp)

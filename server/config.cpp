@@ -103,6 +103,18 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.threads = parseNumber<int>(key, v, 2, 1024);
   } else if (key == "keep-alive-requests") {
     c.keepAliveRequests = parseNumber<int>(key, v, 1, 1000000);
+  } else if (key == "keep-alive-timeout-ms") {
+    c.keepAliveTimeoutMs = parseNumber<int>(key, v, 1, 3600000);
+  } else if (key == "header-timeout-ms") {
+    c.headerTimeoutMs = parseNumber<int>(key, v, 1, 3600000);
+  } else if (key == "read-timeout-ms") {
+    c.readTimeoutMs = parseNumber<int>(key, v, 1, 3600000);
+  } else if (key == "body-timeout-ms") {
+    c.bodyTimeoutMs = parseNumber<int>(key, v, 1, 86400000);
+  } else if (key == "max-header-bytes") {
+    c.maxHeaderBytes = parseNumber<std::size_t>(key, v, 1024, std::size_t{1} << 30);
+  } else if (key == "max-connections-per-client") {
+    c.maxConnectionsPerClient = parseNumber<int>(key, v, 0, 1000000);
   } else if (key == "cors-origin") {
     c.corsOrigin = v;
   } else if (key == "load-dir") {
@@ -235,8 +247,23 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
                              CPU (and answered at most 64 KiB) runs on the HTTP thread next
                              time, skipping the hand-off (default 1000; 0: never)
   --retry-after S            the Retry-After of a 503 (default 1)
-  --threads N                HTTP worker threads; each open connection holds one (default 64)
+  --threads N                HTTP worker threads at most, started as requests need them; a
+                             connection holds one only while a request is served (idle and
+                             slow connections wait in epoll) (default 64)
   --keep-alive-requests N    requests on one connection before it is closed (default 1000)
+  --keep-alive-timeout-ms N  a connection with no request under way is closed after this
+                             (default 5000)
+  --header-timeout-ms N      a request's head (request line and headers) must arrive within
+                             this from its first byte, else 408 (default 10000)
+  --read-timeout-ms N        a wait for more of a request body longer than this fails the
+                             request (default 5000)
+  --body-timeout-ms N        a whole request body must arrive within this, else 408 (default
+                             60000)
+  --max-header-bytes N       a larger request head gets 431 (default 65536)
+  --max-connections-per-client N
+                             open connections of one client address: beyond, its oldest idle
+                             one is closed, or the new one gets 503 when none is idle
+                             (default 256; 0: no cap)
   --cors-origin ORIGIN       send Access-Control-Allow-Origin: ORIGIN (default: no CORS)
   --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
   --group-commit-batch N     writes that may share one commit (default 64)

@@ -36,8 +36,14 @@ struct ServerConfig {
   bool queryNiceOnly = false;             ///< query-nice-only: nice 19, not SCHED_IDLE
   std::uint32_t cheapQueryMicros = 1000;  ///< cheap-query-us: HTTP-thread runs (0: none)
   int retryAfterSeconds = 1;              ///< retry-after: Retry-After of a 503
-  int threads = 64;                       ///< threads: HTTP worker threads (one per connection)
+  int threads = 64;                       ///< threads: HTTP worker threads at most
   int keepAliveRequests = 1000;           ///< keep-alive-requests: requests per connection
+  int keepAliveTimeoutMs = 5000;          ///< keep-alive-timeout-ms: idle connection closed
+  int headerTimeoutMs = 10000;            ///< header-timeout-ms: a request head, then 408
+  int readTimeoutMs = 5000;               ///< read-timeout-ms: one wait for body bytes
+  int bodyTimeoutMs = 60000;              ///< body-timeout-ms: a whole body, then 408
+  std::size_t maxHeaderBytes = 65536;     ///< max-header-bytes: a larger head gets 431
+  int maxConnectionsPerClient = 256;      ///< max-connections-per-client (0: no cap)
   std::string corsOrigin;                 ///< cors-origin: Access-Control-Allow-Origin (off)
   std::string loadDir;                    ///< load-dir: folder LOAD <file:...> may read (off)
   int groupCommitMaxBatch = 64;           ///< group-commit-batch: writes sharing a commit

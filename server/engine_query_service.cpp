@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // QueryService over the query engine: the form from the parser, the answer from QueryEngine.
 #include "query/engine.h"
-#include "query/eval/context.h"
 #include "query/parse/parser.h"
 #include "server/query_service.h"
 
@@ -28,11 +27,7 @@ class EnginePreparedQuery final : public PreparedQuery {
     o.cancel = limits.cancel;
     query::results::TableBuilder unused;
     query::WriterSink sink(rows ? *rows : unused, triples ? *triples : TripleSink{});
-    try {
-      engine_.execute(snapshot, text_, o, sink);
-    } catch (const query::eval::DeadlineExceeded&) {
-      throw QueryTimeout();
-    }
+    engine_.execute(snapshot, text_, o, sink);
   }
 
   std::string explain(const storage::Snapshot& snapshot) override {

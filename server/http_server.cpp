@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Route registration and the translation between httplib's request/response and ours.
+// Route registration, the connection front end, and the translation between httplib's
+// request/response and ours.
 #include "server/http_server.h"
 
 #include "server/console_routes.h"
@@ -10,7 +11,6 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
-#include <pthread.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <unistd.h>
@@ -21,33 +21,35 @@
 #include <chrono>
 #include <cstring>
 
+#include "server/detail/connection_hub.h"
 #include "server/log.h"
 
 namespace rkg::server {
 namespace {
 
-/// One connection's socket as httplib sees it, without the two polls httplib makes before
-/// every send and every receive: receives block (SO_RCVTIMEO slices, so that a stopping server
-/// is noticed), and what httplib writes for a response is gathered and sent once the response
-/// is complete, so a small reply is one send() of headers and body together (one segment,
-/// one wake-up of the client). Pending output also goes out before any receive (a 100
-/// Continue must reach the client before it sends the body) and when it passes kFlushBytes.
+using Clock = std::chrono::steady_clock;
+
+/// One request's view of its connection's socket, as httplib reads and writes it: the bytes
+/// the front end read come first, then blocking receives (SO_RCVTIMEO slices) until the read
+/// timeout, or the body deadline, passes. What httplib writes for a response is gathered and
+/// sent once the response is complete, so a small reply is one send() of headers and body
+/// (one segment, one wake-up of the client). Pending output also goes out before any receive
+/// (a 100 Continue must reach the client before it sends the body) and past kFlushBytes.
 class ConnectionStream final : public httplib::Stream {
  public:
   static constexpr std::size_t kFlushBytes = 64u << 10;
-  /// The receive timeout of one blocking recv(): how soon a stopping server is noticed.
+  /// The receive timeout of one blocking recv().
   static constexpr std::chrono::milliseconds kSlice{200};
 
-  ConnectionStream(int fd, std::chrono::milliseconds readTimeout,
-                   const std::atomic<socket_t>& listening)
-      : fd_(fd), readTimeout_(readTimeout), listening_(listening) {}
-
-  /// Waits until a request's first bytes arrive: false when the client closed the connection,
-  /// `idle` passed or the server stops.
-  bool waitForRequest(std::chrono::milliseconds idle) {
-    if (begin_ < end_) return true;
-    return fill(idle, true) > 0;
+  /// `readTimeout` bounds each wait for bytes, `bodyDeadline` all of them.
+  ConnectionStream(detail::Connection& conn, std::chrono::milliseconds readTimeout,
+                   Clock::time_point bodyDeadline)
+      : conn_(conn), readTimeout_(readTimeout), bodyDeadline_(bodyDeadline) {
+    in_.swap(conn_.input);
   }
+  /// Puts the bytes read beyond this request back for the next one.
+  ~ConnectionStream() override { conn_.input = in_.substr(begin_); }
+
   /// Sends what is pending; false when the client is gone.
   bool flush() {
     if (pending_.empty() || failed_) return !failed_;
@@ -55,24 +57,24 @@ class ConnectionStream final : public httplib::Stream {
     pending_.clear();
     return ok;
   }
+  /// True when a read failed because the body deadline passed.
+  bool bodyTimedOut() const { return bodyTimedOut_; }
+  /// When the request's head had arrived whole.
+  Clock::time_point received() const { return conn_.headAt; }
 
   bool is_readable() const override {
-    if (begin_ < end_) return true;
-    pollfd p{fd_, POLLIN, 0};
+    if (begin_ < in_.size()) return true;
+    pollfd p{conn_.fd, POLLIN, 0};
     return ::poll(&p, 1, static_cast<int>(readTimeout_.count())) > 0;
   }
   bool is_writable() const override { return !failed_; }
   ssize_t read(char* ptr, size_t size) override {
-    if (size == 1 && begin_ < end_) {  // httplib reads the request line and headers bytewise
-      *ptr = in_[begin_++];
-      return 1;
-    }
-    if (begin_ == end_) {
-      ssize_t n = fill(readTimeout_, false);
+    if (begin_ == in_.size()) {
+      ssize_t n = fill();
       if (n <= 0) return n;  // 0: the client closed its side, as recv() says it
     }
-    std::size_t n = std::min(size, end_ - begin_);
-    std::memcpy(ptr, in_ + begin_, n);
+    std::size_t n = std::min(size, in_.size() - begin_);
+    std::memcpy(ptr, in_.data() + begin_, n);
     begin_ += n;
     return static_cast<ssize_t>(n);
   }
@@ -99,25 +101,28 @@ class ConnectionStream final : public httplib::Stream {
     ip = localIp_;
     port = localPort_;
   }
-  socket_t socket() const override { return fd_; }
+  socket_t socket() const override { return conn_.fd; }
 
  private:
-  /// Reads into the buffer, waiting up to `timeout` (and, with `stopWatch`, giving up when
-  /// the server stops). Pending output is sent first. Returns bytes read, 0 at the end.
-  ssize_t fill(std::chrono::milliseconds timeout, bool stopWatch) {
+  /// Reads into the buffer, waiting up to the read timeout (and no later than the body
+  /// deadline). Pending output is sent first. Returns bytes read, 0 at the end.
+  ssize_t fill() {
     if (!flush()) return -1;
-    begin_ = end_ = 0;
-    auto deadline = std::chrono::steady_clock::now() + timeout;
+    in_.resize(16384);
+    begin_ = 0;
+    auto deadline = std::min(Clock::now() + readTimeout_, bodyDeadline_);
     for (;;) {
-      ssize_t n = ::recv(fd_, in_, sizeof in_, 0);
+      ssize_t n = ::recv(conn_.fd, in_.data(), in_.size(), 0);
       if (n >= 0) {
-        end_ = static_cast<std::size_t>(n);
+        in_.resize(static_cast<std::size_t>(n));
         return n;
       }
       if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
-      if (std::chrono::steady_clock::now() >= deadline) return -1;
-      if (stopWatch && listening_ == INVALID_SOCKET) return -1;
+      if ((errno != EAGAIN && errno != EWOULDBLOCK) || Clock::now() >= deadline) {
+        bodyTimedOut_ = Clock::now() >= bodyDeadline_;
+        in_.clear();
+        return -1;
+      }
     }
   }
   bool sendAll(const char* data, std::size_t size) {
@@ -129,7 +134,7 @@ class ConnectionStream final : public httplib::Stream {
       msghdr msg{};
       msg.msg_iov = parts;
       msg.msg_iovlen = static_cast<std::size_t>(count);
-      ssize_t n = ::sendmsg(fd_, &msg, MSG_NOSIGNAL);
+      ssize_t n = ::sendmsg(conn_.fd, &msg, MSG_NOSIGNAL);
       if (n < 0) {
         if (errno == EINTR) continue;
         failed_ = true;  // gone, or the send timeout passed
@@ -154,7 +159,7 @@ class ConnectionStream final : public httplib::Stream {
     socklen_t len = sizeof addr;
     ip.clear();
     port = 0;
-    if (query(fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0) return;
+    if (query(conn_.fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) return;
     char buf[INET6_ADDRSTRLEN] = {};
     if (addr.ss_family == AF_INET) {
       auto* a = reinterpret_cast<sockaddr_in*>(&addr);
@@ -168,26 +173,79 @@ class ConnectionStream final : public httplib::Stream {
     ip = buf;
   }
 
-  const int fd_;
+  detail::Connection& conn_;
   const std::chrono::milliseconds readTimeout_;
-  const std::atomic<socket_t>& listening_;
-  char in_[16384];
-  std::size_t begin_ = 0, end_ = 0;
+  const Clock::time_point bodyDeadline_;
+  std::string in_;
+  std::size_t begin_ = 0;
   std::string pending_;
   bool failed_ = false;
+  bool bodyTimedOut_ = false;
   mutable std::string remoteIp_, localIp_;
   mutable int remotePort_ = -1, localPort_ = -1;
 };
 
-/// The connection being served on this thread: a streamed reply sends each chunk at once
-/// (Server-Sent Events must not wait in the gathered output).
+/// The request being served on this thread: a streamed reply sends each chunk at once
+/// (Server-Sent Events must not wait in the gathered output), and a body reader tells a
+/// body timeout from a malformed body.
 thread_local ConnectionStream* currentConnection = nullptr;
 
-/// httplib's server with its connection loop replaced (httplib's own polls the socket before
-/// every send and receive, sends headers and body apart, and asks for both addresses on
-/// every request); parsing, routing and response writing stay httplib's.
+detail::HubOptions hubOptions(const ServerConfig& c) {
+  detail::HubOptions o;
+  o.idleTimeout = std::chrono::milliseconds(c.keepAliveTimeoutMs);
+  o.headerTimeout = std::chrono::milliseconds(c.headerTimeoutMs);
+  o.maxHeaderBytes = c.maxHeaderBytes;
+  o.maxBodyBytes = c.maxBodyBytes;
+  o.maxPerClient = c.maxConnectionsPerClient;
+  o.maxWorkers = c.threads;
+  return o;
+}
+
+/// httplib's server with its connection handling replaced: accepted sockets go to the
+/// connection hub (epoll; no thread per idle connection), which hands a connection to a
+/// worker once a request head has arrived; the worker runs httplib's parsing, routing and
+/// response writing for that request.
 class Server final : public httplib::Server {
+ public:
+  explicit Server(const ServerConfig& config)
+      : config_(config),
+        hub_(hubOptions(config), [this](detail::Connection& c) { return serve(c); }) {
+    // httplib's accept loop runs our process_and_close_socket() for each socket through
+    // this queue; it only hands the socket to the hub, so it runs inline.
+    new_task_queue = [this] { return new HubQueue(hub_); };
+  }
+  detail::ConnectionHub& hub() { return hub_; }
+
+  bool serveBytes(int fd, std::string bytes) {
+    detail::Connection conn;
+    conn.fd = fd;
+    conn.peer = "local";
+    conn.input = std::move(bytes);
+    bool any = false;
+    while (detail::headLength(conn.input) > 0) {
+      any = true;
+      detail::HeadCheck check = hub_.prepareHead(conn);
+      if (check.status != 0) {
+        const std::string reply = detail::refusal(check.status, check.message);
+        [[maybe_unused]] ssize_t n = ::send(fd, reply.data(), reply.size(), MSG_NOSIGNAL);
+        break;
+      }
+      if (!serve(conn)) break;
+    }
+    return any;
+  }
+
  private:
+  class HubQueue final : public httplib::TaskQueue {
+   public:
+    explicit HubQueue(detail::ConnectionHub& hub) : hub_(hub) {}
+    void enqueue(std::function<void()> fn) override { fn(); }
+    void shutdown() override { hub_.stop(); }
+
+   private:
+    detail::ConnectionHub& hub_;
+  };
+
   bool process_and_close_socket(socket_t sock) override {
     int one = 1;
     setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -196,25 +254,25 @@ class Server final : public httplib::Server {
     setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &slice, sizeof slice);
     timeval sendTimeout{write_timeout_sec_, static_cast<suseconds_t>(write_timeout_usec_)};
     setsockopt(sock, SOL_SOCKET, SO_SNDTIMEO, &sendTimeout, sizeof sendTimeout);
-    auto readTimeout =
-        std::chrono::milliseconds(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000);
-    bool ret = false;
-    {
-      ConnectionStream stream(sock, readTimeout, svr_sock_);
-      currentConnection = &stream;
-      auto idle = std::chrono::milliseconds(keep_alive_timeout_sec_ * 1000);
-      for (std::size_t left = keep_alive_max_count_;
-           left > 0 && svr_sock_ != INVALID_SOCKET && stream.waitForRequest(idle); --left) {
-        bool closed = false;
-        ret = process_request(stream, left == 1, closed, nullptr);
-        if (!stream.flush() || !ret || closed) break;
-      }
-      currentConnection = nullptr;
-    }
-    ::shutdown(sock, SHUT_RDWR);
-    ::close(sock);
-    return ret;
+    hub_.adopt(sock);
+    return true;
   }
+
+  /// One request on a worker thread; true keeps the connection open.
+  bool serve(detail::Connection& conn) {
+    const bool last =
+        ++conn.requests >= static_cast<std::uint64_t>(config_.keepAliveRequests) || hub_.stopping();
+    ConnectionStream stream(conn, std::chrono::milliseconds(config_.readTimeoutMs),
+                            Clock::now() + std::chrono::milliseconds(config_.bodyTimeoutMs));
+    currentConnection = &stream;
+    bool closed = false;
+    bool ok = process_request(stream, last, closed, nullptr);
+    currentConnection = nullptr;
+    return stream.flush() && ok && !closed && !last;
+  }
+
+  const ServerConfig& config_;
+  detail::ConnectionHub hub_;
 };
 
 HttpRequest toRequest(const httplib::Request& req) {
@@ -243,7 +301,9 @@ void apply(Reply reply, httplib::Response& res) {
           return sink.write(c.data(), c.size()) &&
                  (currentConnection == nullptr || currentConnection->flush());
         });
-      } catch (const std::exception& e) {  // headers are gone: all we can do is cut the body
+      } catch (const std::exception& e) {
+        // The headers are gone: the answer ends without its final chunk and the connection
+        // closes, which the client sees as an incomplete answer.
         log(LogLevel::Warn, std::string("response cut: ") + e.what());
         return false;
       }
@@ -253,6 +313,37 @@ void apply(Reply reply, httplib::Response& res) {
   } else if (!reply.contentType.empty()) {
     res.set_content(std::move(reply.body), reply.contentType.c_str());
   }
+}
+
+/// A route with a request body. The body is read through a content reader because httplib's
+/// own reading caps form-encoded bodies at 8 KiB (a constant compiled into Debian's library)
+/// whatever the payload limit; a content reader obeys the payload limit, max-body-bytes.
+template <class Route>
+httplib::Server::HandlerWithContentReader withBody(Route route) {
+  return [route](const httplib::Request& req, httplib::Response& res,
+                 const httplib::ContentReader& content) {
+    HttpRequest r = toRequest(req);
+    auto append = [&r](const char* data, size_t n) {
+      r.body.append(data, n);
+      return true;
+    };
+    // A multipart body (the Graph Store's multipart POST) is read and dropped: no route takes
+    // one, and each answers its Content-Type with 415.
+    const bool read = req.is_multipart_form_data()
+                          ? content([](const httplib::MultipartFormData&) { return true; },
+                                    [](const char*, size_t) { return true; })
+                          : content(append);
+    if (!read) {
+      const bool late = currentConnection != nullptr && currentConnection->bodyTimedOut();
+      apply(late ? errorReply(408, "the request body did not arrive within body-timeout-ms")
+            : res.status == 413 ? errorReply(413, "the request body is too large (max-body-bytes)")
+                                : errorReply(400, "the request body could not be read"),
+            res);
+      res.set_header("Connection", "close");  // the rest of the body is not read
+      return;
+    }
+    apply(route(r), res);
+  };
 }
 
 /// Debian's cpp-httplib 0.11 listens with a backlog of 5, so a burst of new connections is
@@ -273,42 +364,18 @@ void raiseListenBacklog(int port) {
   }
 }
 
-/// httplib's pool with its threads named (per-thread CPU figures then say which are HTTP's).
-class NamedThreadPool final : public httplib::TaskQueue {
- public:
-  explicit NamedThreadPool(size_t n) : pool_(n) {}
-  void enqueue(std::function<void()> fn) override {
-    pool_.enqueue([fn = std::move(fn)] {
-      thread_local bool named = false;
-      if (!named) {
-        pthread_setname_np(pthread_self(), "rkg-http");
-        named = true;
-      }
-      fn();
-    });
-  }
-  void shutdown() override { pool_.shutdown(); }
-
- private:
-  httplib::ThreadPool pool_;
-};
-
 }  // namespace
 
 HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
-    : config_(config), endpoint_(endpoint), http_(std::make_unique<Server>()) {
+    : config_(config), endpoint_(endpoint), http_(std::make_unique<Server>(config)) {
   auto& s = *http_;
-  int threads = config_.threads;
-  s.new_task_queue = [threads] { return new NamedThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(config_.maxBodyBytes);
-  // cpp-httplib closes a keep-alive connection after 5 requests by default: a client then
-  // pays a new TCP handshake (and a hand-over to another worker thread) every fifth request.
-  s.set_keep_alive_max_count(static_cast<size_t>(config_.keepAliveRequests));
   s.set_socket_options([](socket_t sock) {
     int one = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   });
+  // A handler that throws answers with the mapped status and never takes the server down.
   s.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
         Reply r = errorReply(ep);
@@ -343,22 +410,25 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
       res.set_header("Access-Control-Max-Age", "600");
     });
   }
-  auto sparql = [this](const httplib::Request& req, httplib::Response& res) {
-    apply(endpoint_.sparql(toRequest(req)), res);
+  auto sparql = [this](const HttpRequest& r) {
+    return endpoint_.sparql(r, currentConnection ? currentConnection->received() : Clock::now());
   };
-  auto data = [this](const httplib::Request& req, httplib::Response& res) {
-    apply(endpoint_.graphStore(toRequest(req)), res);
+  auto data = [this](const HttpRequest& r) { return endpoint_.graphStore(r); };
+  auto noBody = [](auto route) {
+    return [route](const httplib::Request& req, httplib::Response& res) {
+      apply(route(toRequest(req)), res);
+    };
   };
-  s.Get("/sparql", sparql)
-      .Post("/sparql", sparql)
-      .Put("/sparql", sparql)
-      .Delete("/sparql", sparql)
-      .Patch("/sparql", sparql);
-  s.Get("/data", data)
-      .Put("/data", data)
-      .Post("/data", data)
-      .Delete("/data", data)
-      .Patch("/data", data);
+  s.Get("/sparql", noBody(sparql))
+      .Post("/sparql", withBody(sparql))
+      .Put("/sparql", withBody(sparql))
+      .Delete("/sparql", withBody(sparql))
+      .Patch("/sparql", withBody(sparql));
+  s.Get("/data", noBody(data))
+      .Put("/data", withBody(data))
+      .Post("/data", withBody(data))
+      .Delete("/data", withBody(data))
+      .Patch("/data", withBody(data));
   s.Get("/health", [this](const httplib::Request&, httplib::Response& res) {
     apply(endpoint_.health(), res);
   });
@@ -376,9 +446,7 @@ HttpServer::~HttpServer() = default;
 
 void HttpServer::mountTasks(TaskRoutes& tasks) {
   auto& s = *http_;
-  s.Post("/tasks", [&tasks](const httplib::Request& req, httplib::Response& res) {
-    apply(tasks.submit(toRequest(req)), res);
-  });
+  s.Post("/tasks", withBody([&tasks](const HttpRequest& r) { return tasks.submit(r); }));
   s.Get("/tasks",
         [&tasks](const httplib::Request&, httplib::Response& res) { apply(tasks.list(), res); });
   s.Get(R"(/tasks/([^/]+))", [&tasks](const httplib::Request& req, httplib::Response& res) {
@@ -390,6 +458,44 @@ void HttpServer::mountTasks(TaskRoutes& tasks) {
   s.Get(R"(/tasks/([^/]+)/events)", [&tasks](const httplib::Request& req, httplib::Response& res) {
     apply(tasks.events(req.matches[1].str()), res);
   });
+}
+
+void HttpServer::addMetrics(Metrics& metrics) {
+  detail::ConnectionHub& hub = static_cast<Server&>(*http_).hub();
+  using Stats = detail::ConnectionHub::Stats;
+  auto gauge = [&](const char* family, const char* help, std::uint64_t Stats::*field,
+                   bool counter = false) {
+    auto read = [&hub, field] { return static_cast<double>(hub.stats().*field); };
+    if (counter)
+      metrics.addCounter(family, help, read);
+    else
+      metrics.addGauge(family, help, read);
+  };
+  gauge("rkg_http_connections", "Open client connections.", &Stats::open);
+  gauge("rkg_http_connections_waiting",
+        "Connections waiting in epoll (idle, or their request head still arriving).",
+        &Stats::waiting);
+  gauge("rkg_http_workers", "HTTP worker threads.", &Stats::workers);
+  gauge("rkg_http_workers_busy", "HTTP worker threads serving a request.", &Stats::busy);
+  gauge("rkg_http_connections_accepted_total", "Connections accepted.", &Stats::accepted, true);
+  gauge("rkg_http_idle_closed_total", "Connections closed by keep-alive-timeout-ms.",
+        &Stats::idleClosed, true);
+  gauge("rkg_http_head_timeouts_total", "408s: a request head missed header-timeout-ms.",
+        &Stats::headTimeouts, true);
+  gauge("rkg_http_refused_heads_total",
+        "Request heads refused before any body was read (bad or too large Content-Length, "
+        "head too large).",
+        &Stats::refusedHeads, true);
+  gauge("rkg_http_evicted_total",
+        "Idle connections closed to make room for a new one of the same client address.",
+        &Stats::evicted, true);
+  gauge("rkg_http_refused_client_total",
+        "503s: a client address had max-connections-per-client busy connections.",
+        &Stats::refusedClient, true);
+}
+
+bool HttpServer::serveBytes(int fd, std::string bytes) {
+  return static_cast<Server&>(*http_).serveBytes(fd, std::move(bytes));
 }
 
 bool HttpServer::bind() {

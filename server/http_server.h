@@ -7,6 +7,7 @@
 
 #include "server/config.h"
 #include "server/endpoint.h"
+#include "server/metrics.h"
 
 namespace httplib {
 class Server;
@@ -16,9 +17,11 @@ namespace rkg::server {
 
 class TaskRoutes;
 
-/// Listens on config.bind:config.port and answers every request through `endpoint`. Sets
-/// TCP_NODELAY on every connection and always installs an exception handler, so a throwing
-/// handler answers 500 and never takes the process down.
+/// Listens on config.bind:config.port and answers every request through `endpoint`. Accepted
+/// connections wait in an epoll front end (server/detail/connection_hub.h) until a request
+/// head has arrived whole; only then does a worker thread take them, so idle and slow
+/// connections hold no thread. Always installs an exception handler, so a throwing handler
+/// answers with the mapped status and never takes the process down.
 class HttpServer {
  public:
   HttpServer(const ServerConfig& config, Endpoint& endpoint);
@@ -32,6 +35,13 @@ class HttpServer {
   void stop();
   /// Adds the /tasks routes (call before listen()).
   void mountTasks(TaskRoutes& tasks);
+  /// Registers the connection figures (open, waiting, workers, closed by timeouts) in
+  /// `metrics`; this server must outlive its use.
+  void addMetrics(Metrics& metrics);
+  /// Serves the requests in `bytes` as if a client had sent them on the connected socket
+  /// `fd`, answering onto `fd`: the front end's head checks, then httplib's parsing and
+  /// routing, without a listener (for fuzzing). False when `bytes` hold no request head.
+  bool serveBytes(int fd, std::string bytes);
 
  private:
   const ServerConfig& config_;

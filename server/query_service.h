@@ -8,7 +8,6 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "query/results/writer.h"
@@ -33,18 +32,6 @@ struct QueryLimits {
   const std::atomic<bool>* cancel = nullptr;
 };
 
-/// The query ran past its deadline (HTTP 504).
-class QueryTimeout : public std::runtime_error {
- public:
-  QueryTimeout() : std::runtime_error("the query ran past its deadline") {}
-};
-
-/// A feature the server cannot run (HTTP 501).
-class NotImplemented : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// A parsed query ready to run on a snapshot.
 class PreparedQuery {
  public:
@@ -57,8 +44,8 @@ class PreparedQuery {
   virtual std::string explain(const storage::Snapshot& snapshot) = 0;
 };
 
-/// Turns protocol query requests into prepared queries. prepare() throws
-/// query::parse::ParseError for bad queries (HTTP 400).
+/// Turns protocol query requests into prepared queries. prepare() throws query::ParseError
+/// for bad queries (HTTP 400); run() throws query::DeadlineExceeded past the deadline.
 class QueryService {
  public:
   virtual ~QueryService() = default;
@@ -71,10 +58,6 @@ class QueryService {
     return prepare(request);
   }
 };
-
-/// The query service of a build without the query engine: it parses (so malformed queries
-/// still get 400 with the parser's position) and then answers 501.
-std::unique_ptr<QueryService> makeParseOnlyQueryService();
 
 /// The query service over query/engine.h (QueryEngine).
 std::unique_ptr<QueryService> makeEngineQueryService();

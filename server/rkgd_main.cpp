@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
     auto evaluator = rkg::query::update::makeEngineEvaluator();
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
+    server.addMetrics(metrics);
     // The executor ticks submitted tasks and writes their events into the same store.
     std::unique_ptr<rkg::executor::StoreEventWriter> events;
     std::unique_ptr<rkg::executor::robot::RobotSession> robot;

@@ -9,28 +9,29 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 
 namespace rkg::server::detail {
 
-/// Thrown in the producer when the consumer has gone (client disconnected).
-struct ChannelClosed {};
-
 /// One producer pushes chunks, one consumer pops them. push() blocks while more than
 /// `capacity` bytes wait, so a slow client slows the query instead of filling memory.
 class ChunkChannel {
  public:
+  using Clock = std::chrono::steady_clock;
   explicit ChunkChannel(std::size_t capacity = 1u << 20) : capacity_(capacity) {}
 
-  /// Producer: queues a chunk; throws ChannelClosed after close().
-  void push(std::string_view chunk) {
+  /// Producer: queues a chunk; false (the chunk dropped) after close(), when the producer
+  /// should stop: `cancelled()` is set then, which the query engine polls.
+  bool push(std::string_view chunk) {
     std::unique_lock lock(mu_);
     cv_.wait(lock, [&] { return closed_ || bytes_ < capacity_; });
-    if (closed_) throw ChannelClosed{};
+    if (closed_) return false;
     chunks_.emplace_back(chunk);
     bytes_ += chunk.size();
     if (waitingFor_ > 0 && bytes_ >= waitingFor_) cv_.notify_all();
+    return true;
   }
   /// Producer: no more chunks; `error` is the producer's failure, if any.
   void finish(std::exception_ptr error) {
@@ -42,17 +43,28 @@ class ChunkChannel {
   /// Consumer: waits until at least `bytes` are queued or the producer finished; after
   /// `patience`, one queued chunk is enough. Waiting for more than the first chunk lets a
   /// small answer go out whole, with its status, even when the producer flushes in pieces;
-  /// the patience bounds how long a slow large answer waits for its first bytes.
-  void waitForOutput(std::size_t bytes = 1,
+  /// the patience bounds how long a slow large answer waits for its first bytes. False when
+  /// `deadline` passed first.
+  bool waitForOutput(std::size_t bytes, std::optional<Clock::time_point> deadline,
                      std::chrono::milliseconds patience = std::chrono::milliseconds(50)) {
     std::unique_lock lock(mu_);
     waitingFor_ = bytes < 1 ? 1 : bytes;
-    if (!cv_.wait_for(lock, patience,
-                      [&] { return done_ || (!chunks_.empty() && bytes_ >= waitingFor_); })) {
+    auto until = Clock::now() + patience;
+    if (deadline && *deadline < until) until = *deadline;
+    bool ready = cv_.wait_until(
+        lock, until, [&] { return done_ || (!chunks_.empty() && bytes_ >= waitingFor_); });
+    if (!ready) {
       waitingFor_ = 1;
-      cv_.wait(lock, [&] { return done_ || !chunks_.empty(); });
+      auto any = [&] { return done_ || !chunks_.empty(); };
+      if (deadline) {
+        ready = cv_.wait_until(lock, *deadline, any);
+      } else {
+        cv_.wait(lock, any);
+        ready = true;
+      }
     }
     waitingFor_ = 0;
+    return ready;
   }
   /// True when the producer finished (and so everything it made is queued).
   bool done() const {
@@ -63,18 +75,26 @@ class ChunkChannel {
     std::lock_guard lock(mu_);
     return error_;
   }
-  /// Consumer: the next chunk, waiting for it; false at the end.
-  bool pop(std::string& out) {
+  enum class Pop { Chunk, End, Late };
+  /// Consumer: the next chunk, waiting for it until `deadline` (Late: none came by then);
+  /// End once the producer finished and everything was popped.
+  Pop pop(std::string& out, std::optional<Clock::time_point> deadline = std::nullopt) {
     std::unique_lock lock(mu_);
     waitingFor_ = 1;
-    cv_.wait(lock, [&] { return done_ || !chunks_.empty(); });
+    auto ready = [&] { return done_ || !chunks_.empty(); };
+    bool arrived = true;
+    if (deadline)
+      arrived = cv_.wait_until(lock, *deadline, ready);
+    else
+      cv_.wait(lock, ready);
     waitingFor_ = 0;
-    if (chunks_.empty()) return false;
+    if (!arrived) return Pop::Late;
+    if (chunks_.empty()) return Pop::End;
     out = std::move(chunks_.front());
     chunks_.pop_front();
     bytes_ -= out.size();
     cv_.notify_all();
-    return true;
+    return Pop::Chunk;
   }
   /// Consumer: everything queued, concatenated (after done()).
   std::string drain() {

@@ -5,10 +5,6 @@
 #pragma once
 
 #include <pthread.h>
-#include <sched.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -21,15 +17,12 @@
 namespace rkg::server::detail {
 
 /// Runs tasks on threads that it starts on demand (up to `maxThreads`) and keeps idle for the
-/// next task; tasks beyond wait in order. Each thread lowers its priority once: SCHED_IDLE
-/// (it runs only when no normal thread wants the CPU, and a waking writer or HTTP thread
-/// preempts it at once, where a nice 19 thread keeps the CPU for the rest of its slice), and
-/// the idle I/O class; `nice` as well, and alone where SCHED_IDLE is refused. A task must not
-/// throw.
+/// next task; tasks beyond wait in order. Each thread first runs `onStart` (rkgd puts it in
+/// the query class there: server/thread_policy.h). A task must not throw.
 class QueryPool {
  public:
-  QueryPool(int maxThreads, int nice, bool idlePolicy = true)
-      : maxThreads_(maxThreads < 1 ? 1 : maxThreads), nice_(nice), idlePolicy_(idlePolicy) {}
+  explicit QueryPool(int maxThreads, std::function<void()> onStart = {})
+      : maxThreads_(maxThreads < 1 ? 1 : maxThreads), onStart_(std::move(onStart)) {}
   ~QueryPool() {
     {
       std::lock_guard lock(mu_);
@@ -72,14 +65,7 @@ class QueryPool {
  private:
   void loop() {
     pthread_setname_np(pthread_self(), "rkg-query");
-    setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice_);
-    if (idlePolicy_) {
-      sched_param none{};
-      pthread_setschedparam(pthread_self(), SCHED_IDLE, &none);
-      // ioprio_set(IOPRIO_WHO_PROCESS, this thread, IOPRIO_CLASS_IDLE): no glibc wrapper.
-      constexpr int kWhoProcess = 1, kClassIdle = 3, kClassShift = 13;
-      syscall(SYS_ioprio_set, kWhoProcess, 0, kClassIdle << kClassShift);
-    }
+    if (onStart_) onStart_();
     std::unique_lock lock(mu_);
     for (;;) {
       ++idle_;
@@ -95,8 +81,7 @@ class QueryPool {
   }
 
   const int maxThreads_;
-  const int nice_;
-  const bool idlePolicy_;
+  const std::function<void()> onStart_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::function<void()>> tasks_;

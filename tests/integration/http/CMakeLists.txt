@@ -2,7 +2,7 @@
 # HTTP tests: each script starts a real rkgd on a free loopback port and drives it with
 # Python's urllib (curl is not guaranteed to be installed).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(t graph_store sparql_protocol security limits concurrency lifecycle tasks connection)
+foreach(t graph_store sparql_protocol security limits concurrency lifecycle tasks connection idle_connections)
   add_test(NAME integration.http.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
   set_tests_properties(integration.http.${t} PROPERTIES

@@ -82,7 +82,7 @@ class SparqlProtocol(RkgdTest):
         self.assertEqual(r.text, "s\r\nhttp://example.org/c\r\n")
         before = s.query("SELECT (COUNT(*) AS ?n) { ?s ?p ?o }", "text/csv").text
         r = s.update("INSERT DATA { <http://z> <http://z> 1 } ; DROP GRAPH <http://example.org/missing>")
-        self.assertError(r, 400)
+        self.assertError(r, 500)  # an execution error; the Protocol keeps 400 for malformed requests
         self.assertEqual(s.query("SELECT (COUNT(*) AS ?n) { ?s ?p ?o }", "text/csv").text, before)
         self.assertStatus(s.update("DROP SILENT GRAPH <http://example.org/missing> ; CLEAR GRAPH <http://example.org/g2>"), 200)
         self.assertEqual(self.names(**{"union-default-graph": "true"}), ["Alice", "Bob", "Carol"])

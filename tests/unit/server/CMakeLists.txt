@@ -6,6 +6,8 @@ add_executable(rkg_server_tests
   endpoint_test.cpp
   query_pool_test.cpp
   connection_hub_test.cpp
+  error_mapping_test.cpp
+  negotiation_test.cpp
 )
 target_link_libraries(rkg_server_tests PRIVATE rkg_server GTest::gtest_main)
 gtest_discover_tests(rkg_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)

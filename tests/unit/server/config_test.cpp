@@ -156,6 +156,25 @@ TEST(Config, RobotAndKnowledgeBaseOptionsAreKeysAndFlags) {
   EXPECT_THROW(parseCommandLine({"--scene"}), ConfigError);
 }
 
+TEST(Config, ConnectionLimitsAreKeysAndFlags) {
+  ServerConfig d;
+  EXPECT_EQ(d.keepAliveTimeoutMs, 5000);
+  EXPECT_EQ(d.maxConnectionsPerClient, 256);
+  ServerConfig c =
+      parseCommandLine({"--keep-alive-timeout-ms", "300", "--header-timeout-ms", "400",
+                        "--read-timeout-ms", "500", "--body-timeout-ms", "600",
+                        "--max-header-bytes", "8192", "--max-connections-per-client", "0"})
+          .config;
+  EXPECT_EQ(c.keepAliveTimeoutMs, 300);
+  EXPECT_EQ(c.headerTimeoutMs, 400);
+  EXPECT_EQ(c.readTimeoutMs, 500);
+  EXPECT_EQ(c.bodyTimeoutMs, 600);
+  EXPECT_EQ(c.maxHeaderBytes, 8192u);
+  EXPECT_EQ(c.maxConnectionsPerClient, 0);
+  EXPECT_THROW(parseCommandLine({"--header-timeout-ms", "0"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--max-header-bytes", "10"}), ConfigError);
+}
+
 TEST(Config, UsageListsEveryKeyAsAFlag) {
   const std::string text = usage();
   for (const char* flag : {"--db",
@@ -171,6 +190,12 @@ TEST(Config, UsageListsEveryKeyAsAFlag) {
                            "--retry-after",
                            "--threads",
                            "--keep-alive-requests",
+                           "--keep-alive-timeout-ms",
+                           "--header-timeout-ms",
+                           "--read-timeout-ms",
+                           "--body-timeout-ms",
+                           "--max-header-bytes",
+                           "--max-connections-per-client",
                            "--cors-origin",
                            "--load-dir",
                            "--group-commit-batch",

@@ -145,6 +145,12 @@ TEST_F(EndpointTest, WritesNeedATokenWhenConfigured) {
   EXPECT_EQ(none.headers[0].first, "WWW-Authenticate");
   EXPECT_EQ(update("CLEAR ALL", {{"authorization", "Bearer wrong"}}).status, 403);
   EXPECT_EQ(update("CLEAR ALL", {{"authorization", "Bearer s3cret"}}).status, 200);
+  // Digests of equal length are compared: neither a prefix nor a longer token passes.
+  EXPECT_EQ(update("CLEAR ALL", {{"authorization", "Bearer s3cre"}}).status, 403)
+      << "a prefix of a token";
+  EXPECT_EQ(update("CLEAR ALL", {{"authorization", "Bearer s3cret2"}}).status, 403);
+  rebuild({"s3cret", "other"});
+  EXPECT_EQ(update("CLEAR ALL", {{"authorization", "Bearer other"}}).status, 200);
   EXPECT_EQ(data("GET", "default").status, 200) << "reads need no token";
   EXPECT_EQ(select("ASK%7B%7D").status, 200);
 }
@@ -255,7 +261,7 @@ TEST_F(EndpointTest, ErrorsCarryTheParserPosition) {
   Reply u = update("INSERT DATA {\n <http://a> <http://p> }");
   EXPECT_EQ(u.status, 400);
   EXPECT_NE(u.body.find("line 2"), std::string::npos) << u.body;
-  EXPECT_EQ(update("DROP GRAPH <http://missing>").status, 400);
+  EXPECT_EQ(update("DROP GRAPH <http://missing>").status, 500) << "an execution error";
   EXPECT_EQ(update("LOAD <http://example.org/x.ttl>").status, 403);
 }
 

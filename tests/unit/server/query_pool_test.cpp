@@ -17,7 +17,7 @@ using rkg::server::detail::QueryPool;
 namespace {
 
 TEST(QueryPool, RunsHereOnTheCallingThreadWhenASlotIsFree) {
-  QueryPool pool(2, 19);
+  QueryPool pool(2);
   std::thread::id ranOn;
   EXPECT_TRUE(pool.tryRunHere(1, [&] { ranOn = std::this_thread::get_id(); }));
   EXPECT_EQ(ranOn, std::this_thread::get_id());
@@ -29,7 +29,7 @@ TEST(QueryPool, RunsHereWhileEveryPoolThreadIsBusyAndTasksWait) {
   std::promise<void> started, release;
   std::shared_future<void> go = release.get_future().share();
   std::atomic<bool> queuedRan{false};
-  QueryPool pool(1, 19);
+  QueryPool pool(1);
   pool.post([&] {
     started.set_value();
     go.wait();
@@ -47,7 +47,7 @@ TEST(QueryPool, RunsHereWhileEveryPoolThreadIsBusyAndTasksWait) {
 TEST(QueryPool, AtMostMaxHereRunOnCallersThreads) {
   std::promise<void> started, release;
   std::shared_future<void> go = release.get_future().share();
-  QueryPool pool(4, 19);
+  QueryPool pool(4);
   std::thread caller([&] {
     EXPECT_TRUE(pool.tryRunHere(1, [&] {
       started.set_value();
