@@ -11,10 +11,17 @@
 #ifdef RKG_WITH_KORTEX
 #include "drivers/kortex/kortex_driver.h"
 #endif
+#ifdef RKG_WITH_MUJOCO_DRIVER
+#include "drivers/mujoco/mujoco_workcell.h"
+#endif
 
 namespace rkg::drivers {
 
 namespace {
+
+/// MuJoCo becomes the default driver once it runs the scenarios (issue 14 point 6); until
+/// then it is chosen by name only.
+constexpr bool kMujocoIsDefault = false;
 
 #ifdef RKG_WITH_KORTEX
 /// No eye-in-hand camera driver exists in this tree for the real arm (the Gen3 vision
@@ -58,7 +65,18 @@ std::vector<DriverInfo> driverInfos() {
   std::vector<DriverInfo> out;
   out.push_back(
       {"kinematic", true, "the kinematic Gen3 simulator (drivers/sim: exact depth, rigid grasps)"});
-  out.push_back({"mujoco", false, "MuJoCo physics simulator: not built yet (drivers/mujoco)"});
+#ifdef RKG_WITH_MUJOCO_DRIVER
+  // Built; it runs where an offscreen EGL context can be made (its camera needs one).
+  const std::string why = mujoco::unavailableReason();
+  out.push_back({"mujoco", why.empty(),
+                 why.empty() ? "the MuJoCo physics simulator (drivers/mujoco: contact grasps, "
+                               "rendered camera; not yet the default)"
+                             : "the MuJoCo physics simulator: " + why});
+#else
+  out.push_back({"mujoco", false,
+                 "the MuJoCo physics simulator: not in this build (libmujoco-dev and EGL, "
+                 "RKG_WITH_MUJOCO)"});
+#endif
 #ifdef RKG_WITH_KORTEX
   out.push_back({"kortex", true, "the real Gen3 through the Kortex API (--robot-address IP)"});
 #else
@@ -73,7 +91,9 @@ bool driverAvailable(const std::string& name) {
   return false;
 }
 
-std::string defaultDriver() { return driverAvailable("mujoco") ? "mujoco" : "kinematic"; }
+std::string defaultDriver() {
+  return kMujocoIsDefault && driverAvailable("mujoco") ? "mujoco" : "kinematic";
+}
 
 std::string driverHelp() {
   std::string s;
@@ -101,6 +121,13 @@ std::unique_ptr<Workcell> openWorkcell(const WorkcellOptions& options) {
       throw DriverError(Fault::InvalidCommand, "the kinematic simulator needs a scene file");
     return std::make_unique<sim::KinematicWorkcell>(options.scene, options.seed, options.safety);
   }
+#ifdef RKG_WITH_MUJOCO_DRIVER
+  if (name == "mujoco") {
+    if (options.scene.empty())
+      throw DriverError(Fault::InvalidCommand, "the MuJoCo simulator needs a scene file");
+    return std::make_unique<mujoco::MujocoWorkcell>(options.scene, options.seed, options.safety);
+  }
+#endif
 #ifdef RKG_WITH_KORTEX
   if (name == "kortex") return std::make_unique<KortexWorkcell>(options);
 #endif

@@ -39,5 +39,6 @@ target_compile_definitions(rkgd PRIVATE RKG_ONTOLOGY_DIR="${PROJECT_SOURCE_DIR}/
 # The simulated (or real) robot behind the executor's action nodes.
 if(TARGET rkg_robot)
   target_link_libraries(rkg PRIVATE rkg_robot rkg_executor)
-  target_link_libraries(rkgd PRIVATE rkg_robot)
+  target_link_libraries(rkgd PRIVATE rkg_robot nlohmann_json::nlohmann_json)
+  target_sources(rkgd PRIVATE robot_routes.cpp)  # the /robot routes, over the RobotSession
 endif()

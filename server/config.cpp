@@ -53,7 +53,7 @@ std::string parseChoice(std::string_view key, const std::string& v,
 bool isBoolKey(std::string_view key) {
   return key == "read-only" || key == "union-default-graph" || key == "synchronous-full" ||
          key == "no-robot" || key == "query-nice-only" || key == "load-kb" || key == "no-kb" ||
-         key == "no-ontology";
+         key == "no-ontology" || key == "robot-test-hooks";
 }
 
 double parseSpeed(std::string_view key, const std::string& v) {
@@ -145,6 +145,14 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.simSpeed = parseSpeed(key, v);
   } else if (key == "no-robot") {
     c.noRobot = parseBool(key, v);
+  } else if (key == "sim") {
+    c.sim = parseChoice(key, v, {"kinematic", "mujoco"});
+  } else if (key == "robot") {
+    c.robot = parseChoice(key, v, {"sim", "kortex"});
+  } else if (key == "robot-address") {
+    c.robotAddress = v;
+  } else if (key == "robot-test-hooks") {
+    c.robotTestHooks = parseBool(key, v);
   } else if (key == "kb") {
     c.kbDir = v;
   } else if (key == "load-kb") {
@@ -297,6 +305,12 @@ Robot and task specification (the executor's):
                              the CPU allows). Behaviour-tree ticks follow the same clock
   --no-robot                 no robot action nodes (Servo, Approach, Grasp, Release, Retreat);
                              tasks tick in real time
+  --sim NAME                 the robot simulator: kinematic or mujoco (default: mujoco where
+                             its driver is built; this build's MuJoCo driver is not wired in
+                             yet, so the default is kinematic and --sim mujoco is refused)
+  --robot kortex             drive the real Gen3 through the Kortex API instead (a build with
+                             -DRKG_WITH_KORTEX=ON); --robot-address IP (default 192.168.1.10)
+  --robot-test-hooks         POST /robot/test/stall and /robot/test/fault (tests only)
   --kb DIR                   knowledge base loaded, when its graphs are absent, as the first
                              context-only task needs it (default ontology/kb of the source tree)
   --load-kb                  load it at start-up instead (still only when absent)

@@ -59,6 +59,10 @@ struct ServerConfig {
   std::string scenesDir;                   ///< scenes-dir: scene files
   double simSpeed = 1;                     ///< sim-speed: virtual seconds per wall second (0: max)
   bool noRobot = false;                    ///< no-robot: no robot action nodes, real-time ticks
+  std::string sim;                         ///< sim: robot simulator (empty: the drivers' default)
+  std::string robot;                       ///< robot: "kortex" drives the real arm instead
+  std::string robotAddress;                ///< robot-address: the real arm's address
+  bool robotTestHooks = false;             ///< robot-test-hooks: POST /robot/test/* (tests)
   std::string kbDir;                       ///< kb: the knowledge base loaded when first needed
   bool loadKb = false;                     ///< load-kb: load it at start-up instead
   bool noKb = false;                       ///< no-kb: no knowledge base, no specification

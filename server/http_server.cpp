@@ -4,6 +4,7 @@
 #include "server/http_server.h"
 
 #include "server/console_routes.h"
+#include "server/robot_routes.h"
 #include "server/task_routes.h"
 
 #include <arpa/inet.h>
@@ -496,6 +497,25 @@ void HttpServer::addMetrics(Metrics& metrics) {
 
 bool HttpServer::serveBytes(int fd, std::string bytes) {
   return static_cast<Server&>(*http_).serveBytes(fd, std::move(bytes));
+}
+
+void HttpServer::mountRobot(RobotRoutes& robot) {
+  auto& s = *http_;
+  s.Get("/robot",
+        [&robot](const httplib::Request&, httplib::Response& res) { apply(robot.state(), res); });
+  s.Post("/robot/stop", [&robot](const httplib::Request& req, httplib::Response& res) {
+    apply(robot.stop(toRequest(req)), res);
+  });
+  s.Post("/robot/reset", [&robot](const httplib::Request& req, httplib::Response& res) {
+    apply(robot.reset(toRequest(req)), res);
+  });
+  s.Get("/robot/camera.jpg",
+        [&robot](const httplib::Request&, httplib::Response& res) { apply(robot.camera(), res); });
+  s.Get("/robot/servo",
+        [&robot](const httplib::Request&, httplib::Response& res) { apply(robot.servo(), res); });
+  s.Post(R"(/robot/test/([a-z]+))", [&robot](const httplib::Request& req, httplib::Response& res) {
+    apply(robot.testHook(toRequest(req), req.matches[1].str()), res);
+  });
 }
 
 bool HttpServer::bind() {

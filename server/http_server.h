@@ -16,6 +16,7 @@ class Server;
 namespace rkg::server {
 
 class TaskRoutes;
+class RobotRoutes;
 
 /// Listens on config.bind:config.port and answers every request through `endpoint`. Accepted
 /// connections wait in an epoll front end (server/detail/connection_hub.h) until a request
@@ -35,6 +36,8 @@ class HttpServer {
   void stop();
   /// Adds the /tasks routes (call before listen()).
   void mountTasks(TaskRoutes& tasks);
+  /// Adds the /robot routes (robot_routes.h; call before listen()).
+  void mountRobot(RobotRoutes& robot);
   /// Registers the connection figures (open, waiting, workers, closed by timeouts) in
   /// `metrics`; this server must outlive its use.
   void addMetrics(Metrics& metrics);

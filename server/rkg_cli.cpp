@@ -371,7 +371,8 @@ int cmdQuery(const Args& a) {
 }
 
 constexpr const char* kSimulateUsage =
-    R"(usage: rkg simulate SCENARIO.json [--mode waypoint|velocity] [--seed N] [--db PATH]
+    R"(usage: rkg simulate SCENARIO.json [--sim kinematic|mujoco] [--mode waypoint|velocity]
+                    [--seed N] [--db PATH]
                     [--record DIR] [--tick-rate HZ] [--max-ticks N] [--id TASK_ID]
 
 Runs a scenario (executor/control/scenarios/*.json) as a task: its script becomes a behaviour
@@ -382,6 +383,8 @@ the scenario's expectation holds), state, task IRI, virtual seconds, ticks, simu
 history quads, constraint events, and each action node's status, reason and final errors.
   --db PATH       keep the task graph, its tick history and (on success) its experience in
                   this store (default: a temporary store, removed afterwards)
+  --sim NAME      the simulator (default: mujoco where its driver is built, else kinematic;
+                  the JSON's "simulator" says which ran)
   --mode M        override the scenario's control mode
   --seed N        N > 0 randomises object poses and image noise
   --record DIR    save every camera frame as DIR/NNNNN.png
@@ -397,6 +400,12 @@ int cmdSimulate(const Args& a) {
   if (auto it = a.opts.find("mode"); it != a.opts.end()) {
     so.mode = rkg::executor::control::parseControlMode(it->second);
     if (!so.mode) throw std::runtime_error("--mode is waypoint or velocity");
+  }
+  if (auto it = a.opts.find("sim"); it != a.opts.end()) {
+    if (!rkg::drivers::driverAvailable(it->second))
+      throw std::runtime_error("--sim " + it->second +
+                               ": not available (drivers: " + rkg::drivers::driverHelp() + ")");
+    so.driver = it->second;
   }
   if (auto it = a.opts.find("seed"); it != a.opts.end())
     so.seed = static_cast<unsigned>(std::stoul(it->second));

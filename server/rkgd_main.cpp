@@ -31,6 +31,7 @@
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
+#include "server/robot_routes.h"
 #include "server/task_routes.h"
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<rkg::executor::Executor> executor;
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
+    std::unique_ptr<RobotRoutes> robotRoutes;
     // The store's hot-range cache (storage/README.md): what it holds and how often it turns over.
     metrics.addGauge("rkg_hot_cache_bytes", "Memory held by the hot-range cache's arrays.",
                      [&store] { return static_cast<double>(store.hotCacheStats().bytes); });
@@ -172,6 +174,12 @@ int main(int argc, char** argv) {
         rkg::executor::robot::SessionOptions so;
         so.scenesDir = config.scenesDir;
         so.defaultScene = config.scene;
+        so.driver = config.robot == "kortex" ? "kortex" : config.sim;
+        so.robotAddress = config.robotAddress;
+        so.publish = true;  // GET /robot and the console read its state
+        if (!so.driver.empty() && !rkg::drivers::driverAvailable(so.driver))
+          throw std::runtime_error("robot driver " + so.driver + " is not available (drivers: " +
+                                   rkg::drivers::driverHelp() + ")");
         robot = std::make_unique<rkg::executor::robot::RobotSession>(so);
         rkg::executor::robot::registerRobotActions(registry, *robot);
         eo.virtualClock = &simClock;
@@ -245,6 +253,10 @@ int main(int argc, char** argv) {
       }
       taskRoutes = std::make_unique<TaskRoutes>(*tasks, endpoint);
       server.mountTasks(*taskRoutes);
+      if (robot) {
+        robotRoutes = makeRobotRoutes(*robot, endpoint, config.robotTestHooks);
+        server.mountRobot(*robotRoutes);
+      }
       executor->start();
     }
     if (!server.bind()) {

@@ -293,6 +293,11 @@ void SafetyDriver::watch() {
     return;
   }
   if (fault_ != Fault::None) return;
+  if (stats_.watchdogAt >= 0 && stats_.restAt < 0) {
+    const std::vector<double> v = inner_.jointState().velocity;
+    if (std::all_of(v.begin(), v.end(), [](double x) { return std::abs(x) < kStoppedSpeed; }))
+      stats_.restAt = now;
+  }
   if (active_ == Active::None) {
     if (blocking_) checkJointHit();
     return;
@@ -300,6 +305,8 @@ void SafetyDriver::watch() {
   if (limits_.watchdog > 0 && !expired_ && now - commandTime_ > limits_.watchdog) {
     expired_ = true;
     ++stats_.watchdogTrips;
+    stats_.watchdogAt = now;
+    stats_.restAt = -1;
     std::fill(target_.begin(), target_.end(), 0.0);
   }
   try {

@@ -60,6 +60,8 @@ struct SafetyStatus {
   double estopAt = -1;       ///< driver-clock time the stop was applied (-1: none)
   double stoppedAt = -1;     ///< first time after it every joint speed was under 1e-3 rad/s
   long watchdogTrips = 0;    ///< velocity commands that expired
+  double watchdogAt = -1;    ///< when the last one expired (-1: never)
+  double restAt = -1;        ///< first time after that every joint was under 1e-3 rad/s
   long cappedCommands = 0;   ///< commands scaled down by a speed cap
   long clippedCommands = 0;  ///< twists cut at the workspace box
   long rejectedMoves = 0;    ///< blocking moves refused (box, joint margins)

@@ -12,7 +12,7 @@ add_library(rkg_control
   scenario.cpp
 )
 target_link_libraries(rkg_control
-  PUBLIC rkg_drivers rkg_perception Eigen3::Eigen
+  PUBLIC rkg_driver_factory rkg_perception Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(rkg_control PRIVATE RKG_DEFAULT_SCENES_DIR="${RKG_SCENES_DIR}")
 set(RKG_SCENARIOS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenarios" CACHE INTERNAL "Control scenario files")

@@ -72,6 +72,7 @@ class ServoAction final : public Action {
   void halt() override;
   std::string name() const override;
   const ControlReport& report() const { return controller_.report(); }
+  ServoSnapshot snapshot() const { return controller_.snapshot(); }
 
  private:
   std::vector<ConstraintSpec> constraints_;

@@ -12,7 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "drivers/sim/sim_world.h"
+#include "drivers/factory.h"
+#include "executor/perception/object_description.h"
 
 namespace rkg::executor::control {
 
@@ -172,7 +173,10 @@ class ScriptRunner {
         else
           gripper_.capture(ctx_.camera, ctx_.perception);
         ServoAction a(ctx_, cs, o);
-        return drive(a, [&] { return a.report().error; });
+        const StepStatus s = drive(a, [&] { return a.report().error; });
+        result_.steps.back().singularValues = a.report().singularValues;
+        result_.steps.back().prunedRows = a.report().prunedRows;
+        return s;
       }
       case TaskNode::Kind::Approach: {
         ApproachAction a(ctx_, n.approach);
@@ -283,11 +287,21 @@ Scenario Scenario::fromJson(const std::string& text, const std::string& baseDir)
         s.objectNames.push_back(o.get<std::string>());
         continue;
       }
+      // What the task says about the object: a colour name (or, for a calibrated camera, an
+      // RGB colour to look for), never the simulator's definition of it.
       perception::ObjectModel m;
       m.name = o.at("name").get<std::string>();
-      const json& rgb = o.at("rgb");
-      m.color = perception::ColorModel::fromRgb(rgb[0].get<int>(), rgb[1].get<int>(),
-                                                rgb[2].get<int>(), o.value("hue_tolerance", 9));
+      if (o.contains("color")) {
+        try {
+          m = perception::modelFor({m.name, o["color"].get<std::string>(), o.value("shape", "")});
+        } catch (const std::invalid_argument& e) {
+          throw ScenarioError(e.what());
+        }
+      } else {
+        const json& rgb = o.at("rgb");
+        m.color = perception::ColorModel::fromRgb(rgb[0].get<int>(), rgb[1].get<int>(),
+                                                  rgb[2].get<int>(), o.value("hue_tolerance", 9));
+      }
       s.objects.push_back(m);
       s.objectNames.push_back(m.name);
     }
@@ -326,44 +340,46 @@ Scenario Scenario::load(const std::string& path) {
 
 ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
-  drivers::sim::WorldOptions wo;
+  drivers::WorkcellOptions wo;
+  wo.driver = options.driver;
+  wo.scene = resolveScene(scenario, options.scenesDir);
   wo.seed = options.seed;
-  drivers::sim::SimWorld world(drivers::sim::Scene::load(resolveScene(scenario, options.scenesDir)),
-                               wo);
-  // Perception models: given in the scenario, else the scene object's appearance.
+  std::unique_ptr<drivers::Workcell> cell = drivers::openWorkcell(wo);
+  // Perception models: given in the scenario, else what the knowledge base says about the
+  // object (perception/object_description.h), never the simulator's object definitions.
   std::vector<perception::ObjectModel> models = scenario.objects;
   for (const std::string& name : scenario.objectNames) {
     bool given = false;
     for (const auto& m : models) given = given || m.name == name;
     if (given) continue;
-    const drivers::sim::SceneObject* o = world.scene().find(name);
-    if (!o) throw ScenarioError("scenario object " + name + " is not in the scene");
-    perception::ObjectModel m;
-    m.name = name;
-    m.color = perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1], o->mainColor[0]);
-    models.push_back(m);
+    const auto described = perception::describeObject(name);
+    if (!described) throw ScenarioError("scenario object " + name + " is described nowhere");
+    models.push_back(perception::modelFor(*described));
   }
   perception::Perception perception(models);
   ControllerOptions controller = scenario.controller;
   if (options.mode) controller.mode = *options.mode;
-  ActionContext ctx{world.arm(), world.camera(), world.clock(), perception};
+  ActionContext ctx{cell->robot(), cell->camera(), cell->clock(), perception};
+  const drivers::SceneTruth* truth = cell->truth();
+  if (truth == nullptr) throw ScenarioError("scenarios need a simulator (ground truth to check)");
 
   ScenarioResult r;
-  const long ticks0 = world.clock().ticks();
+  r.simulator = cell->driverName();
+  const long ticks0 = cell->steps();
   if (!options.recordDir.empty()) std::filesystem::create_directories(options.recordDir);
   ScriptRunner runner(ctx, controller, r, options.recordDir);
   r.scriptSucceeded = runner.run(scenario.task) == StepStatus::Success;
-  r.virtualSeconds = world.clock().now();
-  r.ticks = world.clock().ticks() - ticks0;
-  r.held = world.arm().heldObject();
+  r.virtualSeconds = cell->clock().now();
+  r.ticks = cell->steps() - ticks0;
+  r.held = truth->heldObject();
   bool ok = r.scriptSucceeded;
   if (!scenario.expect.held.empty() && r.held != scenario.expect.held) {
     ok = false;
     if (r.reason.empty()) r.reason = "expected to hold " + scenario.expect.held;
   }
   if (!scenario.expect.insideObject.empty()) {
-    r.containerOfExpected = world.scene().containerOf(scenario.expect.insideObject);
-    if (!world.scene().isInside(scenario.expect.insideObject, scenario.expect.insideContainer) ||
+    r.containerOfExpected = truth->containerOf(scenario.expect.insideObject);
+    if (!truth->isInside(scenario.expect.insideObject, scenario.expect.insideContainer) ||
         r.held == scenario.expect.insideObject) {
       ok = false;
       if (r.reason.empty())
@@ -372,7 +388,7 @@ ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options) 
     }
   }
   for (const auto& [object, container] : scenario.expect.moreInside)
-    if (!world.scene().isInside(object, container) || r.held == object) {
+    if (!truth->isInside(object, container) || r.held == object) {
       ok = false;
       if (r.reason.empty()) r.reason = object + " is not inside " + container;
     }
@@ -384,6 +400,7 @@ ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options) 
 std::string ScenarioResult::toJson() const {
   json j;
   j["success"] = success;
+  j["simulator"] = simulator;
   j["script_succeeded"] = scriptSucceeded;
   j["reason"] = reason;
   j["virtual_seconds"] = virtualSeconds;
@@ -397,6 +414,11 @@ std::string ScenarioResult::toJson() const {
                      {"reason", s.reason},
                      {"seconds", s.seconds},
                      {"final_error", s.finalError}});
+  for (std::size_t i = 0; i < this->steps.size(); ++i)
+    if (!this->steps[i].singularValues.empty()) {
+      steps[i]["singular_values"] = this->steps[i].singularValues;
+      steps[i]["pruned_rows"] = this->steps[i].prunedRows;
+    }
   j["steps"] = steps;
   return j.dump();
 }

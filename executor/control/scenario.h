@@ -47,7 +47,9 @@ struct Scenario {
   std::string name;
   std::string scene;  ///< scene file, resolved against the scenario's folder, then scenesDir
   ControllerOptions controller;
-  std::vector<perception::ObjectModel> objects;  ///< resolved when run (colours from the scene)
+  /// Models the scenario describes ("objects": [{"name", "color"}]); the other objectNames are
+  /// described by perception::describeObject when run.
+  std::vector<perception::ObjectModel> objects;
   std::vector<std::string> objectNames;
   TaskNode task;
   Expectation expect;
@@ -62,6 +64,7 @@ struct RunOptions {
   unsigned seed = 0;                ///< 0: the scene as written; else randomised poses and noise
   std::string scenesDir;            ///< where scene names resolve when not beside the scenario
   std::string recordDir;  ///< when set, every new camera frame is saved there as NNNNN.png
+  std::string driver;     ///< the simulator (drivers/factory.h); empty: the default
 };
 
 struct StepRecord {
@@ -70,11 +73,15 @@ struct StepRecord {
   std::string reason;
   double seconds = 0;  ///< virtual
   std::vector<double> finalError;
+  /// Servo steps: the explored Jacobian's singular values and the rows pruned as duplicates.
+  std::vector<double> singularValues;
+  std::vector<int> prunedRows;
 };
 
 struct ScenarioResult {
   bool success = false;  ///< script succeeded and the expectation holds
   bool scriptSucceeded = false;
+  std::string simulator;  ///< the driver it ran on ("kinematic", "mujoco")
   std::string reason;
   double virtualSeconds = 0;
   long ticks = 0;  ///< 1 kHz simulator steps
@@ -86,7 +93,7 @@ struct ScenarioResult {
   std::string toJson() const;
 };
 
-/// Runs a scenario in a fresh simulated workcell.
+/// Runs a scenario in a fresh simulated workcell (options.driver, drivers/factory.h).
 ScenarioResult runScenario(const Scenario& scenario, const RunOptions& options = {});
 
 /// The folder of the scene files shipped with the simulator (drivers/scenes).

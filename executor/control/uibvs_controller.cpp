@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include "drivers/pose_eigen.h"
 #include "executor/control/broyden_jacobian.h"
@@ -42,6 +43,24 @@ std::optional<MotorAxis> parseMotorAxis(std::string_view n) {
   if (n == "wy") return MotorAxis::Wy;
   if (n == "wz") return MotorAxis::Wz;
   return std::nullopt;
+}
+
+const char* motorAxisName(MotorAxis a) {
+  switch (a) {
+    case MotorAxis::Vx:
+      return "vx";
+    case MotorAxis::Vy:
+      return "vy";
+    case MotorAxis::Vz:
+      return "vz";
+    case MotorAxis::Wx:
+      return "wx";
+    case MotorAxis::Wy:
+      return "wy";
+    case MotorAxis::Wz:
+      return "wz";
+  }
+  return "?";
 }
 
 namespace {
@@ -94,7 +113,10 @@ struct UibvsController::Impl {
   Eigen::VectorXd accepted;  ///< the last error taken as real, and the pose it was seen at
   Eigen::Isometry3d acceptedPose = Eigen::Isometry3d::Identity();
   bool haveAccepted = false;
-  int outliers = 0;  ///< consecutive frames rejected as outliers
+  int outliers = 0;           ///< consecutive frames rejected as outliers
+  std::vector<int> keptRows;  ///< rows the step uses (all but the pruned duplicates)
+  /// Operand pixels of each constraint in the last evaluated frame (for snapshots).
+  std::vector<std::pair<std::vector<Point2>, std::vector<Point2>>> operands;
 
   Impl(drivers::RobotDriver& r, drivers::Camera& c, drivers::Clock& k, perception::Perception& p,
        ControllerOptions o)
@@ -103,8 +125,10 @@ struct UibvsController::Impl {
   std::optional<Eigen::VectorXd> evaluate() {
     Eigen::VectorXd e(rows);
     int r = 0;
+    operands.clear();
     for (const ConstraintSpec& c : constraints) {
       const auto a = resolve(c.first, perception), b = resolve(c.second, perception);
+      operands.emplace_back(a, b);
       if (a.empty() || b.empty()) {
         const Operand& o = a.empty() ? c.first : c.second;
         missingWhat = o.describe();
@@ -255,6 +279,64 @@ struct UibvsController::Impl {
            options.outlierPixels + 0.5 * change.cwiseAbs().maxCoeff();
   }
 
+  /// Row pruning (ControllerOptions::duplicateRowCosine) and the rank of the explored
+  /// Jacobian, in motor units: decided once per run, when exploration ends. A row duplicates
+  /// a kept one when their Jacobian rows are parallel AND their errors agree as the rows do
+  /// (the same motion zeroes both): two parallel rows with unrelated errors are a conflict
+  /// the least-squares step has to weigh, not redundancy.
+  void pruneRows(const Eigen::VectorXd& e) {
+    const Eigen::MatrixXd& j = jacobian.matrix();
+    keptRows.clear();
+    report.prunedRows.clear();
+    for (int r = 0; r < j.rows(); ++r) {
+      const double n = j.row(r).norm();
+      bool duplicate = false;
+      for (int k : keptRows) {
+        const double nk = j.row(k).norm();
+        if (n < 1e-9 || nk < 1e-9) continue;
+        const double cosine = j.row(r).dot(j.row(k)) / (n * nk);
+        if (std::abs(cosine) <= options.duplicateRowCosine) continue;
+        // Row r predicted from row k: e_r = (n / nk) sign(cos) e_k for a duplicate.
+        const double predicted = (cosine > 0 ? 1 : -1) * n / nk * e[k];
+        const double slack =
+            0.25 * std::max(std::abs(e[r]), std::abs(predicted)) + 2 * options.tolerance;
+        if (std::abs(e[r] - predicted) <= slack) duplicate = true;
+      }
+      if (duplicate)
+        report.prunedRows.push_back(r);
+      else
+        keptRows.push_back(r);
+    }
+    const Eigen::MatrixXd kept = rowsOf(j);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(kept);
+    const Eigen::VectorXd sv = svd.singularValues();
+    report.singularValues.assign(sv.data(), sv.data() + sv.size());
+    report.rank = 0;
+    for (int i = 0; i < sv.size(); ++i)
+      if (sv[i] > 1e-3 * sv[0]) ++report.rank;
+  }
+
+  Eigen::MatrixXd rowsOf(const Eigen::MatrixXd& m) const {
+    Eigen::MatrixXd out(static_cast<int>(keptRows.size()), m.cols());
+    for (std::size_t i = 0; i < keptRows.size(); ++i)
+      out.row(static_cast<int>(i)) = m.row(keptRows[i]);
+    return out;
+  }
+
+  Eigen::VectorXd rowsOf(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd out(static_cast<int>(keptRows.size()));
+    for (std::size_t i = 0; i < keptRows.size(); ++i) out[static_cast<int>(i)] = v[keptRows[i]];
+    return out;
+  }
+
+  /// The motor step for error `e` on the kept rows.
+  Eigen::VectorXd motorStep(const Eigen::VectorXd& e, double gain) const {
+    if (report.prunedRows.empty()) return jacobian.step(e, gain, options.damping);
+    BroydenJacobian kept;
+    kept.set(rowsOf(jacobian.matrix()));
+    return kept.step(rowsOf(e), gain, options.damping);
+  }
+
   StepStatus explore();
   StepStatus servo();
 };
@@ -288,6 +370,7 @@ StepStatus UibvsController::Impl::explore() {
   if (exploreAxis == options.axes.size()) {
     phase = Phase::Servo;
     jacobianValid = true;
+    pruneRows(*e);
     nextStepTime = clock.now();
     return StepStatus::Running;
   }
@@ -349,17 +432,15 @@ StepStatus UibvsController::Impl::servo() {
   if (report.elapsed > options.timeout) return finish(StepStatus::Failure, "timed out");
 
   if (velocity) {
-    const Eigen::VectorXd v =
-        capped(jacobian.step(*e, options.velocityGain, options.damping).cwiseProduct(scale()),
-               options.maxLinearSpeed, options.maxAngularSpeed);
+    const Eigen::VectorXd v = capped(motorStep(*e, options.velocityGain).cwiseProduct(scale()),
+                                     options.maxLinearSpeed, options.maxAngularSpeed);
     Eigen::Matrix<double, 6, 1> six = Eigen::Matrix<double, 6, 1>::Zero();
     for (size_t i = 0; i < options.axes.size(); ++i) six[component(options.axes[i])] = v[i];
     robot.sendTwist(drivers::toTwist(six), drivers::ReferenceFrame::Tool);
     nextStepTime = std::max(nextStepTime + 1.0 / options.rate, clock.now());
   } else {
-    const Eigen::VectorXd d =
-        capped(jacobian.step(*e, options.waypointGain, options.damping).cwiseProduct(scale()),
-               options.maxLinearStep, options.maxAngularStep);
+    const Eigen::VectorXd d = capped(motorStep(*e, options.waypointGain).cwiseProduct(scale()),
+                                     options.maxLinearStep, options.maxAngularStep);
     try {
       robot.moveRelative(motorPose(d), drivers::ReferenceFrame::Tool);
       blocked = 0;
@@ -409,6 +490,8 @@ void UibvsController::start(std::vector<ConstraintSpec> constraints) {
   m.converged = m.diverging = m.missing = m.blocked = m.outliers = 0;
   m.haveAccepted = false;
   m.bestNorm = 1e18;
+  m.keptRows.clear();
+  for (int r = 0; r < rows; ++r) m.keptRows.push_back(r);
   m.posePrev = m.toolPose();
   m.phase = keep ? Impl::Phase::Servo : Impl::Phase::Explore;
   if (keep) {
@@ -416,6 +499,7 @@ void UibvsController::start(std::vector<ConstraintSpec> constraints) {
     m.perceiveFresh(true);
     if (auto e = m.evaluate()) {
       m.ePrev = *e;
+      m.pruneRows(*e);
     } else {
       m.phase = Impl::Phase::Explore;
       m.jacobian.resize(rows, cols);
@@ -471,5 +555,36 @@ std::vector<double> UibvsController::jacobian() const {
 }
 
 void UibvsController::setReuseJacobian(bool reuse) { impl_->reuse = reuse; }
+
+ServoSnapshot UibvsController::snapshot() const {
+  const Impl& m = *impl_;
+  ServoSnapshot s;
+  switch (m.phase) {
+    case Impl::Phase::Idle:
+      s.phase = "idle";
+      break;
+    case Impl::Phase::Explore:
+      s.phase = "explore";
+      break;
+    case Impl::Phase::Servo:
+      s.phase = "servo";
+      break;
+    case Impl::Phase::Done:
+      s.phase = "done";
+      break;
+  }
+  s.axes = m.options.axes;
+  s.constraints = m.constraints;
+  s.operands = m.operands;
+  s.error = m.report.error;
+  s.errorNorm = m.report.errorNorm;
+  s.jacobian = jacobian();
+  s.rows = static_cast<int>(m.jacobian.matrix().rows());
+  s.cols = static_cast<int>(m.jacobian.matrix().cols());
+  s.singularValues = m.report.singularValues;
+  s.rank = m.report.rank;
+  s.prunedRows = m.report.prunedRows;
+  return s;
+}
 
 }  // namespace rkg::executor::control

@@ -28,6 +28,8 @@ std::optional<ControlMode> parseControlMode(std::string_view name);
 /// Tool-frame motion axes the controller may use (its "joints").
 enum class MotorAxis { Vx, Vy, Vz, Wx, Wy, Wz };
 std::optional<MotorAxis> parseMotorAxis(std::string_view name);
+/// "vx" ... "wz".
+const char* motorAxisName(MotorAxis a);
 
 struct ControllerOptions {
   ControlMode mode = ControlMode::Velocity;
@@ -65,6 +67,12 @@ struct ControllerOptions {
   /// row) plus half the predicted change is skipped as a perception outlier, unless the two
   /// frames before were too.
   double outlierPixels = 40;
+  /// Rank-deficient stacks: once the Jacobian is explored, a row whose Jacobian row is this
+  /// close to parallel (|cos|) to an earlier kept row, and whose error agrees with that row's
+  /// as the Jacobian rows do, carries the same information (the parallel-can task's p2l row
+  /// and the p2p's v row) and is left out of the step (row pruning; earlier constraints keep
+  /// priority). Its error still counts for convergence.
+  double duplicateRowCosine = 0.99;
 };
 
 /// What a controller run did, for events and tests.
@@ -80,6 +88,29 @@ struct ControlReport {
   int searchMoves = 0;    ///< back-off moves made to bring a missing object into view
   int blockedMoves = 0;   ///< waypoint moves the arm could not complete
   int outlierFrames = 0;  ///< frames skipped because their error jumped (see outlierPixels)
+  /// Rows left out of the step as duplicates of earlier ones (indices into `error`).
+  std::vector<int> prunedRows;
+  /// Singular values of the explored Jacobian (kept rows, motor units) and its rank; the
+  /// condition number is the first over the last.
+  std::vector<double> singularValues;
+  int rank = 0;
+};
+
+/// The controller's latest step for a view (rkgd's GET /robot/servo): operand pixels of each
+/// constraint, the stacked error and the Jacobian.
+struct ServoSnapshot {
+  std::string phase;  ///< "idle", "explore", "servo", "done"
+  std::vector<MotorAxis> axes;
+  std::vector<ConstraintSpec> constraints;
+  /// Per constraint: its first and second operand's pixels in the last evaluated frame.
+  std::vector<std::pair<std::vector<Point2>, std::vector<Point2>>> operands;
+  std::vector<double> error;
+  double errorNorm = 0;
+  std::vector<double> jacobian;  ///< rows x cols, row-major, px per m or rad
+  int rows = 0, cols = 0;
+  std::vector<double> singularValues;
+  int rank = 0;
+  std::vector<int> prunedRows;
 };
 
 /// Drives a set of concurrent constraints to zero. The shape is a stateful action:
@@ -110,6 +141,7 @@ class UibvsController {
   std::vector<double> jacobian() const;
   /// Keep the Jacobian between runs with the same rows and axes (skips exploration).
   void setReuseJacobian(bool reuse);
+  ServoSnapshot snapshot() const;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video)
 add_library(rkg_perception
   perception.cpp
+  object_description.cpp
   detail/segmentation.cpp
 )
 target_link_libraries(rkg_perception PUBLIC rkg_drivers PRIVATE opencv_core opencv_imgproc opencv_video)

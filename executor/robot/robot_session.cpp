@@ -1,21 +1,23 @@
 // SPDX-License-Identifier: MIT
-// The simulated workcell behind the action nodes: world lifecycle, the servo group, primitives,
-// and the one loop that advances the world between ticks.
+// The workcell behind the action nodes: world lifecycle, the servo group, primitives, the one
+// loop that advances the world between ticks, and the state other threads read (GET /robot).
 #include "executor/robot/robot_session.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "drivers/sim/sim_world.h"
 #include "executor/control/scenario.h"
+#include "executor/perception/object_description.h"
 #include "executor/robot/robot_actions.h"
 
 namespace rkg::executor::robot {
@@ -58,7 +60,22 @@ struct RobotSession::Impl {
   SessionOptions options;
   std::string scenesDir;
   std::string scenePath;
-  std::unique_ptr<drivers::sim::SimWorld> world;
+  /// Replaced only under `worldMutex` (other threads reach its safety layer through it).
+  std::unique_ptr<drivers::Workcell> world;
+  mutable std::mutex worldMutex;
+  std::atomic<bool> estop{false};
+  // Test hooks, set from other threads and applied on the executor's.
+  std::atomic<double> stallFor{0};
+  double stallUntil = -1, stalledAt = -1;
+  std::mutex faultMutex;
+  std::optional<std::pair<drivers::Fault, std::string>> pendingFault;
+  // What other threads read (publish).
+  mutable std::mutex publishMutex;
+  RobotStatus published;
+  cv::Mat frame;  ///< the newest camera frame (a copy)
+  long frameSequence = -1;
+  double framePublishedAt = -1e9;
+  ServoView servoView;
   std::unique_ptr<perception::Perception> perception;
   control::ControllerOptions controller;
   double target = 0;  ///< world time the current period runs to
@@ -75,7 +92,7 @@ struct RobotSession::Impl {
 
   control::ActionContext context() {
     if (!world) throw std::runtime_error("no robot world is open");
-    return {world->arm(), world->camera(), world->clock(), *perception};
+    return {world->robot(), world->camera(), world->clock(), *perception};
   }
 
   std::string resolve(const std::string& scene) const {
@@ -85,16 +102,16 @@ struct RobotSession::Impl {
     throw std::runtime_error("scene " + scene + " not found (scenes: " + scenesDir + ")");
   }
 
+  /// Perception's model of `name`: the session's options, else what the knowledge base says
+  /// about the object (perception::describeObject), never the simulator's definition of it.
   void addModel(const std::string& name) {
     if (name == perception::kGripper || perception->knows(name)) return;
     for (const perception::ObjectModel& m : options.objects)
       if (m.name == name) return perception->addObject(m);
-    const drivers::sim::SceneObject* o = world->scene().find(name);
-    if (o == nullptr) throw std::runtime_error("object " + name + " is not in the scene");
-    perception::ObjectModel m;
-    m.name = name;
-    m.color = perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1], o->mainColor[0]);
-    perception->addObject(m);
+    const auto described = perception::describeObject(name);
+    if (!described)
+      throw std::runtime_error("object " + name + ": no description (colour) to perceive it by");
+    perception->addObject(perception::modelFor(*described));
   }
 
   void perceive() {
@@ -102,7 +119,7 @@ struct RobotSession::Impl {
     perception->update(f);
   }
 
-  bool holding() { return control::holdingSomething(world->arm()); }
+  bool holding() { return control::holdingSomething(world->robot()); }
 
   void finish(Entry& e, StepStatus s, std::string reason, std::vector<double> error = {}) {
     e.status = s;
@@ -168,7 +185,127 @@ struct RobotSession::Impl {
     }
     servo.reset();
     members.clear();
-    stopQuietly(world->arm());
+    stopQuietly(world->robot());
+  }
+
+  /// Fails every running action with `reason` and stops the arm.
+  void failRunning(const std::string& reason) {
+    stopGroup();
+    for (auto& [id, e] : entries) {
+      if (e.status != StepStatus::Running) continue;
+      if (e.primitive) e.primitive->halt();
+      finish(e, StepStatus::Failure, reason);
+    }
+    if (world) stopQuietly(world->robot());
+  }
+
+  /// Applies what other threads asked for; throws when an emergency stop is latched.
+  void applyRequests() {
+    if (estop) {
+      world->robot().requestEmergencyStop();  // idempotent; a new world gets it here too
+      failRunning("emergency stop");
+      publish(true);
+      throw drivers::DriverError(drivers::Fault::EmergencyStop, "emergency stop");
+    }
+    {
+      const std::lock_guard lock(faultMutex);
+      if (pendingFault) {
+        world->robot().injectFault(pendingFault->first, pendingFault->second);
+        pendingFault.reset();
+      }
+    }
+    if (const double s = stallFor.exchange(0); s > 0) {
+      stalledAt = world->clock().now();
+      stallUntil = stalledAt + s;
+    }
+  }
+
+  /// Copies the state for other threads (with the camera frame and servo view when `full`).
+  void publish(bool full) {
+    if (!options.publish || !world) return;
+    RobotStatus st;
+    st.driver = world->driverName();
+    st.scene = fs::path(scenePath).filename().string();
+    st.time = world->clock().now();
+    drivers::safety::SafetyDriver& robot = world->robot();
+    const drivers::JointState js = robot.jointState();
+    st.jointPositions = js.position;
+    st.jointVelocities = js.velocity;
+    const drivers::Pose p = robot.toolPose();
+    st.toolPosition = p.position;
+    st.toolOrientation = p.orientation;
+    st.gripper = robot.gripperPosition();
+    const drivers::safety::SafetyStatus ss = robot.status();
+    st.estop = ss.estop || estop;
+    st.fault = drivers::faultName(ss.fault);
+    st.faultReason = ss.faultReason;
+    st.watchdogTrips = ss.watchdogTrips;
+    st.watchdogAt = ss.watchdogAt;
+    st.restAt = ss.restAt;
+    st.estopAt = ss.estopAt;
+    st.stoppedAt = ss.stoppedAt;
+    st.stalledAt = stalledAt;
+    for (const auto& [id, e] : entries)
+      if (e.status == StepStatus::Running) st.running.push_back(e.node);
+    st.state = st.estop                           ? "estop"
+               : ss.fault != drivers::Fault::None ? "fault"
+               : !st.running.empty()              ? "moving"
+                                                  : "idle";
+    cv::Mat copy;
+    long sequence = -1;
+    ServoView view = makeServoView();
+    // The camera is grabbed at most every 0.1 s for this: a grab renders a simulator's frame,
+    // and the controller's own grabs should see the same frames as without publishing.
+    full = full && st.time - framePublishedAt >= 0.1;
+    if (full) {
+      framePublishedAt = st.time;
+      const drivers::Frame f = world->camera().grab();
+      if (!f.color.empty() && f.sequence != frameSequence) {
+        copy = f.color.clone();
+        sequence = f.sequence;
+      }
+    }
+    const std::lock_guard lock(publishMutex);
+    published = std::move(st);
+    if (!copy.empty()) {
+      frame = std::move(copy);
+      frameSequence = sequence;
+    }
+    servoView = std::move(view);
+  }
+
+  ServoView makeServoView() const {
+    ServoView v;
+    v.time = world ? world->clock().now() : 0;
+    if (!servo) return v;
+    v.active = true;
+    const control::ServoSnapshot snap = servo->snapshot();
+    v.phase = snap.phase;
+    for (control::MotorAxis a : snap.axes) v.axes.emplace_back(control::motorAxisName(a));
+    std::size_t row = 0;
+    for (std::size_t i = 0; i < snap.constraints.size(); ++i) {
+      const control::ConstraintSpec& c = snap.constraints[i];
+      ServoView::Constraint out;
+      out.type = control::constraintName(c.type);
+      out.description = c.describe();
+      if (i < snap.operands.size()) {
+        for (const auto& p : snap.operands[i].first) out.first.push_back({p.u, p.v});
+        for (const auto& p : snap.operands[i].second) out.second.push_back({p.u, p.v});
+      }
+      const std::size_t n = static_cast<std::size_t>(control::constraintRows(c.type));
+      for (std::size_t k = 0; k < n && row + k < snap.error.size(); ++k)
+        out.error.push_back(snap.error[row + k]);
+      row += n;
+      v.constraints.push_back(std::move(out));
+    }
+    v.errorNorm = snap.errorNorm;
+    v.jacobian = snap.jacobian;
+    v.rows = snap.rows;
+    v.cols = snap.cols;
+    v.singularValues = snap.singularValues;
+    v.rank = snap.rank;
+    v.prunedRows = snap.prunedRows;
+    return v;
   }
 
   /// One control step of everything running; false when nothing runs.
@@ -188,7 +325,7 @@ struct RobotSession::Impl {
         members.clear();
       }
       for (ActionId id : runningServos()) finish(entries.at(id), StepStatus::Failure, e.what());
-      stopQuietly(world->arm());
+      stopQuietly(world->robot());
     }
     for (auto& [id, e] : entries) {
       if (e.servo || e.status != StepStatus::Running) continue;
@@ -197,7 +334,7 @@ struct RobotSession::Impl {
         const StepStatus s = e.primitive->step();
         if (s != StepStatus::Running) finish(e, s, e.primitive->reason());
       } catch (const std::exception& ex) {
-        stopQuietly(world->arm());
+        stopQuietly(world->robot());
         finish(e, StepStatus::Failure, ex.what());
       }
     }
@@ -214,14 +351,19 @@ struct RobotSession::Impl {
     cv::imwrite((fs::path(options.recordDir) / name).string(), f.color);
   }
 
-  void haltAll() {
-    stopGroup();
-    for (auto& [id, e] : entries) {
-      if (e.status != StepStatus::Running) continue;
-      if (e.primitive) e.primitive->halt();
-      finish(e, StepStatus::Failure, "halted");
+  void haltAll() { failRunning("halted"); }
+
+  /// Replaces the world (under the lock other threads take to reach its safety layer).
+  void setWorld(std::unique_ptr<drivers::Workcell> next) {
+    std::unique_ptr<drivers::Workcell> old;
+    {
+      const std::lock_guard lock(worldMutex);
+      old = std::move(world);
+      world = std::move(next);
+      if (world && estop) world->robot().requestEmergencyStop();
     }
-    if (world) stopQuietly(world->arm());
+    stallUntil = stalledAt = -1;
+    framePublishedAt = -1e9;
   }
 };
 
@@ -241,12 +383,16 @@ void RobotSession::openScene(const std::string& scene, unsigned seed) {
   m.members.clear();
   m.servo.reset();
   m.perception.reset();
-  m.world.reset();
+  m.setWorld(nullptr);
   const std::string path = m.resolve(scene);
-  drivers::sim::WorldOptions wo;
+  drivers::WorkcellOptions wo;
+  wo.driver = m.options.driver;
+  wo.scene = path;
   wo.seed = seed;
+  wo.address = m.options.robotAddress;
+  wo.safety = m.options.safety;
   try {
-    m.world = std::make_unique<drivers::sim::SimWorld>(drivers::sim::Scene::load(path), wo);
+    m.setWorld(drivers::openWorkcell(wo));
   } catch (const std::exception& e) {
     throw std::runtime_error("scene " + scene + ": " + e.what());
   }
@@ -258,6 +404,7 @@ void RobotSession::openScene(const std::string& scene, unsigned seed) {
   m.heldExtent = 0.02;
   if (!m.options.recordDir.empty()) fs::create_directories(m.options.recordDir);
   m.gripper.capture(m.world->camera(), *m.perception);
+  m.publish(true);
 }
 
 bool RobotSession::isOpen() const { return impl_->world != nullptr; }
@@ -297,9 +444,9 @@ std::string RobotSession::chooseScene(const task::TaskDescription& task) const {
       task.tree ? objectNames(*task.tree) : std::vector<std::string>{};
   auto fits = [&](const std::string& path) {
     try {
-      const drivers::sim::Scene s = drivers::sim::Scene::load(path);
+      const std::vector<std::string> has = drivers::sceneObjectNames(path);
       for (const std::string& n : names)
-        if (s.find(n) == nullptr) return false;
+        if (std::find(has.begin(), has.end(), n) == has.end()) return false;
       return true;
     } catch (const std::exception&) {
       return false;
@@ -323,21 +470,20 @@ std::string RobotSession::chooseScene(const task::TaskDescription& task) const {
   throw std::runtime_error("no scene has every object of the task");
 }
 
-drivers::sim::SimWorld& RobotSession::world() {
+drivers::Workcell& RobotSession::workcell() {
   if (!impl_->world) throw std::runtime_error("no robot world is open");
   return *impl_->world;
 }
 
 double RobotSession::now() const { return impl_->world ? impl_->world->clock().now() : 0; }
-long RobotSession::simSteps() const {
-  return impl_->world ? static_cast<long>(impl_->world->clock().ticks()) : 0;
-}
+long RobotSession::simSteps() const { return impl_->world ? impl_->world->steps() : 0; }
 std::string RobotSession::heldObject() const {
-  return impl_->world ? impl_->world->arm().heldObject() : std::string();
+  const drivers::SceneTruth* t = impl_->world ? impl_->world->truth() : nullptr;
+  return t ? t->heldObject() : std::string();
 }
 bool RobotSession::isInside(const std::string& object, const std::string& container) const {
-  return impl_->world && impl_->world->scene().isInside(object, container) &&
-         impl_->world->arm().heldObject() != object;
+  const drivers::SceneTruth* t = impl_->world ? impl_->world->truth() : nullptr;
+  return t && t->isInside(object, container) && t->heldObject() != object;
 }
 void RobotSession::setControllerDefaults(const control::ControllerOptions& options) {
   impl_->options.controller = options;
@@ -350,6 +496,66 @@ void RobotSession::setObjectModels(std::vector<perception::ObjectModel> models) 
   impl_->options.objects = std::move(models);
 }
 void RobotSession::setRecordDir(std::string dir) { impl_->options.recordDir = std::move(dir); }
+void RobotSession::setDriver(std::string driver) { impl_->options.driver = std::move(driver); }
+const std::string& RobotSession::driver() const { return impl_->options.driver; }
+
+void RobotSession::requestEmergencyStop() {
+  Impl& m = *impl_;
+  m.estop = true;
+  const std::lock_guard lock(m.worldMutex);
+  if (m.world) m.world->robot().requestEmergencyStop();
+}
+
+void RobotSession::releaseEmergencyStop() {
+  Impl& m = *impl_;
+  m.estop = false;
+  const std::lock_guard lock(m.worldMutex);
+  if (m.world) m.world->robot().requestRelease();
+  const std::lock_guard publishLock(m.publishMutex);
+  m.published.estop = false;
+  if (m.published.state == "estop") m.published.state = "idle";
+}
+
+bool RobotSession::emergencyStopped() const { return impl_->estop; }
+
+RobotStatus RobotSession::robotStatus() const {
+  const Impl& m = *impl_;
+  RobotStatus s;
+  {
+    const std::lock_guard lock(m.publishMutex);
+    s = m.published;
+  }
+  if (s.driver.empty())
+    s.driver = m.options.driver.empty() ? drivers::defaultDriver() : m.options.driver;
+  if (m.estop) {
+    s.estop = true;
+    s.state = "estop";
+  }
+  return s;
+}
+
+std::vector<unsigned char> RobotSession::cameraJpeg(int quality) const {
+  cv::Mat f;
+  {
+    const std::lock_guard lock(impl_->publishMutex);
+    f = impl_->frame;  // shares the buffer: published frames are never written again
+  }
+  std::vector<unsigned char> out;
+  if (!f.empty()) cv::imencode(".jpg", f, out, {cv::IMWRITE_JPEG_QUALITY, quality});
+  return out;
+}
+
+ServoView RobotSession::servoView() const {
+  const std::lock_guard lock(impl_->publishMutex);
+  return impl_->servoView;
+}
+
+void RobotSession::stallControl(double seconds) { impl_->stallFor = seconds; }
+
+void RobotSession::injectFault(drivers::Fault fault, std::string why) {
+  const std::lock_guard lock(impl_->faultMutex);
+  impl_->pendingFault.emplace(fault, std::move(why));
+}
 
 void RobotSession::beginTask(const task::TaskDescription& task) {
   Impl& m = *impl_;
@@ -359,10 +565,11 @@ void RobotSession::beginTask(const task::TaskDescription& task) {
     m.entries.clear();
     m.records.clear();
     m.perception.reset();
-    m.world.reset();
+    m.setWorld(nullptr);
     m.scenePath.clear();
     return;
   }
+  if (m.estop) throw std::runtime_error("emergency stop: the arm is stopped until it is reset");
   openScene(chooseScene(task), task.sceneSeed);
   m.controller = m.options.controller;
   const std::string& mode = task.controlMode;
@@ -381,18 +588,26 @@ void RobotSession::advance(std::chrono::nanoseconds period) {
 void RobotSession::advanceSeconds(double seconds) {
   Impl& m = *impl_;
   if (!m.world) return;
-  drivers::SimClock& clock = m.world->clock();
+  drivers::Clock& clock = m.world->clock();
   m.target += seconds;
   const double controlPeriod = m.controller.mode == control::ControlMode::Velocity
                                    ? 1.0 / std::max(1.0, m.controller.rate)
                                    : 0.01;
   while (clock.now() + 1e-9 < m.target) {
-    const bool busy = m.stepOnce();
+    m.applyRequests();
+    // A stalled control loop (test hook) makes no step; the world and its safety layer run on.
+    const bool stalled = clock.now() < m.stallUntil;
+    const bool busy = stalled ? true : m.stepOnce();
+    // A real arm's envelope is watched here; a simulator's also on every one of its steps.
+    if (!m.world->simulated()) m.world->robot().watch();
     m.record();
+    m.publish(!stalled);
+    m.applyRequests();
     const double left = m.target - clock.now();
     if (left <= 1e-9) break;
     clock.sleepFor(busy ? std::min(controlPeriod, left) : left);
   }
+  m.publish(true);
 }
 
 void RobotSession::endTask(const task::TaskDescription&, bool) { impl_->haltAll(); }
@@ -459,7 +674,7 @@ void RobotSession::halt(ActionId id) {
     } else {
       e.primitive->halt();
     }
-    if (m.world) stopQuietly(m.world->arm());
+    if (m.world) stopQuietly(m.world->robot());
     m.finish(e, StepStatus::Failure, "halted");
   }
   m.entries.erase(it);

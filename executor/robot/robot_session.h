@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The robot behind the executor's action nodes: one simulated workcell (driver, camera,
-// perception, scene) whose world advances between behaviour-tree ticks, in one place.
+// The robot behind the executor's action nodes: one workcell (a driver from the factory behind
+// the safety layer, camera, perception) whose world advances between behaviour-tree ticks.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -11,12 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "drivers/factory.h"
 #include "executor/control/actions.h"
 #include "executor/executor.h"
-
-namespace rkg::drivers::sim {
-class SimWorld;
-}
 
 namespace rkg::executor::robot {
 
@@ -30,10 +28,61 @@ struct SessionOptions {
   /// Controller defaults of Servo nodes (gains, rate, tolerance, axes); a task's control mode
   /// overrides `mode`.
   control::ControllerOptions controller;
-  /// Appearance models that replace the scene's nominal colour for an object.
+  /// Appearance models of objects, before what perception::describeObject says about them.
   std::vector<perception::ObjectModel> objects;
   /// When set, every new camera frame is saved there as NNNNN.png.
   std::string recordDir;
+  /// The driver of every world (drivers/factory.h: "kinematic", "mujoco", "kortex"); empty:
+  /// drivers::defaultDriver().
+  std::string driver;
+  /// Kortex: the arm's address.
+  std::string robotAddress;
+  /// The safety envelope of the arm (watchdog, caps, workspace box, joint margins).
+  drivers::safety::SafetyLimits safety = drivers::safety::SafetyLimits::gen3();
+  /// Keep a copy of the state, the newest camera frame and the servo view for other threads
+  /// (robotStatus, cameraJpeg, servoView: rkgd's /robot routes) at every control step.
+  bool publish = false;
+};
+
+/// The robot's state for other threads (GET /robot), copied at every control step.
+struct RobotStatus {
+  std::string driver;  ///< the session's driver (also before a world is open)
+  /// "closed" (no world open), "idle", "moving" (an action runs), "estop", "fault".
+  std::string state = "closed";
+  bool estop = false;
+  std::string fault = "none";  ///< drivers::faultName
+  std::string faultReason;
+  double time = 0;  ///< s on the world's clock
+  std::string scene;
+  std::vector<double> jointPositions, jointVelocities;  ///< rad, rad/s
+  std::array<double, 3> toolPosition{0, 0, 0};          ///< m, base frame
+  std::array<double, 4> toolOrientation{1, 0, 0, 0};    ///< w, x, y, z
+  double gripper = 0;                                   ///< 0 open .. 1 closed
+  std::vector<std::string> running;                     ///< nodes of running actions
+  long watchdogTrips = 0;
+  double watchdogAt = -1, restAt = -1;  ///< the last watchdog expiry, the arm at rest after it
+  double estopAt = -1, stoppedAt = -1;  ///< the stop applied, the arm at rest after it
+  double stalledAt = -1;                ///< when the test hook last stalled the control loop
+};
+
+/// The servo controller's latest step, for the console (GET /robot/servo).
+struct ServoView {
+  bool active = false;
+  std::string phase;  ///< "explore", "servo", "done"
+  double time = 0;
+  std::vector<std::string> axes;
+  struct Constraint {
+    std::string type, description;
+    std::vector<std::array<double, 2>> first, second;  ///< operand pixels (u, v)
+    std::vector<double> error;                         ///< its weighted rows
+  };
+  std::vector<Constraint> constraints;
+  double errorNorm = 0;
+  std::vector<double> jacobian;  ///< rows x cols, row-major, px per m or rad
+  int rows = 0, cols = 0;
+  std::vector<double> singularValues;
+  int rank = 0;
+  std::vector<int> prunedRows;  ///< rows left out of the step as linearly dependent
 };
 
 /// What one action node did (for `rkg simulate` and tests).
@@ -47,7 +96,7 @@ struct ActionRecord {
   std::vector<double> finalError;  ///< servo nodes: this node's rows of the stacked error
 };
 
-/// Owns the simulated robot and advances its world.
+/// Owns the robot's workcell (from drivers::openWorkcell) and advances its world.
 ///
 /// Tick model (paper §IV): the behaviour tree ticks at the task's rate (default 1 Hz). A tick
 /// only starts, polls or halts actions; nothing moves during it. Between two ticks the executor
@@ -88,11 +137,12 @@ class RobotSession final : public executor::TaskEnvironment {
   /// The names the tree's parameters give to scene objects (points, object), gripper excluded.
   static std::vector<std::string> objectNames(const bt::NodeSpec& tree);
   /// The open world (throws std::runtime_error when none is open).
-  drivers::sim::SimWorld& world();
-  /// Virtual seconds of the world's clock, and its 1 kHz steps.
+  drivers::Workcell& workcell();
+  /// Seconds of the world's clock, and its simulator steps.
   double now() const;
   long simSteps() const;
-  /// Object in the gripper (the simulator's ground truth, for checks and reports).
+  /// Object in the gripper (the simulator's ground truth, for checks and reports; empty on a
+  /// real arm).
   std::string heldObject() const;
   /// Whether `object` rests inside `container` (ground truth, for checks and reports).
   bool isInside(const std::string& object, const std::string& container) const;
@@ -101,6 +151,27 @@ class RobotSession final : public executor::TaskEnvironment {
   const control::ControllerOptions& controllerDefaults() const;
   void setObjectModels(std::vector<perception::ObjectModel> models);
   void setRecordDir(std::string dir);
+  /// The driver of worlds opened from now on (see SessionOptions::driver).
+  void setDriver(std::string driver);
+  const std::string& driver() const;
+
+  // ---------------------------------------------------------------- other threads
+
+  /// Latches an emergency stop: the arm stops at the next simulator step (a real arm: at
+  /// once), running actions fail with "emergency stop", advance() then throws so the task
+  /// fails with that reason, and beginTask refuses tasks until releaseEmergencyStop().
+  void requestEmergencyStop();
+  void releaseEmergencyStop();
+  bool emergencyStopped() const;
+  /// The state as of the last control step (needs SessionOptions::publish for the arm's).
+  RobotStatus robotStatus() const;
+  /// The newest camera frame as JPEG (empty before the first; needs publish).
+  std::vector<unsigned char> cameraJpeg(int quality = 85) const;
+  ServoView servoView() const;
+  /// Test hooks: the control loop makes no step for `seconds` of the world's clock while the
+  /// world runs on (a stalled executor, for the watchdog); a driver fault at the next step.
+  void stallControl(double seconds);
+  void injectFault(drivers::Fault fault, std::string why);
 
   // ---------------------------------------------------------------- TaskEnvironment
 

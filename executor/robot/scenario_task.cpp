@@ -164,6 +164,7 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
   if (options.mode) so.controller.mode = *options.mode;
   so.objects = scenario.objects;
   so.recordDir = options.recordDir;
+  so.driver = options.driver.empty() ? drivers::defaultDriver() : options.driver;
   RobotSession session(so);
 
   bt::NodeRegistry registry = bt::NodeRegistry::withBuiltins();
@@ -188,7 +189,7 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
   }
   task::TaskDescription task = scenarioTask(scenario, id, v, options.mode, options.seed);
   task.tickRate = options.tickRate;
-  task.state = v.kgs("Queued");
+  task.state = v.state(task::TaskState::Queued);
   task::TaskGraphCodec codec(v, &executor.registry());
   {
     // Validate against the registry before anything is stored.
@@ -202,7 +203,8 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
       txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
     txn.commit();
   }
-  std::string state, message;
+  std::optional<task::TaskState> state;
+  std::string message;
   std::uint64_t ticks = 0;
   executor.setListener([&](const executor::TaskEvent& e) {
     if (e.taskId != id) return;
@@ -212,11 +214,12 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
       message = e.message;
     }
   });
-  while (executor.runNext() && state != "Succeeded" && state != "Failed" && state != "Cancelled") {
+  while (executor.runNext() && !(state && task::isFinal(*state))) {
   }
 
   SimulateResult r;
-  r.state = state;
+  r.simulator = so.driver;
+  r.state = state ? std::string(task::toString(*state)) : "";
   r.reason = message;
   r.taskId = id;
   r.ticks = ticks;
@@ -226,7 +229,7 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
   r.simSteps = session.simSteps();
   r.held = session.heldObject();
   r.steps = session.records();
-  bool ok = state == "Succeeded";
+  bool ok = state == task::TaskState::Succeeded;
   const control::Expectation& ex = scenario.expect;
   if (!ex.held.empty() && r.held != ex.held) {
     if (ok) r.reason = "expected to hold " + ex.held;
@@ -258,6 +261,7 @@ SimulateResult simulateScenario(const control::Scenario& scenario, storage::Quad
 std::string SimulateResult::toJson() const {
   nlohmann::json j;
   j["success"] = success;
+  j["simulator"] = simulator;
   j["state"] = state;
   j["reason"] = reason;
   j["task"] = taskIri;

@@ -35,13 +35,15 @@ struct SimulateOptions {
   std::string taskId;                        ///< default sim_<name>_<ms since the epoch>
   std::uint64_t maxTicks = 600;              ///< the task fails after this many ticks
   double tickRate = 1.0;                     ///< Hz
+  std::string driver;  ///< the simulator (drivers/factory.h); empty: drivers::defaultDriver()
 };
 
 /// What `rkg simulate` prints.
 struct SimulateResult {
-  bool success = false;  ///< the task Succeeded and the scenario's expectation holds
-  std::string state;     ///< Succeeded, Failed, Cancelled
-  std::string reason;    ///< the task's message, or the unmet expectation
+  bool success = false;   ///< the task Succeeded and the scenario's expectation holds
+  std::string simulator;  ///< the driver it ran on ("kinematic", "mujoco")
+  std::string state;      ///< Succeeded, Failed, Cancelled
+  std::string reason;     ///< the task's message, or the unmet expectation
   std::string taskIri, taskId, historyGraph, knowledgeGraph;
   double virtualSeconds = 0;
   std::uint64_t ticks = 0;  ///< behaviour-tree root ticks

@@ -9,6 +9,8 @@
 //                                     step's wall and thread-CPU milliseconds, for tail studies
 //   rkg_control_bench run NAME [waypoint|velocity] [SEED] [DIR]   one scenario, its JSON
 //                                     outcome (DIR: save the camera frames there as PNG)
+//   --sim NAME (anywhere)             the simulator of the tables and runs (drivers/factory.h;
+//                                     default: mujoco where built, else kinematic)
 #include <time.h>
 
 #include <algorithm>
@@ -21,13 +23,17 @@
 #include <string>
 #include <vector>
 
+#include "drivers/factory.h"
 #include "drivers/sim/sim_world.h"
 #include "executor/control/scenario.h"
+#include "executor/perception/object_description.h"
 
 namespace {
 
 using namespace rkg;
 using executor::control::ControlMode;
+
+std::string gDriver;  ///< --sim
 
 executor::control::Scenario loadScenario(const std::string& name) {
   return executor::control::Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/" + name + ".json");
@@ -39,6 +45,7 @@ executor::control::ScenarioResult runOne(const std::string& name, ControlMode mo
   o.mode = mode;
   o.seed = seed;
   o.recordDir = recordDir;
+  o.driver = gDriver;
   return executor::control::runScenario(loadScenario(name), o);
 }
 
@@ -81,8 +88,8 @@ void table2(int runs) {
   };
   std::printf(
       "\n### Table II: concurrent vs sequential constraints (velocity mode, %d seeded runs "
-      "per row)\n\n",
-      runs);
+      "per row, simulator %s)\n\n",
+      runs, gDriver.c_str());
   std::printf(
       "| Task context | Success (sim) | Mean time (sim, virtual s) | Success (paper) | "
       "Time (paper) | wall s |\n|---|---|---|---|---|---|\n");
@@ -119,8 +126,8 @@ void table3(int attempts) {
   std::printf(
       "\n### Table III: success per task and mode (%d attempts per mode, seeds 1..%d; a "
       "mode succeeds with at least 2 of 3 attempts scaled to %d; a task scores 50%% per "
-      "mode)\n\n",
-      attempts, attempts, attempts);
+      "mode; simulator %s)\n\n",
+      attempts, attempts, attempts, gDriver.c_str());
   std::printf(
       "| Task | Context | Waypoint | Velocity | Success (sim) | Success (paper) |\n"
       "|---|---|---|---|---|---|\n");
@@ -177,14 +184,8 @@ void stepBench(int steps, const std::string& csv) {
       drivers::sim::Scene::load(executor::control::defaultScenesDir() + "/marker_pen.json"));
   PrerenderedCamera camera(world.camera());
   std::vector<executor::perception::ObjectModel> models;
-  for (const char* name : {"pen", "apple"}) {
-    const auto* o = world.scene().find(name);
-    executor::perception::ObjectModel m;
-    m.name = name;
-    m.color = executor::perception::ColorModel::fromRgb(o->mainColor[2], o->mainColor[1],
-                                                        o->mainColor[0]);
-    models.push_back(m);
-  }
+  for (const char* name : {"pen", "apple"})
+    models.push_back(executor::perception::modelFor(*executor::perception::describeObject(name)));
   executor::perception::Perception perception(models);
   executor::control::ControllerOptions o;
   o.mode = ControlMode::Velocity;
@@ -264,6 +265,23 @@ int intArg(int argc, char** argv, int i, int fallback) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --sim NAME may come anywhere; the rest are positional.
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--sim" && i + 1 < argc) {
+      gDriver = argv[++i];
+      continue;
+    }
+    args.push_back(argv[i]);
+  }
+  argc = static_cast<int>(args.size());
+  argv = args.data();
+  if (gDriver.empty()) gDriver = drivers::defaultDriver();
+  if (!drivers::driverAvailable(gDriver)) {
+    std::fprintf(stderr, "--sim %s: not available (drivers: %s)\n", gDriver.c_str(),
+                 drivers::driverHelp().c_str());
+    return 2;
+  }
   const std::string what = argc > 1 ? argv[1] : "all";
   try {
     if (what == "run" && argc > 2) {

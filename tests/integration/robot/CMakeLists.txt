@@ -16,3 +16,11 @@ add_test(NAME integration.robot.simulate_scenarios
 set_tests_properties(integration.robot.simulate_scenarios PROPERTIES
   ENVIRONMENT "RKG=$<TARGET_FILE:rkg>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   TIMEOUT 600)
+
+# The safety layer through rkgd: GET /robot, emergency stop and reset, the watchdog (a test hook
+# stalls the control loop) and a driver fault (issue 14 point 5).
+add_test(NAME integration.robot.safety
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robot_safety_test.py)
+set_tests_properties(integration.robot.safety PROPERTIES
+  ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/tests/integration/http"
+  TIMEOUT 300)

@@ -84,6 +84,10 @@ TEST(SafetyDriver, WatchdogStopsAStalledController) {
   ASSERT_GE(rest, 0);
   EXPECT_LT(rest, 0.1);
   EXPECT_FALSE(c->robot().status().moving);
+  const SafetyStatus s = c->robot().status();
+  EXPECT_NEAR(s.watchdogAt, 0.25, 2e-3);
+  ASSERT_GT(s.restAt, s.watchdogAt);
+  EXPECT_LT(s.restAt - s.watchdogAt, 0.1);
   // A later command is followed again.
   c->robot().sendTwist(Twist{{0.05, 0, 0}, {0, 0, 0}}, ReferenceFrame::Tool);
   c->clock().sleepFor(0.1);

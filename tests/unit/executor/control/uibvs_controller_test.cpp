@@ -105,6 +105,43 @@ TEST(UibvsController, StackedParallelAndPointConstraintsAlignThePen) {
   EXPECT_LT(angle, 3.0 * M_PI / 180);
 }
 
+TEST(UibvsController, ARowThatDuplicatesAnotherIsPruned) {
+  // The parallel can task: the can's centroid onto the finger line (p2l) says what the p2p's v
+  // row says (the finger line runs along u), so the stacked Jacobian has two parallel rows.
+  Rig rig("drink_can.json", {"can"});
+  UibvsController c = rig.controller(planar(ControlMode::Velocity));
+  c.start(
+      {ConstraintSpec::make(ConstraintType::PointToLine, Operand::point("can", "centroid"),
+                            Operand::line("gripper", "finger_line")),
+       ConstraintSpec::make(ConstraintType::PointToPoint, Operand::point("gripper", "grasp_point"),
+                            Operand::point("can", "centroid"))});
+  ASSERT_EQ(c.run(), StepStatus::Success) << c.report().reason;
+  const ControlReport& r = c.report();
+  ASSERT_EQ(r.error.size(), 3u);
+  EXPECT_EQ(r.prunedRows, std::vector<int>{2});  // p2p's v row: the p2l row keeps priority
+  EXPECT_EQ(r.rank, 2);
+  ASSERT_EQ(r.singularValues.size(), 2u);
+  for (double e : r.error) EXPECT_LT(std::abs(e), 3.0);  // the pruned row converged too
+  const ServoSnapshot snap = c.snapshot();
+  EXPECT_EQ(snap.prunedRows, r.prunedRows);
+  ASSERT_EQ(snap.operands.size(), 2u);
+  EXPECT_EQ(snap.operands[0].second.size(), 2u);  // the finger line's two pixels
+  EXPECT_EQ(snap.phase, "done");
+}
+
+TEST(UibvsController, IndependentRowsAreAllKept) {
+  Rig rig("marker_pen.json", {"pen"});
+  UibvsController c = rig.controller(ControllerOptions{});
+  c.start(
+      {ConstraintSpec::make(ConstraintType::Parallel, Operand::line("gripper", "slot"),
+                            Operand::line("pen", "axis")),
+       ConstraintSpec::make(ConstraintType::PointToPoint, Operand::point("gripper", "grasp_point"),
+                            Operand::point("pen", "centroid"))});
+  ASSERT_EQ(c.run(), StepStatus::Success) << c.report().reason;
+  EXPECT_TRUE(c.report().prunedRows.empty());
+  EXPECT_EQ(c.report().rank, 3);
+}
+
 TEST(UibvsController, LostFeatureEndsInFailure) {
   Rig rig("marker_pen.json", {"apple"});
   ControllerOptions o = planar(ControlMode::Velocity);

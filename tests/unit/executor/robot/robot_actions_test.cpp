@@ -3,15 +3,22 @@
 // features and driver faults fail with a reason, halting stops the arm, parameters are checked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
-#include "drivers/sim/sim_world.h"
+#include "drivers/sim/sim_workcell.h"
 #include "executor/bt/errors.h"
 #include "executor/robot/robot_actions.h"
 #include "executor/task/json_task.h"
 
 namespace rkg::executor::robot {
 namespace {
+
+/// The kinematic simulator behind the session (tests reach into it; the session does not).
+drivers::sim::SimWorld& simWorld(RobotSession& session) {
+  return dynamic_cast<drivers::sim::KinematicWorkcell&>(session.workcell()).world();
+}
 
 struct Rig {
   explicit Rig(const std::string& scene = "marker_pen.json") {
@@ -103,7 +110,7 @@ TEST(RobotActions, LostFeatureFailsWithReason) {
   EXPECT_EQ(tree.tick(), bt::Status::Running);
   rig.session->advance(std::chrono::seconds(1));
   // The pen leaves the camera's view.
-  rig.session->world().scene().find("pen")->pose.translation().x() += 2.0;
+  simWorld(*rig.session).scene().find("pen")->pose.translation().x() += 2.0;
   const bt::Status s = rig.run(tree, 60);
   EXPECT_EQ(s, bt::Status::Failure);
   EXPECT_NE(tree.root().lastError().find("lost"), std::string::npos) << tree.root().lastError();
@@ -113,7 +120,7 @@ TEST(RobotActions, DriverFaultFailsWithReason) {
   Rig rig;
   bt::Tree tree = rig.start(rig.task(R"({"tree": {"type": "Sequence", "children": [
     {"type": "Approach", "name": "a", "params": {"object": "pen"}}]}})"));
-  rig.session->world().arm().emergencyStop();
+  simWorld(*rig.session).arm().emergencyStop();  // below the safety layer: the driver's own
   EXPECT_EQ(rig.run(tree, 10), bt::Status::Failure);
   EXPECT_FALSE(tree.find("a")->lastError().empty());
 }
@@ -126,11 +133,11 @@ TEST(RobotActions, HaltStopsTheArm) {
   rig.session->advance(std::chrono::seconds(2));
   EXPECT_EQ(tree.tick(), bt::Status::Running);
   tree.halt();
-  const drivers::Pose before = rig.session->world().arm().toolPose();
+  const drivers::Pose before = simWorld(*rig.session).arm().toolPose();
   rig.session->advance(std::chrono::seconds(1));
-  const drivers::Pose after = rig.session->world().arm().toolPose();
+  const drivers::Pose after = simWorld(*rig.session).arm().toolPose();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(before.position[i], after.position[i], 1e-6);
-  for (double v : rig.session->world().arm().jointState().velocity) EXPECT_NEAR(v, 0, 1e-9);
+  for (double v : simWorld(*rig.session).arm().jointState().velocity) EXPECT_NEAR(v, 0, 1e-9);
   EXPECT_EQ(rig.session->records().back().reason, "halted");
 }
 
@@ -179,4 +186,123 @@ TEST(RobotActions, SceneChosenByTheTreesObjects) {
 }
 
 }  // namespace
+}  // namespace rkg::executor::robot
+
+namespace rkg::executor::robot {
+namespace {
+
+/// A rig whose session publishes its state (as in rkgd), running the pen grasp.
+struct PublishingRig : Rig {
+  PublishingRig() {
+    SessionOptions o;
+    o.scenesDir = RKG_SCENES_DIR;
+    o.publish = true;
+    session = std::make_unique<RobotSession>(o);
+    registry = bt::NodeRegistry::withBuiltins();
+    registerRobotActions(registry, *session);
+  }
+};
+
+double fastest(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+}  // namespace
+
+TEST(RobotSafety, EmergencyStopFailsTheTaskAndStopsTheArm) {
+  PublishingRig rig;
+  bt::Tree tree = rig.start(rig.task(kPenGrasp));
+  EXPECT_EQ(tree.tick(), bt::Status::Running);
+  // Into the velocity-mode servo: the arm is moving when the stop comes.
+  for (int i = 0; i < 60; ++i) {
+    if (rig.session->servoView().phase == "servo" &&
+        fastest(rig.session->robotStatus().jointVelocities) > 1e-2)
+      break;
+    rig.session->advance(std::chrono::milliseconds(100));
+  }
+  ASSERT_GT(fastest(rig.session->robotStatus().jointVelocities), 1e-2);
+  std::thread([&] { rig.session->requestEmergencyStop(); }).join();
+  EXPECT_TRUE(rig.session->robotStatus().estop);
+  try {
+    rig.session->advance(std::chrono::seconds(1));
+    ADD_FAILURE() << "advance went on after the emergency stop";
+  } catch (const drivers::DriverError& e) {
+    EXPECT_EQ(e.fault(), drivers::Fault::EmergencyStop);
+    EXPECT_STREQ(e.what(), "emergency stop");
+  }
+  const RobotStatus s = rig.session->robotStatus();
+  EXPECT_EQ(s.state, "estop");
+  EXPECT_LT(fastest(s.jointVelocities), 1e-3);
+  ASSERT_GE(s.estopAt, 0);
+  ASSERT_GE(s.stoppedAt, s.estopAt);
+  EXPECT_LE(s.stoppedAt - s.estopAt, 0.1);
+  EXPECT_EQ(rig.session->records()[0].reason, "emergency stop");
+  // Latched: no task starts until the release.
+  EXPECT_THROW(rig.session->beginTask(rig.task(kPenGrasp)), std::runtime_error);
+  rig.session->releaseEmergencyStop();
+  EXPECT_FALSE(rig.session->robotStatus().estop);
+  bt::Tree again = rig.start(rig.task(kPenGrasp));
+  EXPECT_EQ(rig.run(again), bt::Status::Success);
+}
+
+TEST(RobotSafety, WatchdogStopsAStalledControlLoop) {
+  PublishingRig rig;
+  bt::Tree tree = rig.start(rig.task(R"({"tree": {"type": "Servo", "name": "s",
+    "params": {"constraint": "p2p", "points": "gripper.grasp_point apple.centroid"}}})"));
+  EXPECT_EQ(tree.tick(), bt::Status::Running);
+  // Into the velocity-mode servo (past the blocking exploratory moves).
+  for (int i = 0; i < 60; ++i) {
+    if (rig.session->servoView().phase == "servo" &&
+        fastest(rig.session->robotStatus().jointVelocities) > 1e-2)
+      break;
+    rig.session->advance(std::chrono::milliseconds(100));
+  }
+  ASSERT_GT(fastest(rig.session->robotStatus().jointVelocities), 1e-2);
+  rig.session->stallControl(1.0);
+  rig.session->advance(std::chrono::seconds(1));
+  const RobotStatus s = rig.session->robotStatus();
+  EXPECT_EQ(s.watchdogTrips, 1);
+  ASSERT_GE(s.stalledAt, 0);
+  // The last command was at most one control period (1/15 s) old when the loop stalled.
+  EXPECT_LE(s.watchdogAt - s.stalledAt, 0.25 + 1e-3);
+  EXPECT_GE(s.watchdogAt - s.stalledAt, 0.25 - 1.0 / 15 - 1e-3);
+  ASSERT_GT(s.restAt, s.watchdogAt);
+  EXPECT_LT(s.restAt - s.watchdogAt, 0.1);
+  EXPECT_LT(fastest(s.jointVelocities), 1e-3);
+  // The loop resumes and the servo goes on to converge.
+  EXPECT_EQ(rig.run(tree), bt::Status::Success) << tree.root().lastError();
+}
+
+TEST(RobotSafety, ADriverFaultFailsTheNodeAndStopsTheArm) {
+  PublishingRig rig;
+  bt::Tree tree = rig.start(rig.task(kPenGrasp));
+  EXPECT_EQ(tree.tick(), bt::Status::Running);
+  rig.session->advance(std::chrono::milliseconds(2500));
+  rig.session->injectFault(drivers::Fault::Communication, "simulated disconnect");
+  EXPECT_EQ(rig.run(tree, 10), bt::Status::Failure);
+  EXPECT_NE(tree.find("c_par")->lastError().find("simulated disconnect"), std::string::npos)
+      << tree.find("c_par")->lastError();
+  const RobotStatus s = rig.session->robotStatus();
+  EXPECT_EQ(s.fault, "communication");
+  EXPECT_EQ(s.state, "fault");
+  EXPECT_LT(fastest(s.jointVelocities), 1e-3);
+}
+
+TEST(RobotPerception, AnotherBlueOfThePenIsStillThePen) {
+  // Perception knows the pen as "blue" (what the task says), not the scene's colour of it.
+  Rig rig;
+  bt::Tree tree = rig.start(rig.task(kPenGrasp));
+  drivers::sim::SceneObject& pen = *simWorld(*rig.session).scene().find("pen");
+  const std::uint8_t nominal[3] = {pen.mainColor[0], pen.mainColor[1], pen.mainColor[2]};
+  const std::uint8_t other[3] = {217, 113, 43};  // BGR of hue 216 deg (OpenCV 108), was 111
+  for (drivers::sim::Face& f : pen.mesh.faces)
+    if (std::equal(f.color, f.color + 3, nominal)) std::copy(other, other + 3, f.color);
+  EXPECT_EQ(rig.run(tree), bt::Status::Success);
+  for (const ActionRecord& r : rig.session->records())
+    EXPECT_EQ(r.status, control::StepStatus::Success) << r.node << ": " << r.reason;
+  EXPECT_EQ(rig.session->heldObject(), "pen");
+}
+
 }  // namespace rkg::executor::robot
