@@ -170,7 +170,12 @@ function connect() {
     tick = t.tick;
     current = t.currentNode ?? '';
     rootStatus = t.status ?? '';
-    if (!replaying && tree?.root) setStatus(tree.root, statusName(rootStatus), tick);
+    if (!replaying && tree?.root) {
+      setStatus(tree.root, statusName(rootStatus), tick);
+      // The tick's Running leaf, as the stream names it: Running at this tick by definition.
+      const leaf = [...tree.nodes.values()].find((n) => n.name === current);
+      if (leaf && statusName(rootStatus) === 'Running') setStatus(leaf.iri, 'Running', tick);
+    }
     scheduleRedraw();
     pollSoon();
   });

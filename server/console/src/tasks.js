@@ -76,9 +76,14 @@ async function cancel(id) {
   refresh();
 }
 
+let shown = '';
 async function refresh() {
   try {
     const tasks = await api('/tasks');
+    // Redrawn only when something changed: a button under the pointer stays the same element.
+    const text = JSON.stringify(tasks);
+    if (text === shown) return;
+    shown = text;
     const rows = tasks.slice().reverse().map((t) =>
       h('tr', { 'data-task': t.id },
         h('td', {}, h('a', { href: `/ui/tasks/${encodeURIComponent(t.id)}` }, t.id)),

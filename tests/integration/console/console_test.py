@@ -212,7 +212,7 @@ class ConsoleTest(unittest.TestCase):
         wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#tasks tr[data-task='blocker']"), what="the task list")
         self.type_token()
         task = {"id": "console_t1", "tickRate": 20, "tree": {"type": "Sequence", "name": "root", "children": [
-            {"type": "Sleep", "name": n, "params": {"sleepMs": 700}} for n in TREE_NODES[1:]]}}
+            {"type": "Sleep", "name": n, "params": {"sleepMs": 1200}} for n in TREE_NODES[1:]]}}
         box = self.driver.find_element(By.ID, "task-json")
         self.driver.execute_script("arguments[0].value = arguments[1];", box, json.dumps(task, indent=2))
         self.driver.find_element(By.ID, "submit-json").click()
@@ -273,8 +273,9 @@ class ConsoleTest(unittest.TestCase):
         self.screenshot("tasks_context.png")
         task_id = self.driver.find_element(By.ID, "submitted-link").text
         row = f"#tasks tr[data-task='{task_id}']"
-        button = wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, f"{row} button"), what="its cancel button")[0]
-        button.click()
+        wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, f"{row} button"), what="its cancel button")
+        # Found and clicked in one script: the list may be redrawn between two WebDriver calls.
+        self.driver.execute_script("document.querySelector(arguments[0]).click();", f"{row} button")
         wait(self.driver, lambda d: d.find_element(By.CSS_SELECTOR, f"{row} td.state").text == "Cancelled"
              or d.find_element(By.CSS_SELECTOR, f"{row} td.state").text in ("Failed", "Succeeded"),
              timeout=60, what="the cancelled task")
