@@ -80,7 +80,7 @@ export function chart(vars, bindings, { width = 900, height = 320 } = {}) {
     });
   }
   const legend = h('g', {});
-  ys.forEach((v, k) => legend.append(h('text', { x: left + 8 + k * 140, y: height - 4, fill: COLOURS[k % COLOURS.length] }, `■ ${v}`)));
+  ys.forEach((v, k) => legend.append(h('text', { x: width - right - (ys.length - k) * 140, y: top + 10, fill: COLOURS[k % COLOURS.length] }, `■ ${v}`)));
   svg.append(legend);
   return svg;
 }

@@ -16,8 +16,10 @@ export function drawGraph(nodes, edges, { rankdir = 'TB', nodesep = 24, ranksep 
     const chars = Math.max(n.label.length, (n.sub ?? '').length, 4);
     g.setNode(n.id, { width: Math.min(240, chars * CHAR + 18), height: n.sub ? 38 : 26 });
   }
+  // Edges with `free` take no part in the layout (dagre 3.1 fails on minlen 0): drawn after it
+  // as curves below their two nodes (nextEvent between instances of one rank).
   edges.forEach((e, i) => {
-    if (g.hasNode(e.from) && g.hasNode(e.to)) g.setEdge(e.from, e.to, { minlen: e.minlen ?? 1, weight: e.weight ?? 1 }, `e${i}`);
+    if (!e.free && g.hasNode(e.from) && g.hasNode(e.to)) g.setEdge(e.from, e.to, { weight: e.weight ?? 1 }, `e${i}`);
   });
   // Children (and an event's tick instances) left to right in the order given: consecutive
   // siblings as dagre's order constraints.
@@ -27,7 +29,11 @@ export function drawGraph(nodes, edges, { rankdir = 'TB', nodesep = 24, ranksep 
     if (lastChild.has(e.from)) constraints.push({ left: lastChild.get(e.from), right: e.to });
     lastChild.set(e.from, e.to);
   }
-  dagre.layout(g, { constraints });
+  try {
+    dagre.layout(g, { constraints });
+  } catch {
+    dagre.layout(g); // dagre 3.1 can fail on order constraints across ranks: order then is its own
+  }
   const { width = 100, height = 60 } = g.graph();
   const svg = h('svg', { class: `graph ${className}`, viewBox: `0 0 ${Math.ceil(width)} ${Math.ceil(height)}`, height: Math.ceil(height) });
   svg.append(
@@ -36,13 +42,28 @@ export function drawGraph(nodes, edges, { rankdir = 'TB', nodesep = 24, ranksep 
         h('marker', { id: `arrow-${k}`, viewBox: '0 0 10 10', refX: 9, refY: 5, markerWidth: 7, markerHeight: 7, orient: 'auto-start-reverse' },
           h('path', { d: 'M0,0 L10,5 L0,10 z', class: `arrowhead ${k}` })))),
   );
+  let bottom = height;
   edges.forEach((e, i) => {
-    const edge = g.edge({ v: e.from, w: e.to, name: `e${i}` });
-    if (!edge?.points) return;
-    const d = edge.points.map((p, k) => `${k ? 'L' : 'M'}${p.x.toFixed(1)},${p.y.toFixed(1)}`).join(' ');
+    let d;
+    if (e.free) {
+      const a = g.node(e.from), b = g.node(e.to);
+      if (!a || !b) return;
+      const ya = a.y + a.height / 2, yb = b.y + b.height / 2;
+      const dip = Math.max(ya, yb) + 18 + Math.min(60, Math.abs(a.x - b.x) / 6);
+      bottom = Math.max(bottom, dip + 4);
+      d = `M${a.x.toFixed(1)},${ya.toFixed(1)} Q${((a.x + b.x) / 2).toFixed(1)},${dip.toFixed(1)} ${b.x.toFixed(1)},${yb.toFixed(1)}`;
+    } else {
+      const edge = g.edge({ v: e.from, w: e.to, name: `e${i}` });
+      if (!edge?.points) return;
+      d = edge.points.map((p, k) => `${k ? 'L' : 'M'}${p.x.toFixed(1)},${p.y.toFixed(1)}`).join(' ');
+    }
     svg.append(h('path', { class: `edge ${e.kind ?? ''}`, d, 'marker-end': `url(#arrow-${e.kind ?? 'child'})`, 'data-edge': e.kind ?? 'child' },
       e.label ? h('title', {}, e.label) : null));
   });
+  if (bottom > height) {
+    svg.setAttribute('viewBox', `0 0 ${Math.ceil(width)} ${Math.ceil(bottom)}`);
+    svg.setAttribute('height', Math.ceil(bottom));
+  }
   const elements = new Map();
   for (const n of nodes) {
     const p = g.node(n.id);

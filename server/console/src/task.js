@@ -213,8 +213,12 @@ async function finishReplay() {
   slider.max = String(Math.max(0, last));
   slider.value = slider.max;
   slider.disabled = last < 0;
-  toInput.value = String(Math.max(0, last));
-  fromInput.value = String(Math.max(0, last - 2));
+  // The first tick where one node's run handed over to the next (a kgs:nextEvent), as in the
+  // paper's Fig. 3; else the last ticks.
+  const first = await select(`SELECT (MIN(?i) AS ?m) WHERE { GRAPH <${summary.historyGraph}> { ?a kgs:nextEvent ?b ; kgs:tickIndex ?i } }`);
+  const m = first[0]?.m !== undefined ? Number(first[0].m) : null;
+  fromInput.value = String(m !== null ? Math.max(0, m - 1) : Math.max(0, last - 2));
+  toInput.value = String(m !== null ? Math.min(last, m + 1) : Math.max(0, last));
   if (!figBox.firstChild && last >= 0) drawEvents();
 }
 
@@ -274,7 +278,7 @@ async function drawEvents() {
     const kinds = { nextEvent: 'next', hasConcurrentEvent: 'concurrent', haltedBy: 'halted' };
     for (const l of links) {
       const kind = kinds[l.p.slice(l.p.indexOf('#') + 1)];
-      edges.push({ from: l.x, to: l.y, kind, label: `kgs:${l.p.slice(l.p.indexOf('#') + 1)}`, minlen: 0, weight: 0 });
+      edges.push({ from: l.x, to: l.y, kind, label: `kgs:${l.p.slice(l.p.indexOf('#') + 1)}`, free: true });
     }
     if (!nodes.length) {
       figBox.replaceChildren(h('p', { class: 'muted' }, `no events in ticks ${a}..${b}`));

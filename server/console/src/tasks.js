@@ -60,7 +60,7 @@ async function submit(body) {
     const s = await api('/tasks', { method: 'POST', body });
     reply.replaceChildren(
       h('p', {}, 'Submitted ', h('a', { href: `/ui/tasks/${encodeURIComponent(s.id)}`, id: 'submitted-link' }, s.id), ` (${s.state})`),
-      s.specification ? explanation(s.specification) : null);
+      ...(s.specification ? [explanation(s.specification)] : []));
     await refresh();
   } catch (e) {
     showError(reply, e);

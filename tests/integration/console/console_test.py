@@ -244,7 +244,11 @@ class ConsoleTest(unittest.TestCase):
         # Fig. 3: the event graph of the last ticks.
         wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#events svg [data-node]"), what="the event graph")
         self.assertTrue(self.driver.find_elements(By.CSS_SELECTOR, "#events svg path[data-edge='sub']"))
+        # By default it shows the first hand-over between the sequence's children: a nextEvent.
+        wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#events svg path[data-edge='next']"), what="a nextEvent")
         self.screenshot("task.png")
+        self.driver.execute_script("document.getElementById('events').scrollIntoView();")
+        self.screenshot("task_events.png")
         # Replay tick 1 from the store: the first leaf was running then, the last idle.
         self.driver.execute_script(
             "const s = document.getElementById('scrub'); s.value = 1; s.dispatchEvent(new Event('input'));")
