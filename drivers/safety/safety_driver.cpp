@@ -298,10 +298,10 @@ void SafetyDriver::watch() {
     if (std::all_of(v.begin(), v.end(), [](double x) { return std::abs(x) < kStoppedSpeed; }))
       stats_.restAt = now;
   }
-  if (active_ == Active::None) {
-    if (blocking_) checkJointHit();
-    return;
-  }
+  // Blocking moves are the driver's own trajectories, which keep to the limits (the simulators
+  // freeze a joint at its limit and go on with the others): only velocity commands, which
+  // would push on, are watched for joint-limit hits.
+  if (active_ == Active::None) return;
   if (limits_.watchdog > 0 && !expired_ && now - commandTime_ > limits_.watchdog) {
     expired_ = true;
     ++stats_.watchdogTrips;

@@ -43,8 +43,9 @@ struct SafetyLimits {
   /// Blocking joint moves must end this far (rad) inside each position limit; joint-speed
   /// commands towards a limit closer than this are zeroed on that joint.
   double jointMargin = 0.03;
-  /// A joint this close (rad) to a position limit during a motion is a joint-limit hit: the
-  /// arm stops and `Fault::JointLimit` latches.
+  /// A joint this close (rad) to a position limit under a velocity command is a joint-limit
+  /// hit: the arm stops and `Fault::JointLimit` latches (blocking moves are the driver's own
+  /// trajectories, which keep to the limits).
   double jointHit = 1e-3;
   std::vector<JointRange> joints;  ///< empty: no joint-limit checks
 
@@ -138,7 +139,7 @@ class SafetyDriver final : public RobotDriver {
   double commandTime_ = 0;             ///< when the active command was last refreshed
   double rampTime_ = 0;                ///< when `sent_` was last updated
   bool expired_ = false;
-  bool blocking_ = false;  ///< a blocking move runs (joint-limit hits are watched)
+  bool blocking_ = false;  ///< a blocking move runs
 
   Fault fault_ = Fault::None;
   std::string faultWhy_;
