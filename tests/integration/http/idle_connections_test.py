@@ -46,11 +46,27 @@ def read_response(sock, timeout=10):
     head, _, body = data.partition(b"\r\n\r\n")
     lines = head.decode("latin-1").split("\r\n")
     status = int(lines[0].split()[1]) if lines and lines[0] else 0
-    length = 0
+    length, chunked = 0, False
     for line in lines[1:]:
         k, _, v = line.partition(":")
         if k.strip().lower() == "content-length":
             length = int(v)
+        if k.strip().lower() == "transfer-encoding" and "chunked" in v.lower():
+            chunked = True
+    if chunked:  # a slow small answer may stream (rkgd waits 50 ms for it to finish)
+        while not body.endswith(b"0\r\n\r\n"):
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            body += chunk
+        out = b""
+        while body:
+            size_line, _, rest = body.partition(b"\r\n")
+            size = int(size_line, 16)
+            if size == 0:
+                break
+            out, body = out + rest[:size], rest[size + 2:]
+        return status, out
     while len(body) < length:
         chunk = sock.recv(65536)
         if not chunk:
