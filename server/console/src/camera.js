@@ -102,9 +102,11 @@ export function cameraPanel(rateHz) {
   }
 
   async function step() {
-    const [image, servoReply] = await Promise.all([fetch('/robot/camera.jpg', { cache: 'no-store' }), fetch('/robot/servo', { cache: 'no-store' })]);
+    const servoReply = await fetch('/robot/servo', { cache: 'no-store' });
     const servo = servoReply.ok ? await servoReply.json() : null;
-    if (image.ok) {
+    // A frame exists once the robot's world has run (before, the route answers 404).
+    const image = servo && servo.time > 0 ? await fetch('/robot/camera.jpg', { cache: 'no-store' }) : null;
+    if (image?.ok) {
       const bitmap = await createImageBitmap(await image.blob());
       if (frame.width !== bitmap.width || frame.height !== bitmap.height) {
         frame.width = bitmap.width;
@@ -123,7 +125,7 @@ export function cameraPanel(rateHz) {
     caption.textContent = servo
       ? `frame ${frames} · ${servo.active ? `servoing (${servo.phase}), |e| = ${servo.errorNorm.toFixed(1)} px, rank ${servo.rank}` : 'not servoing'} · t = ${servo.time.toFixed(2)} s`
       : 'no robot on this rkgd';
-    return image.ok || servoReply.ok;
+    return servoReply.ok;
   }
 
   async function loop() {

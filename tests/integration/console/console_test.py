@@ -40,6 +40,7 @@ CSP = ("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline';
        "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; object-src 'none'; "
        "base-uri 'none'; form-action 'self'; frame-ancestors 'none'")
 TREE_NODES = ["root", "first", "second", "third"]
+ONTOLOGY_TASKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "ontology", "tasks")
 
 # Records every node's data-status as it changes (installed before the task starts).
 OBSERVER = """
@@ -295,6 +296,25 @@ class ConsoleTest(unittest.TestCase):
         self.screenshot("kb.png")
         wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#kb-objects tr td"), what="its objects")
         self.assertNoBrowserErrors("/ui/kb")
+
+    def test_6_camera(self):
+        # A robot task (the simulated Gen3): its view streams the camera with the servo overlay.
+        with open(os.path.join(ONTOLOGY_TASKS, "grasp_marker_pen.json")) as f:
+            task = json.load(f)
+        task["id"] = "console_pen"
+        self.post_task(task)
+        self.open("/ui/tasks/console_pen")
+        wait(self.driver, lambda d: d.find_elements(By.ID, "camera-panel"), what="the camera panel")
+        caption = lambda: self.driver.find_element(By.ID, "camera-caption").text
+        wait(self.driver, lambda d: re.match(r"frame ([2-9]|\d\d)", caption()), timeout=90, what=f"camera frames")
+        wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#error-legend span"), timeout=90,
+             what="a constraint's error in the plot")
+        self.driver.execute_script("document.getElementById('camera-panel').scrollIntoView();")
+        self.screenshot("task_camera.png")
+        print(f"camera: {caption()}")
+        self.assertNoBrowserErrors("/ui/tasks/console_pen")
+        r = self.server.request("POST", "/tasks/console_pen/cancel", headers={"Authorization": f"Bearer {TOKEN}"})
+        self.assertIn(r.status, (200, 409), r.text)  # 409: it ended already
 
     def test_5_writes_need_the_token(self):
         r = self.server.request("POST", "/tasks", json.dumps({"tree": {"type": "AlwaysSuccess", "name": "x"}}),
