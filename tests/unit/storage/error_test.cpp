@@ -98,14 +98,18 @@ TEST(StorageErrorsDeathTest, AFailedCheckpointIsCountedAndLogged) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
-        TempDb db;
-        QuadStore store(db.path(), StoreOptions{.backgroundCheckpointBytes = 1024,
-                                                .checkpointRestartBytes = 1 << 30});
-        noMoreFiles();  // the log and its index are open: commits need no new file
-        commitOne(store, 1);
-        const bool failed = eventually([&] { return store.checkpointStats().errors > 0; });
-        commitOne(store, 2);  // commits still work
-        std::exit(failed && store.checkpointStats().runs == 0 ? 0 : 1);
+        int code = 1;
+        {
+          TempDb db;  // removed before the exit
+          QuadStore store(db.path(), StoreOptions{.backgroundCheckpointBytes = 1024,
+                                                  .checkpointRestartBytes = 1 << 30});
+          noMoreFiles();  // the log and its index are open: commits need no new file
+          commitOne(store, 1);
+          const bool failed = eventually([&] { return store.checkpointStats().errors > 0; });
+          commitOne(store, 2);  // commits still work
+          code = failed && store.checkpointStats().runs == 0 ? 0 : 1;
+        }
+        std::exit(code);
       },
       ::testing::ExitedWithCode(0),
       "<3>rkg-checkpoint: checkpoint failed: cannot open .*\\(1 failure so far\\)");
@@ -115,22 +119,26 @@ TEST(StorageErrorsDeathTest, AFailedLogCopyIsCountedAndLogged) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
-        TempDb db;
-        // The checkpointer only reports the log's size here (its threshold is never reached);
-        // past 1 KiB of log the gate closes and the copier opens its connection: it fails.
-        QuadStore store(db.path(),
-                        StoreOptions{.backgroundCheckpointBytes = std::uint64_t{1} << 40});
-        commitOne(store, 0);
-        noMoreFiles();
-        WriterQueue queue(store, WriterQueue::Options{.logCapBytes = 1024});
-        queue.run([](WriteTxn& txn) {
-          txn.insert(Quad{txn.intern(Term::iri("http://example.org/a")),
-                          txn.intern(Term::iri("http://example.org/p")),
-                          txn.intern(Term::literal(std::string(3000, 'y'))), kDefaultGraph});
-        });
-        const bool failed = eventually([&] { return queue.gateStats().copyErrors > 0; });
-        queue.run([](WriteTxn&) {});  // writes still work
-        std::exit(failed ? 0 : 1);
+        int code = 1;
+        {
+          TempDb db;
+          // The checkpointer only reports the log's size here (its threshold is never reached);
+          // past 1 KiB of log the gate closes and the copier opens its connection: it fails.
+          QuadStore store(db.path(),
+                          StoreOptions{.backgroundCheckpointBytes = std::uint64_t{1} << 40});
+          commitOne(store, 0);
+          noMoreFiles();
+          WriterQueue queue(store, WriterQueue::Options{.logCapBytes = 1024});
+          queue.run([](WriteTxn& txn) {
+            txn.insert(Quad{txn.intern(Term::iri("http://example.org/a")),
+                            txn.intern(Term::iri("http://example.org/p")),
+                            txn.intern(Term::literal(std::string(3000, 'y'))), kDefaultGraph});
+          });
+          const bool failed = eventually([&] { return queue.gateStats().copyErrors > 0; });
+          queue.run([](WriteTxn&) {});  // writes still work
+          code = failed ? 0 : 1;
+        }
+        std::exit(code);
       },
       ::testing::ExitedWithCode(0), "<3>rkg-logcopy: log copy failed: cannot open .*");
 }
