@@ -2,8 +2,6 @@
 // Query runs on the HTTP thread or the query pool, whole or streamed, within their deadline.
 #include "server/detail/query_scheduler.h"
 
-#include <time.h>
-
 #include <atomic>
 #include <chrono>
 #include <string>
@@ -12,6 +10,7 @@
 #include "query/error.h"
 #include "server/detail/chunk_channel.h"
 #include "server/log.h"
+#include "storage/clock.h"
 #include "storage/rdf_writer.h"
 
 namespace rkg::server::detail {
@@ -37,11 +36,7 @@ constexpr std::chrono::nanoseconds kCheapWall = std::chrono::milliseconds(4);
 /// HTTP thread's priority this long at most.
 constexpr std::chrono::nanoseconds kHereCap = std::chrono::milliseconds(20);
 
-std::chrono::nanoseconds threadCpuTime() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
-}
+using storage::threadCpuTime;
 
 int queryThreads(const ServerConfig& config) {
   return config.queryThreads > 0
