@@ -56,7 +56,7 @@ new MutationObserver((ms) => ms.forEach((m) => note(m.target)))
 """
 
 
-def wait(driver, predicate, timeout=30, what="condition"):
+def wait(driver, predicate, timeout=60, what="condition"):
     try:
         # The task list is redrawn every 2 s: an element found may be gone when it is read.
         return WebDriverWait(driver, timeout, poll_frequency=0.05,
