@@ -45,7 +45,7 @@ task::TripleSet abstractExperience(const task::TaskDescription& task, const Tree
                                    const TickLog& log, const task::TaskGraphCodec& codec) {
   const Vocabulary& v = codec.vocabulary();
   task::TaskDescription succeeded = task;
-  succeeded.state = v.kgs("Succeeded");
+  succeeded.state = v.state(task::TaskState::Succeeded);
   task::TripleSet out = codec.toRdf(succeeded);
   const std::string type = Vocabulary::rdf("type");
   const std::string xsd = std::string(task::kXsd);

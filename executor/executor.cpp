@@ -114,12 +114,12 @@ void Executor::execute(Pulled& task) {
 
 std::optional<Executor::Pulled> Executor::pull() {
   // The idle thread polls: look first, so that a poll that finds nothing never writes.
-  if (!anyTaskIn("Queued")) return std::nullopt;
+  if (!anyTaskIn(task::TaskState::Queued)) return std::nullopt;
   std::optional<Pulled> pulled;
   write([&](storage::WriteTxn& txn) {
     pulled.reset();  // a replay starts over
     auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
-    auto queued = txn.lookup(Term::iri(vocab_.kgs("Queued")));
+    auto queued = txn.lookup(Term::iri(vocab_.state(task::TaskState::Queued)));
     if (!stateP || !queued) return;
     storage::QuadPattern pattern;
     pattern.p = *stateP;
@@ -136,7 +136,8 @@ std::optional<Executor::Pulled> Executor::pull() {
     task.graph = txn.decode(oldest->g).value;
     task.id = std::string(task::localName(task.iri));
     txn.erase(*oldest);
-    txn.insert({oldest->s, *stateP, txn.intern(Term::iri(vocab_.kgs("Executing"))), oldest->g});
+    txn.insert({oldest->s, *stateP, txn.intern(Term::iri(vocab_.state(task::TaskState::Executing))),
+                oldest->g});
     txn.insert({oldest->s, txn.intern(Term::iri(Vocabulary::sem("hasBeginTimeStamp"))),
                 txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
                 oldest->g});
@@ -144,6 +145,8 @@ std::optional<Executor::Pulled> Executor::pull() {
       task.description = codec_.fromRdf(task::TripleSet::fromGraph(txn, oldest->g));
     } catch (const task::TaskGraphError& e) {
       task.invalid = e.what();
+    } catch (const std::exception& e) {  // never leave it Queued to be pulled (and fail) again
+      task.invalid = std::string("cannot read the task graph: ") + e.what();
     }
     pulled = std::move(task);
   });
@@ -154,7 +157,7 @@ std::optional<Executor::Pulled> Executor::pull() {
     live_ = LiveTask{task.id, 0, bt::Status::Idle, {}};
     cancelCurrent_ = cancelRequests_.erase(task.id) > 0;
   }
-  emit({TaskEvent::Kind::State, task.id, "Executing"});
+  emit({TaskEvent::Kind::State, task.id, task::TaskState::Executing});
   return pulled;
 }
 
@@ -266,7 +269,7 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
       std::lock_guard lock(mutex_);
       live_ = LiveTask{task.id, tree.tickCount(), status, recorder.current};
     }
-    emit({TaskEvent::Kind::Tick, task.id, "Executing", tree.tickCount() - 1, status,
+    emit({TaskEvent::Kind::Tick, task.id, task::TaskState::Executing, tree.tickCount() - 1, status,
           recorder.current});
     if (status == bt::Status::Success) return Outcome::Succeeded;
     if (status == bt::Status::Failure) {
@@ -278,9 +281,9 @@ Executor::Outcome Executor::tick(Pulled& task, bt::Tree& tree, Conceptualizer& c
 
 void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
                       const task::TripleSet* experience) {
-  const char* state = outcome == Outcome::Succeeded ? "Succeeded"
-                      : outcome == Outcome::Failed  ? "Failed"
-                                                    : "Cancelled";
+  const task::TaskState state = outcome == Outcome::Succeeded ? task::TaskState::Succeeded
+                                : outcome == Outcome::Failed  ? task::TaskState::Failed
+                                                              : task::TaskState::Cancelled;
   write([&](storage::WriteTxn& txn) {
     const TermId g = txn.intern(Term::iri(task.graph));
     const TermId t = txn.intern(Term::iri(task.iri));
@@ -293,7 +296,7 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
     auto cursor = txn.scan(old);
     for (storage::Quad q; cursor.next(q);) stale.push_back(q);
     for (const storage::Quad& q : stale) txn.erase(q);
-    txn.insert({t, p, txn.intern(Term::iri(vocab_.kgs(state))), g});
+    txn.insert({t, p, txn.intern(Term::iri(vocab_.state(state))), g});
     txn.insert({t, txn.intern(Term::iri(Vocabulary::sem("hasEndTimeStamp"))),
                 txn.intern(Term::literal(dateTimeLexical(wallNow()), Vocabulary::xsd("dateTime"))),
                 g});
@@ -318,25 +321,25 @@ void Executor::finish(Pulled& task, Outcome outcome, const std::string& message,
 
 // ------------------------------------------------------------------- the thread
 
-bool Executor::anyTaskIn(std::string_view state) const {
+bool Executor::anyTaskIn(task::TaskState state) const {
   auto snap = store_.read();
   auto stateP = snap.lookup(Term::iri(vocab_.kgs("hasTaskState")));
-  auto value = snap.lookup(Term::iri(vocab_.kgs(state)));
+  auto value = snap.lookup(Term::iri(vocab_.state(state)));
   return stateP && value && snap.count({.p = *stateP, .o = *value, .namedGraphsOnly = true}, 1) > 0;
 }
 
 void Executor::failInterrupted() {
-  if (!anyTaskIn("Executing")) return;
+  if (!anyTaskIn(task::TaskState::Executing)) return;
   write([&](storage::WriteTxn& txn) {
     auto stateP = txn.lookup(Term::iri(vocab_.kgs("hasTaskState")));
-    auto executing = txn.lookup(Term::iri(vocab_.kgs("Executing")));
+    auto executing = txn.lookup(Term::iri(vocab_.state(task::TaskState::Executing)));
     if (!stateP || !executing) return;
     std::vector<storage::Quad> stale;
     auto cursor = txn.scan({.p = *stateP, .o = *executing, .namedGraphsOnly = true});
     for (storage::Quad q; cursor.next(q);) stale.push_back(q);
     for (const storage::Quad& q : stale) {
       txn.erase(q);
-      txn.insert({q.s, q.p, txn.intern(Term::iri(vocab_.kgs("Failed"))), q.g});
+      txn.insert({q.s, q.p, txn.intern(Term::iri(vocab_.state(task::TaskState::Failed))), q.g});
       txn.insert({q.s, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
                   txn.intern(Term::literal("interrupted: the executor restarted")), q.g});
     }
@@ -434,7 +437,7 @@ std::string TaskEvent::toJson() const {
   nlohmann::json j;
   j["task"] = taskId;
   j["kind"] = kind == Kind::State ? "state" : "tick";
-  j["state"] = state;
+  j["state"] = std::string(task::toString(state));
   if (kind == Kind::Tick) {
     j["tick"] = tick;
     j["status"] = std::string(bt::toString(rootStatus));

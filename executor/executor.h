@@ -61,7 +61,7 @@ struct TaskEvent {
   enum class Kind { State, Tick };
   Kind kind = Kind::State;
   std::string taskId;
-  std::string state;  ///< Queued, Executing, Succeeded, Failed, Cancelled
+  task::TaskState state = task::TaskState::Queued;
   std::uint64_t tick = 0;
   bt::Status rootStatus = bt::Status::Idle;
   std::string currentNode;  ///< the Running leaf of the tick, else the last node ticked
@@ -110,9 +110,11 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   /// Starts the executor thread, which runs queued tasks one after another. Tasks a previous
-  /// process left kgs:Executing are first marked kgs:Failed. True when the thread runs at
-  /// options.realtimePriority (false when that is 0, unpaced, already started, or the process
-  /// may not).
+  /// process left kgs:Executing are first marked kgs:Failed. A queued task whose graph cannot
+  /// be read (invalid, or past the registry's tree limits, e.g. stored by an older version)
+  /// fails with the reason in rdfs:comment when it is pulled, before anything recurses over it.
+  /// True when the thread runs at options.realtimePriority (false when that is 0, unpaced, already
+  /// started, or the process may not).
   bool start();
   /// Cancels the running task (state kgs:Cancelled) and joins the thread.
   void stop();
@@ -153,7 +155,7 @@ class Executor {
   void recordSpecification(Pulled& task);
   void failInterrupted();
   /// True when some task graph says kgs:hasTaskState kgs:<state> (a read, no write).
-  bool anyTaskIn(std::string_view state) const;
+  bool anyTaskIn(task::TaskState state) const;
   Outcome tick(Pulled& task, bt::Tree& tree, Conceptualizer& conceptualizer, TickLog& log,
                std::string& message);
   void finish(Pulled& task, Outcome outcome, const std::string& message,

@@ -13,7 +13,7 @@ using storage::Term;
 using storage::TermId;
 using task::TaskGraphError;
 using task::Vocabulary;
-using Kind = TaskServiceError::Kind;
+using Kind = TaskErrorKind;
 
 struct TaskService::Subscribers {
   std::mutex mutex;
@@ -87,24 +87,29 @@ TaskService::~TaskService() = default;
 
 void TaskService::validate(const task::TaskDescription& description) const {
   if (!validId(description.id()))
-    throw TaskServiceError(Kind::InvalidInput, description.iri +
-                                                   ": the task's local name must be a task id "
-                                                   "([A-Za-z0-9_.-]+)");
+    throw TaskError(Kind::Invalid, description.iri +
+                                       ": the task's local name must be a task id "
+                                       "([A-Za-z0-9_.-]+)");
   if (!description.tree) return;  // specified from the knowledge base when it runs
-  // Unknown types and parameters, named by the node's IRI; then everything else the registry
-  // checks (children counts, parameter values, duplicate names), named by its node path.
+  // The limits first (iteratively), then unknown types and parameters, named by the node's
+  // IRI; then everything else the registry checks (children counts, parameter values and
+  // ranges, duplicate names), named by its node path.
   const bt::NodeRegistry& registry = executor_.registry();
+  try {
+    bt::checkLimits(*description.tree, registry.limits());
+  } catch (const bt::TreeLimitExceeded& e) {
+    throw TaskError(Kind::Invalid, description.iri + ": " + e.what());
+  }
   auto walk = [&](auto& self, const bt::NodeSpec& n) -> void {
     const std::string iri = n.name.empty() ? description.iri : codec_.nodeIri(description, n.name);
     const bt::NodeType* type = registry.find(n.type);
     if (type == nullptr)
-      throw TaskServiceError(Kind::InvalidInput, iri + ": unknown node type \"" + n.type + "\"");
+      throw TaskError(Kind::Invalid, iri + ": unknown node type \"" + n.type + "\"");
     if (type->parameters) {
       for (const auto& [key, value] : n.params.entries()) {
-        if (std::find(type->parameters->begin(), type->parameters->end(), key) ==
-            type->parameters->end())
-          throw TaskServiceError(Kind::InvalidInput, iri + ": unknown parameter \"" + key +
-                                                         "\" for node type " + n.type);
+        if (type->parameter(key) == nullptr)
+          throw TaskError(Kind::Invalid,
+                          iri + ": unknown parameter \"" + key + "\" for node type " + n.type);
       }
     }
     for (const bt::NodeSpec& c : n.children) self(self, c);
@@ -113,7 +118,7 @@ void TaskService::validate(const task::TaskDescription& description) const {
   try {
     registry.build(*description.tree);
   } catch (const bt::BtError& e) {
-    throw TaskServiceError(Kind::InvalidInput, description.iri + ": invalid tree: " + e.what());
+    throw TaskError(Kind::Invalid, description.iri + ": invalid tree: " + e.what());
   }
 }
 
@@ -142,22 +147,22 @@ TaskSummary TaskService::submitJson(std::string_view body) {
   std::lock_guard lock(submitMutex_);
   std::string id = task::requestedJsonId(body);
   if (!id.empty() && !validId(id))
-    throw TaskServiceError(Kind::InvalidInput, "$.id: \"" + id + "\" is not a task id");
+    throw TaskError(Kind::Invalid, "$.id: \"" + id + "\" is not a task id");
   if (id.empty()) id = nextId();
   task::TaskDescription description;
   task::TripleSet triples;
   try {
-    description = task::parseJsonTask(body, codec_.vocabulary(), id);
-    description.state = codec_.vocabulary().kgs("Queued");
+    description = task::parseJsonTask(body, codec_.vocabulary(), id, &executor_.registry());
+    description.state = codec_.vocabulary().state(task::TaskState::Queued);
   } catch (const TaskGraphError& e) {
-    throw TaskServiceError(Kind::InvalidInput, e.what());
+    throw TaskError(Kind::Invalid, e.what());
   }
   SubmitSpecification spec = specifyIfNeeded(description, "$.context");
   try {
     validate(description);
     triples = codec_.toRdf(description);
   } catch (const TaskGraphError& e) {
-    throw TaskServiceError(Kind::InvalidInput, e.what());
+    throw TaskError(Kind::Invalid, e.what());
   }
   for (const task::Triple& t : spec.triples.triples()) triples.add(t);
   TaskSummary summary = store(std::move(triples), description);
@@ -169,20 +174,20 @@ SubmitSpecification TaskService::specifyIfNeeded(task::TaskDescription& descript
                                                  const std::string& contextPath) const {
   if (description.tree || !specifier_) return {};
   if (description.contextLabel.empty())
-    throw TaskServiceError(Kind::InvalidInput, contextPath +
-                                                   ": the task has neither a tree nor a context to "
-                                                   "specify one from");
+    throw TaskError(Kind::Invalid, contextPath +
+                                       ": the task has neither a tree nor a context to "
+                                       "specify one from");
   SubmitSpecification spec;
   try {
     spec = specifier_(description, store_.read());
   } catch (const std::exception& e) {
-    throw TaskServiceError(Kind::InvalidInput, contextPath + ": cannot specify \"" +
-                                                   description.contextLabel + "\": " + e.what());
+    throw TaskError(Kind::Invalid, contextPath + ": cannot specify \"" + description.contextLabel +
+                                       "\": " + e.what());
   }
   if (!spec.found || !description.tree)
-    throw TaskServiceError(Kind::InvalidInput,
-                           contextPath + ": cannot specify \"" + description.contextLabel +
-                               "\": " + (spec.reason.empty() ? "nothing found" : spec.reason));
+    throw TaskError(Kind::Invalid,
+                    contextPath + ": cannot specify \"" + description.contextLabel +
+                        "\": " + (spec.reason.empty() ? "nothing found" : spec.reason));
   return spec;
 }
 
@@ -201,14 +206,14 @@ TaskSummary TaskService::submitRdf(std::string_view text, storage::RdfSyntax syn
                            triples.add(Term::fromView(s), Term::fromView(p), Term::fromView(o));
                          });
   } catch (const storage::SyntaxError& e) {
-    throw TaskServiceError(Kind::InvalidInput, "line " + std::to_string(e.line) + ", column " +
-                                                   std::to_string(e.column) + ": " + e.what());
+    throw TaskError(Kind::Invalid, "line " + std::to_string(e.line) + ", column " +
+                                       std::to_string(e.column) + ": " + e.what());
   }
   task::TaskDescription description;
   try {
     description = codec_.fromRdf(triples);
   } catch (const TaskGraphError& e) {
-    throw TaskServiceError(Kind::InvalidInput, e.what());
+    throw TaskError(Kind::Invalid, e.what());
   }
   const bool hadTree = description.tree.has_value();
   SubmitSpecification spec = specifyIfNeeded(description, description.iri);
@@ -231,9 +236,8 @@ TaskSummary TaskService::submit(std::string_view body, std::string_view mediaTyp
   while (!base.empty() && base.back() == ' ') base.remove_suffix(1);
   if (base == "application/json" || base.empty()) return submitJson(body);
   if (auto syntax = storage::syntaxFromMediaType(base)) return submitRdf(body, *syntax);
-  throw TaskServiceError(Kind::InvalidInput,
-                         "unsupported media type \"" + std::string(base) +
-                             "\" (application/json, text/turtle, application/trig)");
+  throw TaskError(Kind::Invalid, "unsupported media type \"" + std::string(base) +
+                                     "\" (application/json, text/turtle, application/trig)");
 }
 
 TaskSummary TaskService::store(task::TripleSet triples, const task::TaskDescription& description) {
@@ -243,7 +247,7 @@ TaskSummary TaskService::store(task::TripleSet triples, const task::TaskDescript
   const std::string stateP = v.kgs("hasTaskState");
   executor_.write([&](storage::WriteTxn& txn) {
     if (auto g = txn.lookup(Term::iri(graph)); g && txn.graphExists(*g))
-      throw TaskServiceError(Kind::Conflict, "task " + id + " exists already");
+      throw TaskError(Kind::Conflict, "task " + id + " exists already");
     const TermId g = txn.intern(Term::iri(graph));
     txn.createGraph(g);
     const Term task = Term::iri(description.iri);
@@ -252,7 +256,8 @@ TaskSummary TaskService::store(task::TripleSet triples, const task::TaskDescript
       txn.insert({txn.intern(t.s), txn.intern(t.p), txn.intern(t.o), g});
     }
     const TermId s = txn.intern(task);
-    txn.insert({s, txn.intern(Term::iri(stateP)), txn.intern(Term::iri(v.kgs("Queued"))), g});
+    txn.insert({s, txn.intern(Term::iri(stateP)),
+                txn.intern(Term::iri(v.state(task::TaskState::Queued))), g});
     txn.insert({s, txn.intern(Term::iri(Vocabulary::sem("hasTimeStamp"))),
                 txn.intern(Term::literal(
                     dateTimeLexical(std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -277,7 +282,7 @@ TaskSummary TaskService::summarize(const storage::Snapshot& snap, const std::str
   out.historyGraph = v.historyGraph(out.id);
   const TermId t = *snap.lookup(Term::iri(taskIri));
   if (auto s = objectOf(snap, t, v.kgs("hasTaskState"), graph))
-    out.state = std::string(task::localName(s->value));
+    out.state = task::parseTaskState(task::localName(s->value));
   if (auto ctx = objectOf(snap, t, v.kgs("hasContext"), graph))
     if (auto id = snap.lookup(*ctx))
       if (auto label = objectOf(snap, *id, Vocabulary::rdfs("label"), graph))
@@ -355,20 +360,21 @@ std::vector<TaskSummary> TaskService::list() const {
 }
 
 TaskSummary TaskService::get(std::string_view id) const {
-  if (!validId(id)) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
+  if (!validId(id)) throw TaskError(Kind::NotFound, "no task " + std::string(id));
   auto snap = store_.read();
   auto found = findTask(snap, codec_.vocabulary(), id);
-  if (!found) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
+  if (!found) throw TaskError(Kind::NotFound, "no task " + std::string(id));
   return summarize(snap, snap.decode(found->first).value, found->second);
 }
 
 TaskSummary TaskService::cancel(std::string_view id) {
   const Vocabulary& v = codec_.vocabulary();
   get(id);  // NotFound
-  std::string state;
+  std::optional<task::TaskState> state;
   executor_.write([&](storage::WriteTxn& txn) {
+    state.reset();  // a replay starts over
     auto found = findTask(txn, v, id);
-    if (!found) throw TaskServiceError(Kind::NotFound, "no task " + std::string(id));
+    if (!found) throw TaskError(Kind::NotFound, "no task " + std::string(id));
     const auto [t, g] = *found;
     const TermId p = txn.intern(Term::iri(v.kgs("hasTaskState")));
     storage::QuadPattern pattern;
@@ -378,16 +384,17 @@ TaskSummary TaskService::cancel(std::string_view id) {
     std::vector<storage::Quad> current;
     auto cursor = txn.scan(pattern);
     for (storage::Quad q; cursor.next(q);) current.push_back(q);
-    state = current.empty() ? "" : std::string(task::localName(txn.decode(current[0].o).value));
-    if (state == "Queued") {
+    if (!current.empty())
+      state = task::parseTaskState(task::localName(txn.decode(current[0].o).value));
+    if (state == task::TaskState::Queued) {
       for (const storage::Quad& q : current) txn.erase(q);
-      txn.insert({t, p, txn.intern(Term::iri(v.kgs("Cancelled"))), g});
+      txn.insert({t, p, txn.intern(Term::iri(v.state(task::TaskState::Cancelled))), g});
       txn.insert({t, txn.intern(Term::iri(Vocabulary::rdfs("comment"))),
                   txn.intern(Term::literal("cancelled before it ran")), g});
     }
   });
-  if (state == "Queued") {
-    TaskEvent event{TaskEvent::Kind::State, std::string(id), "Cancelled"};
+  if (state == task::TaskState::Queued) {
+    TaskEvent event{TaskEvent::Kind::State, std::string(id), task::TaskState::Cancelled};
     std::vector<std::function<void(const TaskEvent&)>> callbacks;
     {
       std::lock_guard lock(subscribers_->mutex);
@@ -395,12 +402,13 @@ TaskSummary TaskService::cancel(std::string_view id) {
       for (auto it = lo; it != hi; ++it) callbacks.push_back(it->second.second);
     }
     for (const auto& cb : callbacks) cb(event);
-  } else if (state == "Executing") {
+  } else if (state == task::TaskState::Executing) {
     executor_.requestCancel(id);
   } else {
-    throw TaskServiceError(Kind::Conflict, "task " + std::string(id) + " is " +
-                                               (state.empty() ? "in no state" : state) +
-                                               ", it cannot be cancelled");
+    throw TaskError(Kind::Conflict,
+                    "task " + std::string(id) + " is " +
+                        (state ? std::string(task::toString(*state)) : "in no state") +
+                        ", it cannot be cancelled");
   }
   return get(id);
 }
@@ -465,7 +473,7 @@ std::string TaskSummary::toJson() const {
   nlohmann::json j;
   j["id"] = id;
   j["iri"] = iri;
-  j["state"] = state;
+  if (state) j["state"] = std::string(task::toString(*state));
   j["taskGraph"] = taskGraph;
   j["historyGraph"] = historyGraph;
   if (!knowledgeGraph.empty()) j["knowledgeGraph"] = knowledgeGraph;

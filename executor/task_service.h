@@ -17,32 +17,19 @@
 #include <string_view>
 #include <vector>
 
+#include "executor/error.h"
 #include "executor/executor.h"
 #include "storage/rdf_syntax.h"
 
 namespace rkg::executor {
 
-/// A request the service refuses. kind maps to HTTP: InvalidInput 400, NotFound 404,
-/// Conflict 409 (an id already taken, cancelling a finished task).
-class TaskServiceError : public std::runtime_error {
- public:
-  enum class Kind { InvalidInput, NotFound, Conflict };
-  TaskServiceError(Kind kind, const std::string& message)
-      : std::runtime_error(message), kind_(kind) {}
-  Kind kind() const { return kind_; }
-  int httpStatus() const {
-    return kind_ == Kind::InvalidInput ? 400 : kind_ == Kind::NotFound ? 404 : 409;
-  }
-
- private:
-  Kind kind_;
-};
-
 /// A task as GET /tasks/{id} shows it.
 struct TaskSummary {
   std::string id;
   std::string iri;
-  std::string state;  ///< Queued, Executing, Succeeded, Failed, Cancelled
+  /// kgs:hasTaskState; nullopt when the task graph names no state the service knows (a graph
+  /// written by hand).
+  std::optional<task::TaskState> state;
   std::string taskGraph, historyGraph;
   std::string knowledgeGraph;  ///< set once the experience is in the knowledge base
   std::string context;         ///< the context's label
@@ -109,8 +96,11 @@ class TaskEventQueue {
 };
 
 /// The C++ side of the REST task routes. Thread-safe. Submissions are validated completely
-/// (syntax, task graph, every node type and parameter against the executor's registry) and
-/// stored in one transaction as a task graph with kgs:Queued; nothing is stored otherwise.
+/// (syntax, task graph, the registry's tree limits, every node type and parameter against the
+/// executor's registry) and stored in one transaction as a task graph with kgs:Queued;
+/// nothing is stored otherwise. Every refusal is a TaskError (executor/error.h): Invalid
+/// (the message names the JSON path or node IRI and the problem, or the limit), NotFound,
+/// Conflict (an id already taken, cancelling a finished task).
 class TaskService {
  public:
   /// Installs itself as the executor's listener.

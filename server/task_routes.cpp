@@ -4,18 +4,33 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace rkg::server {
 
 namespace {
 
+int status(executor::TaskErrorKind kind) {
+  switch (kind) {
+    case executor::TaskErrorKind::Invalid:
+      return 400;
+    case executor::TaskErrorKind::NotFound:
+      return 404;
+    case executor::TaskErrorKind::Conflict:
+      return 409;
+    case executor::TaskErrorKind::Unavailable:
+      return 503;
+  }
+  return 500;
+}
+
 template <typename Fn>
 Reply guarded(Fn&& fn) {
   try {
     return fn();
-  } catch (const executor::TaskServiceError& e) {
-    return errorReply(e.httpStatus(), e.what());
+  } catch (const executor::TaskError& e) {
+    return errorReply(status(e.kind()), e.what());
   } catch (...) {
     return errorReply(std::current_exception());
   }
@@ -29,8 +44,8 @@ Reply json(int status, std::string body) {
   return r;
 }
 
-bool finished(const std::string& state) {
-  return state == "Succeeded" || state == "Failed" || state == "Cancelled";
+bool finished(std::optional<executor::task::TaskState> state) {
+  return state && executor::task::isFinal(*state);
 }
 
 }  // namespace

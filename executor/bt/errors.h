@@ -2,14 +2,14 @@
 // Exceptions of the behaviour-tree engine.
 #pragma once
 
-#include <stdexcept>
+#include "executor/error.h"
 
 namespace rkg::executor::bt {
 
 /// Base of every error the engine throws.
-class BtError : public std::runtime_error {
+class BtError : public ExecutorError {
  public:
-  using std::runtime_error::runtime_error;
+  using ExecutorError::ExecutorError;
 };
 
 /// An invalid tree description: unknown node type, wrong number of children, bad or unknown
@@ -18,6 +18,13 @@ class BtError : public std::runtime_error {
 class BuildError : public BtError {
  public:
   using BtError::BtError;
+};
+
+/// A tree description past one of the TreeLimits (spec.h); the message names the limit and
+/// its value, e.g. "the tree is deeper than max-tree-depth 64".
+class TreeLimitExceeded : public BuildError {
+ public:
+  using BuildError::BuildError;
 };
 
 /// A blackboard entry is missing or holds a value of another type.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <set>
 
 #include "executor/bt/detail/control.h"
@@ -71,16 +72,39 @@ std::int64_t requireCount(const NodeSpec& spec, std::string_view param) {
   return *v;
 }
 
-NodeType control(std::string name, std::string summary, NodeBuilder build,
-                 std::vector<std::string> params = {}) {
-  return {std::move(name), NodeKind::Control, std::move(params), std::move(build),
-          std::move(summary)};
+NodeType control(std::string name, std::string rdfClass, std::string summary, NodeBuilder build,
+                 std::vector<ParamSpec> params = {}) {
+  return {std::move(name),   NodeKind::Control, std::move(rdfClass),
+          std::move(params), std::move(build),  std::move(summary)};
 }
 
-NodeType decorator(std::string name, std::string summary, NodeBuilder build,
-                   std::vector<std::string> params = {}) {
-  return {std::move(name), NodeKind::Decorator, std::move(params), std::move(build),
-          std::move(summary)};
+NodeType decorator(std::string name, std::string rdfClass, std::string summary, NodeBuilder build,
+                   std::vector<ParamSpec> params = {}) {
+  return {std::move(name),   NodeKind::Decorator, std::move(rdfClass),
+          std::move(params), std::move(build),    std::move(summary)};
+}
+
+ParamSpec integer(std::string name, std::optional<double> min, bool required, std::string summary) {
+  return {std::move(name), ParamType::Integer, required, min, std::nullopt,
+          false,           std::move(summary)};
+}
+
+/// A positive number of milliseconds; the upper bound keeps the duration representable in
+/// nanoseconds (about 290 years).
+ParamSpec milliseconds(std::string name, std::string summary) {
+  return {std::move(name), ParamType::Number, true, 0.0, 9e12, true, std::move(summary)};
+}
+
+Clock::Duration durationOf(const NodeSpec& spec, std::string_view param) {
+  return std::chrono::duration_cast<Clock::Duration>(
+      std::chrono::duration<double, std::milli>(*spec.params.getDouble(param)));
+}
+
+std::string formatBound(double v) {
+  std::string s = std::to_string(v);
+  while (s.size() > 1 && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
 }
 
 /// Running until `duration` of the tree's clock has passed since its run started, then
@@ -108,72 +132,67 @@ NodeRegistry NodeRegistry::withBuiltins() {
   using detail::ChainNode;
   NodeRegistry r;
   r.add(
-      control("Sequence", "ticks children in order while they succeed; resumes a running child",
+      control("Sequence", "SequenceNodeEvent",
+              "ticks children in order while they succeed; resumes a running child",
               [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Success, false); }));
   r.add(
-      control("ReactiveSequence",
+      control("ReactiveSequence", "SequenceNodeEvent",
               "ticks children in order while they succeed, from the first one every tick",
               [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Success, true); }));
   r.add(
-      control("Fallback", "ticks children in order until one succeeds; resumes a running child",
+      control("Fallback", "FallbackNodeEvent",
+              "ticks children in order until one succeeds; resumes a running child",
               [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Failure, false); }));
   r.add(
-      control("ReactiveFallback",
+      control("ReactiveFallback", "FallbackNodeEvent",
               "ticks children in order until one succeeds, from the first one every tick",
               [](const NodeSpec&) { return std::make_unique<ChainNode>(Status::Failure, true); }));
-  r.add(control("Parallel", "ticks all children; success and failure thresholds",
+  r.add(control("Parallel", "ParallelNodeEvent",
+                "ticks all children; success and failure thresholds",
                 [](const NodeSpec& spec) {
                   return std::make_unique<detail::ParallelNode>(
                       resolveThreshold(spec, "successThreshold", -1),
                       resolveThreshold(spec, "failureThreshold", 1));
                 },
-                {"successThreshold", "failureThreshold"}));
+                {integer("successThreshold", std::nullopt, false,
+                         "children that must succeed (-1: all; t < 0: childCount + 1 + t)"),
+                 integer("failureThreshold", std::nullopt, false,
+                         "children whose failure fails the node (default 1)")}));
 
-  r.add(decorator("Inverter", "turns Success into Failure and back",
+  r.add(decorator("Inverter", "InverterNodeEvent", "turns Success into Failure and back",
                   [](const NodeSpec&) { return std::make_unique<detail::InverterNode>(); }));
-  r.add(decorator("ForceSuccess", "Success whenever the child completes", [](const NodeSpec&) {
-    return std::make_unique<detail::ForceStatusNode>(Status::Success);
-  }));
-  r.add(decorator("ForceFailure", "Failure whenever the child completes", [](const NodeSpec&) {
-    return std::make_unique<detail::ForceStatusNode>(Status::Failure);
-  }));
-  r.add(decorator("Retry", "reruns a failed child, up to numAttempts runs (-1: unlimited)",
+  r.add(decorator(
+      "ForceSuccess", "ForceSuccessNodeEvent", "Success whenever the child completes",
+      [](const NodeSpec&) { return std::make_unique<detail::ForceStatusNode>(Status::Success); }));
+  r.add(decorator(
+      "ForceFailure", "ForceFailureNodeEvent", "Failure whenever the child completes",
+      [](const NodeSpec&) { return std::make_unique<detail::ForceStatusNode>(Status::Failure); }));
+  r.add(decorator("Retry", "RetryNodeEvent",
+                  "reruns a failed child, up to numAttempts runs (-1: unlimited)",
                   [](const NodeSpec& spec) {
                     return std::make_unique<detail::RetryNode>(requireCount(spec, "numAttempts"));
                   },
-                  {"numAttempts"}));
-  r.add(decorator("Repeat", "reruns a successful child, numCycles runs in all (-1: forever)",
+                  {integer("numAttempts", -1, true, "runs in all, -1: unlimited")}));
+  r.add(decorator("Repeat", "RepeatNodeEvent",
+                  "reruns a successful child, numCycles runs in all (-1: forever)",
                   [](const NodeSpec& spec) {
                     return std::make_unique<detail::RepeatNode>(requireCount(spec, "numCycles"));
                   },
-                  {"numCycles"}));
-  r.add(decorator("Timeout", "fails and halts the child when it runs longer than timeoutMs",
+                  {integer("numCycles", -1, true, "runs in all, -1: forever")}));
+  r.add(decorator("Timeout", "TimeoutNodeEvent",
+                  "fails and halts the child when it runs longer than timeoutMs",
                   [](const NodeSpec& spec) {
-                    const std::optional<double> ms = spec.params.getDouble("timeoutMs");
-                    if (!ms) throw BuildError("parameter 'timeoutMs' is required");
-                    // The upper bound keeps the limit representable in nanoseconds (about 290
-                    // years).
-                    if (!(*ms > 0) || !(*ms < 9e12)) {
-                      throw BuildError(
-                          "parameter 'timeoutMs' must be a positive number of milliseconds");
-                    }
-                    const auto limit = std::chrono::duration_cast<Clock::Duration>(
-                        std::chrono::duration<double, std::milli>(*ms));
-                    return std::make_unique<detail::TimeoutNode>(limit);
+                    return std::make_unique<detail::TimeoutNode>(durationOf(spec, "timeoutMs"));
                   },
-                  {"timeoutMs"}));
+                  {milliseconds("timeoutMs", "the longest run of the child")}));
 
   r.addStatefulAction(
       "Sleep",
       [](const NodeSpec& spec) {
-        const std::optional<double> ms = spec.params.getDouble("sleepMs");
-        if (!ms) throw BuildError("parameter 'sleepMs' is required");
-        if (!(*ms > 0) || !(*ms < 9e12))
-          throw BuildError("parameter 'sleepMs' must be a positive number of milliseconds");
-        return std::make_unique<SleepAction>(std::chrono::duration_cast<Clock::Duration>(
-            std::chrono::duration<double, std::milli>(*ms)));
+        return std::make_unique<SleepAction>(durationOf(spec, "sleepMs"));
       },
-      std::vector<std::string>{"sleepMs"});
+      NodeManifest{"", std::vector<ParamSpec>{milliseconds("sleepMs", "how long it runs")},
+                   "Running for sleepMs of the tree's clock, then Success"});
   r.addAction(
       "AlwaysSuccess", [](TickContext&, const NodeParams&) { return Status::Success; }, {},
       std::vector<std::string>{});
@@ -183,19 +202,112 @@ NodeRegistry NodeRegistry::withBuiltins() {
   return r;
 }
 
+std::string_view toString(ParamType type) {
+  switch (type) {
+    case ParamType::String:
+      return "a string";
+    case ParamType::Integer:
+      return "an integer";
+    case ParamType::Number:
+      return "a number";
+    case ParamType::Boolean:
+      return "true or false";
+  }
+  return "a string";
+}
+
+std::vector<ParamSpec> stringParams(const std::vector<std::string>& names) {
+  std::vector<ParamSpec> out;
+  out.reserve(names.size());
+  for (const std::string& n : names) out.push_back(ParamSpec{n});
+  return out;
+}
+
+const ParamSpec* NodeType::parameter(std::string_view param) const {
+  if (!parameters) return nullptr;
+  for (const ParamSpec& p : *parameters)
+    if (p.name == param) return &p;
+  return nullptr;
+}
+
+std::string_view genericClass(NodeKind kind) {
+  switch (kind) {
+    case NodeKind::Action:
+      return "ActionNodeEvent";
+    case NodeKind::Condition:
+      return "ConditionNodeEvent";
+    case NodeKind::Decorator:
+      return "DecoratorNodeEvent";
+    case NodeKind::Control:
+      return "ControlNodeEvent";
+  }
+  return "ActionNodeEvent";
+}
+
+void NodeRegistry::checkValue(const ParamSpec& param, const std::string& value) {
+  NodeParams one;
+  one.set(param.name, value);
+  std::optional<double> number;
+  switch (param.type) {
+    case ParamType::String:
+      return;
+    case ParamType::Boolean:
+      (void)one.getBool(param.name);
+      return;
+    case ParamType::Integer:
+      number = static_cast<double>(*one.getInt(param.name));
+      break;
+    case ParamType::Number:
+      number = *one.getDouble(param.name);
+      if (!std::isfinite(*number))
+        throw BuildError("parameter '" + param.name + "' must be a finite number, got '" + value +
+                         "'");
+      break;
+  }
+  const bool low =
+      param.min && (param.minExclusive ? !(*number > *param.min) : !(*number >= *param.min));
+  const bool high = param.max && !(*number <= *param.max);
+  if (low || high) {
+    std::string range;
+    if (param.min) range += (param.minExclusive ? "> " : ">= ") + formatBound(*param.min);
+    if (param.max) range += (range.empty() ? "<= " : " and <= ") + formatBound(*param.max);
+    throw BuildError("parameter '" + param.name + "' must be " + range + ", got '" + value + "'");
+  }
+}
+
 void NodeRegistry::add(NodeType type) {
   if (type.name.empty()) throw BtError("a node type needs a name");
   if (!type.build) throw BtError("node type '" + type.name + "' has no builder");
   if (types_.find(type.name) != types_.end()) {
     throw BtError("node type '" + type.name + "' is already registered");
   }
+  if (type.parameters) {
+    std::set<std::string_view> seen;
+    for (const ParamSpec& p : *type.parameters)
+      if (!seen.insert(p.name).second)
+        throw BtError("node type '" + type.name + "' declares parameter '" + p.name + "' twice");
+  }
+  if (type.rdfClass.empty()) type.rdfClass = std::string(genericClass(type.kind));
   std::string name = type.name;
+  order_.push_back(name);
   types_.emplace(std::move(name), std::move(type));
+}
+
+const NodeType* NodeRegistry::typeOfClass(std::string_view rdfClass) const {
+  for (NodeKind k : {NodeKind::Action, NodeKind::Condition, NodeKind::Decorator, NodeKind::Control})
+    if (rdfClass == genericClass(k)) return nullptr;
+  for (const std::string& name : order_) {
+    const NodeType* t = find(name);
+    if (t->rdfClass == rdfClass) return t;
+  }
+  return nullptr;
 }
 
 void NodeRegistry::addCondition(std::string name, ConditionNode::Predicate predicate,
                                 std::optional<std::vector<std::string>> parameters) {
-  add({std::move(name), NodeKind::Condition, std::move(parameters),
+  std::optional<std::vector<ParamSpec>> params;
+  if (parameters) params = stringParams(*parameters);
+  add({std::move(name), NodeKind::Condition, "", std::move(params),
        [predicate = std::move(predicate)](const NodeSpec&) {
          return std::make_unique<ConditionNode>(predicate);
        },
@@ -204,7 +316,9 @@ void NodeRegistry::addCondition(std::string name, ConditionNode::Predicate predi
 
 void NodeRegistry::addAction(std::string name, ActionNode::TickFn tick, ActionNode::HaltFn halt,
                              std::optional<std::vector<std::string>> parameters) {
-  add({std::move(name), NodeKind::Action, std::move(parameters),
+  std::optional<std::vector<ParamSpec>> params;
+  if (parameters) params = stringParams(*parameters);
+  add({std::move(name), NodeKind::Action, "", std::move(params),
        [tick = std::move(tick), halt = std::move(halt)](const NodeSpec&) {
          return std::make_unique<ActionNode>(tick, halt);
        },
@@ -214,13 +328,23 @@ void NodeRegistry::addAction(std::string name, ActionNode::TickFn tick, ActionNo
 void NodeRegistry::addStatefulAction(
     std::string name, std::function<std::unique_ptr<StatefulAction>(const NodeSpec&)> make,
     std::optional<std::vector<std::string>> parameters) {
-  add({std::move(name), NodeKind::Action, std::move(parameters),
+  NodeManifest manifest;
+  if (parameters) manifest.parameters = stringParams(*parameters);
+  manifest.summary = "stateful action";
+  addStatefulAction(std::move(name), std::move(make), std::move(manifest));
+}
+
+void NodeRegistry::addStatefulAction(
+    std::string name, std::function<std::unique_ptr<StatefulAction>(const NodeSpec&)> make,
+    NodeManifest manifest) {
+  add({std::move(name), NodeKind::Action, std::move(manifest.rdfClass),
+       std::move(manifest.parameters),
        [make = std::move(make)](const NodeSpec& spec) -> std::unique_ptr<Node> {
          std::unique_ptr<StatefulAction> action = make(spec);
          if (!action) throw BuildError("the factory made no action");
          return std::make_unique<StatefulActionNode>(std::move(action));
        },
-       "stateful action"});
+       manifest.summary.empty() ? "stateful action" : std::move(manifest.summary)});
 }
 
 const NodeType* NodeRegistry::find(std::string_view name) const {
@@ -236,8 +360,9 @@ std::vector<std::string> NodeRegistry::typeNames() const {
 }
 
 Tree NodeRegistry::build(const NodeSpec& root, TreeOptions options) const {
+  checkLimits(root, limits_);  // before recursing
   std::vector<const Node*> nodes;
-  std::unique_ptr<Node> top = buildNode(root, "/", nullptr, 0, nodes);
+  std::unique_ptr<Node> top = buildNode(root, "/", nullptr, 0, 1, nodes);
   std::set<std::string_view> names;
   for (const Node* n : nodes) {
     if (!names.insert(n->name()).second) {
@@ -249,19 +374,32 @@ Tree NodeRegistry::build(const NodeSpec& root, TreeOptions options) const {
 
 std::unique_ptr<Node> NodeRegistry::buildNode(const NodeSpec& spec, const std::string& path,
                                               Node* parent, std::uint32_t childIndex,
+                                              std::size_t depth,
                                               std::vector<const Node*>& nodes) const {
+  if (depth > limits_.maxDepth) throw TreeLimitExceeded(depthLimitMessage(limits_));
+  if (nodes.size() >= limits_.maxNodes) throw TreeLimitExceeded(nodeLimitMessage(limits_));
   const std::string where = describeNode(spec, path);
   const NodeType* type = find(spec.type);
   if (type == nullptr) throw BuildError(where + ": unknown node type '" + spec.type + "'");
   checkArity(*type, spec, where);
   if (type->parameters) {
-    const std::vector<std::string>& allowed = *type->parameters;
     for (const auto& [key, value] : spec.params.entries()) {
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      const ParamSpec* param = type->parameter(key);
+      if (param == nullptr) {
+        std::vector<std::string> allowed;
+        for (const ParamSpec& p : *type->parameters) allowed.push_back(p.name);
         throw BuildError(where + ": unknown parameter '" + key + "' (" + spec.type +
                          " accepts: " + joined(allowed) + ")");
       }
+      try {
+        checkValue(*param, value);
+      } catch (const BuildError& e) {
+        throw BuildError(where + ": " + e.what());
+      }
     }
+    for (const ParamSpec& p : *type->parameters)
+      if (p.required && !spec.params.has(p.name))
+        throw BuildError(where + ": parameter '" + p.name + "' is required");
   }
   std::unique_ptr<Node> node;
   try {
@@ -285,8 +423,8 @@ std::unique_ptr<Node> NodeRegistry::buildNode(const NodeSpec& spec, const std::s
   node->children_.reserve(spec.children.size());
   for (std::size_t i = 0; i < spec.children.size(); ++i) {
     const std::string childPath = (path == "/" ? "/" : path + "/") + std::to_string(i);
-    node->children_.push_back(
-        buildNode(spec.children[i], childPath, node.get(), static_cast<std::uint32_t>(i), nodes));
+    node->children_.push_back(buildNode(spec.children[i], childPath, node.get(),
+                                        static_cast<std::uint32_t>(i), depth + 1, nodes));
   }
   return node;
 }

@@ -3,6 +3,9 @@
 #include "executor/bt/spec.h"
 
 #include <string_view>
+#include <utility>
+
+#include "executor/bt/errors.h"
 
 namespace rkg::executor::bt {
 namespace {
@@ -42,6 +45,26 @@ void appendSpec(std::string& out, const NodeSpec& spec) {
 }
 
 }  // namespace
+
+std::string depthLimitMessage(const TreeLimits& limits) {
+  return "the tree is deeper than max-tree-depth " + std::to_string(limits.maxDepth);
+}
+
+std::string nodeLimitMessage(const TreeLimits& limits) {
+  return "the tree has more nodes than max-tree-nodes " + std::to_string(limits.maxNodes);
+}
+
+void checkLimits(const NodeSpec& spec, const TreeLimits& limits) {
+  std::vector<std::pair<const NodeSpec*, std::size_t>> stack{{&spec, 1}};
+  std::size_t nodes = 0;
+  while (!stack.empty()) {
+    auto [node, depth] = stack.back();
+    stack.pop_back();
+    if (depth > limits.maxDepth) throw TreeLimitExceeded(depthLimitMessage(limits));
+    if (++nodes > limits.maxNodes) throw TreeLimitExceeded(nodeLimitMessage(limits));
+    for (const NodeSpec& child : node->children) stack.emplace_back(&child, depth + 1);
+  }
+}
 
 std::string toString(const NodeSpec& spec) {
   std::string out;

@@ -2,6 +2,8 @@
 // JSON task submissions, parsed with nlohmann-json into task descriptions.
 #include "executor/task/json_task.h"
 
+#include <algorithm>
+#include <cctype>
 #include <nlohmann/json.hpp>
 
 namespace rkg::executor::task {
@@ -14,16 +16,34 @@ bool isAbsoluteIri(std::string_view s) {
   return s.starts_with("http://") || s.starts_with("https://") || s.starts_with("urn:");
 }
 
+bool isNodeName(std::string_view s) {
+  if (s.empty() || s.size() > 200) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return false;
+  return true;
+}
+
+bool isParamName(std::string_view s) {
+  if (s.empty() || s.size() > 100) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
 class Reader {
  public:
-  explicit Reader(const Vocabulary& v) : vocab_(v) {}
+  Reader(const Vocabulary& v, const bt::NodeRegistry& registry)
+      : vocab_(v), registry_(registry), limits_(registry.limits()) {}
 
   std::string name(const json& j, const std::string& path) const {
     if (!j.is_string() || j.get<std::string>().empty())
       throw TaskGraphError(path, "must be a non-empty string");
     const std::string s = j.get<std::string>();
     if (isAbsoluteIri(s)) return s;
-    if (s.find_first_of(" <>\"{}|^`\\") != std::string::npos)
+    if (s.find_first_of(" <>\"{}|^`\\") != std::string::npos ||
+        std::any_of(s.begin(), s.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x21; }))
       throw TaskGraphError(path, "\"" + s + "\" is not a valid name");
     return vocab_.kgr(s);
   }
@@ -35,7 +55,35 @@ class Reader {
     throw TaskGraphError(path, "must be a string, number or boolean");
   }
 
-  bt::NodeSpec node(const json& j, const std::string& path) const {
+  /// A declared Integer, Number or Boolean parameter must be given as that JSON type (a string
+  /// "10" is not a number); String parameters take any scalar.
+  void checkJsonType(const bt::NodeType* type, const std::string& key, const json& value,
+                     const std::string& path) const {
+    const bt::ParamSpec* param = type != nullptr ? type->parameter(key) : nullptr;
+    if (param == nullptr) return;
+    bool ok = true;
+    switch (param->type) {
+      case bt::ParamType::String:
+        return;
+      case bt::ParamType::Integer:
+        ok = value.is_number_integer();
+        break;
+      case bt::ParamType::Number:
+        ok = value.is_number();
+        break;
+      case bt::ParamType::Boolean:
+        ok = value.is_boolean();
+        break;
+    }
+    if (!ok)
+      throw TaskGraphError(path, "must be " + std::string(bt::toString(param->type)) +
+                                     " (parameter " + key + " of " + type->name + "), not " +
+                                     value.type_name() + " " + value.dump());
+  }
+
+  bt::NodeSpec node(const json& j, const std::string& path, std::size_t depth) {
+    if (depth > limits_.maxDepth) throw TaskGraphError(path, bt::depthLimitMessage(limits_));
+    if (++nodes_ > limits_.maxNodes) throw TaskGraphError(path, bt::nodeLimitMessage(limits_));
     if (!j.is_object()) throw TaskGraphError(path, "a tree node must be an object");
     for (const auto& [key, value] : j.items()) {
       (void)value;
@@ -46,8 +94,14 @@ class Reader {
     if (!j.contains("type") || !j["type"].is_string() || j["type"].get<std::string>().empty())
       throw TaskGraphError(path, "needs a \"type\" string");
     spec.type = j["type"].get<std::string>();
+    const bt::NodeType* type = registry_.find(spec.type);
     if (j.contains("name")) {
-      if (!j["name"].is_string()) throw TaskGraphError(path + ".name", "must be a string");
+      // The name becomes the local name of the node's IRI (revt:<task>_<name>), so it must
+      // be one that reads back as itself.
+      if (!j["name"].is_string() || !isNodeName(j["name"].get<std::string>()))
+        throw TaskGraphError(
+            path + ".name",
+            "must be a name of letters, digits, '_', '-' and '.', not " + j["name"].dump());
       spec.name = j["name"].get<std::string>();
     }
     if (j.contains("params")) {
@@ -55,6 +109,12 @@ class Reader {
       if (!params.is_object()) throw TaskGraphError(path + ".params", "must be an object");
       for (const auto& [key, value] : params.items()) {
         const std::string p = path + ".params." + key;
+        // The key names an RDF resource (<node>_p_<key>) unless it is a property of its own.
+        if (!isParamName(key))
+          throw TaskGraphError(p, "a parameter name is letters, digits and '_'");
+        if ((key == "targets" || key == "features") && !value.is_array())
+          throw TaskGraphError(p, key == "targets" ? "must be an array of object names"
+                                                   : "must be an array of {\"u\", \"v\", \"of\"}");
         if (key == "targets" && value.is_array()) {
           std::vector<std::string> iris;
           for (std::size_t i = 0; i < value.size(); ++i)
@@ -77,6 +137,7 @@ class Reader {
           }
           spec.params.set(key, joined);
         } else {
+          checkJsonType(type, key, value, p);
           spec.params.set(key, scalar(value, p));
         }
       }
@@ -85,13 +146,17 @@ class Reader {
       const json& children = j["children"];
       if (!children.is_array()) throw TaskGraphError(path + ".children", "must be an array");
       for (std::size_t i = 0; i < children.size(); ++i)
-        spec.children.push_back(node(children[i], path + ".children[" + std::to_string(i) + "]"));
+        spec.children.push_back(
+            node(children[i], path + ".children[" + std::to_string(i) + "]", depth + 1));
     }
     return spec;
   }
 
  private:
   const Vocabulary& vocab_;
+  const bt::NodeRegistry& registry_;
+  const bt::TreeLimits& limits_;
+  std::size_t nodes_ = 0;
 };
 
 /// Gives every unnamed node "<type>_<pre-order index>", as the registry would.
@@ -104,17 +169,32 @@ void nameNodes(bt::NodeSpec& spec, int& counter) {
 }  // namespace
 
 std::string requestedJsonId(std::string_view text) {
-  json j = json::parse(text, nullptr, false);
+  // Only the top level matters: deeper values are dropped as they are read (a deeply nested
+  // document costs no memory here; parseJsonTask then refuses it).
+  json j = json::parse(
+      text, [](int depth, json::parse_event_t, json&) { return depth <= 1; }, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("id") || !j["id"].is_string()) return {};
   return j["id"].get<std::string>();
 }
 
 TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
-                              std::string_view assignedId) {
+                              std::string_view assignedId, const bt::NodeRegistry* registry) {
+  const TaskGraphCodec codec(vocab, registry);  // the registry, or the built-ins
+  const bt::TreeLimits& limits = codec.registry().limits();
+  // A tree level is two JSON levels (a node object, its "children" array), and a node's
+  // "params" adds at most three; the document's own object and "tree" add two.
+  const std::size_t maxNesting = 2 * limits.maxDepth + 5;
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
+    // The callback sees the nesting depth of every value as it is read: the parser stops at
+    // the first one too deep, before it has built (or, later, recursed over) the rest.
+    j = json::parse(text, [&](int depth, json::parse_event_t, json&) {
+      if (static_cast<std::size_t>(depth) > maxNesting)
+        throw TaskGraphError("$", "JSON nested deeper than " + std::to_string(maxNesting) +
+                                      " levels: " + bt::depthLimitMessage(limits));
+      return true;
+    });
+  } catch (const json::exception& e) {  // syntax, and numbers out of range (1e400)
     throw TaskGraphError("$", std::string("not JSON: ") + e.what());
   }
   if (!j.is_object()) throw TaskGraphError("$", "a task must be a JSON object");
@@ -126,7 +206,7 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
       throw TaskGraphError("$", "unknown key \"" + key + "\"");
   }
-  Reader r(vocab);
+  Reader r(vocab, codec.registry());
   TaskDescription task;
   const std::string id(assignedId);
   task.iri = vocab.taskIri(id);
@@ -197,8 +277,11 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
     task.tickRate = rate.get<double>();
   }
   if (j.contains("scene")) {
-    if (!j["scene"].is_string() || j["scene"].get<std::string>().empty())
-      throw TaskGraphError("$.scene", "must be a scene file name");
+    if (!j["scene"].is_string() || !isSceneName(j["scene"].get<std::string>()))
+      throw TaskGraphError("$.scene",
+                           "must be the plain name of a file of the scenes folder "
+                           "([A-Za-z0-9_.-], no path), not " +
+                               j["scene"].dump());
     task.scene = j["scene"].get<std::string>();
   }
   if (j.contains("seed")) {
@@ -208,7 +291,7 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
     task.sceneSeed = seed.get<unsigned>();
   }
   if (j.contains("tree")) {
-    bt::NodeSpec tree = r.node(j["tree"], "$.tree");
+    bt::NodeSpec tree = r.node(j["tree"], "$.tree", 1);
     int counter = 0;
     nameNodes(tree, counter);
     task.tree = std::move(tree);

@@ -3,6 +3,7 @@
 #include "executor/task/task_graph.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <set>
 #include <sstream>
@@ -29,25 +30,6 @@ constexpr BuiltinParam kBuiltinParams[] = {
     {"numCycles", "integer"},        {"timeoutMs", "decimal"},        {"tolerance", "double"},
 };
 
-struct TypeClass {
-  const char* type;
-  const char* cls;
-};
-// Engine types with a class of their own; the first entry of a class is its default type.
-constexpr TypeClass kTypeClasses[] = {
-    {"Sequence", "SequenceNodeEvent"},
-    {"ReactiveSequence", "SequenceNodeEvent"},
-    {"Fallback", "FallbackNodeEvent"},
-    {"ReactiveFallback", "FallbackNodeEvent"},
-    {"Parallel", "ParallelNodeEvent"},
-    {"Inverter", "InverterNodeEvent"},
-    {"ForceSuccess", "ForceSuccessNodeEvent"},
-    {"ForceFailure", "ForceFailureNodeEvent"},
-    {"Retry", "RetryNodeEvent"},
-    {"Repeat", "RepeatNodeEvent"},
-    {"Timeout", "TimeoutNodeEvent"},
-};
-
 struct ConstraintClass {
   const char* code;
   const char* cls;
@@ -58,7 +40,8 @@ constexpr ConstraintClass kConstraintClasses[] = {
     {"l2l", "L2LConstraintEvent"},
     {"par", "ParConstraintEvent"},
 };
-/// The engine type a constraint node gets when its graph names none.
+/// The engine type a constraint node gets when its graph names none and the registry has no
+/// type of class kgs:GeometricConstraintEvent (the robot's, executor/robot, is not registered).
 constexpr const char* kDefaultConstraintType = "ServoConstraint";
 
 std::string formatDouble(double v) {
@@ -114,28 +97,26 @@ std::string TaskGraphCodec::nodeIri(const TaskDescription& task, const std::stri
   return vocab_.revt(task.id() + "_" + name);
 }
 
+bool isSceneName(std::string_view name) {
+  if (name.empty() || name.size() > 255 || name.front() == '.') return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return false;
+  return true;
+}
+
+const bt::NodeRegistry& TaskGraphCodec::registry() const {
+  static const bt::NodeRegistry builtins = bt::NodeRegistry::withBuiltins();
+  return registry_ != nullptr ? *registry_ : builtins;
+}
+
 std::string TaskGraphCodec::nodeClass(const bt::NodeSpec& node) const {
   if (const std::string* c = node.params.find("constraint")) {
     for (const auto& cc : kConstraintClasses)
       if (*c == cc.code) return vocab_.kgs(cc.cls);
   }
-  for (const auto& tc : kTypeClasses)
-    if (node.type == tc.type) return vocab_.kgs(tc.cls);
-  if (registry_ != nullptr) {
-    if (const bt::NodeType* t = registry_->find(node.type)) {
-      switch (t->kind) {
-        case bt::NodeKind::Condition:
-          return vocab_.kgs("ConditionNodeEvent");
-        case bt::NodeKind::Decorator:
-          return vocab_.kgs("DecoratorNodeEvent");
-        case bt::NodeKind::Control:
-          return vocab_.kgs("ControlNodeEvent");
-        case bt::NodeKind::Action:
-          break;
-      }
-    }
-  }
-  return vocab_.kgs("ActionNodeEvent");
+  if (const bt::NodeType* t = registry().find(node.type)) return vocab_.kgs(t->rdfClass);
+  return vocab_.kgs(bt::genericClass(bt::NodeKind::Action));
 }
 
 // ------------------------------------------------------------------ writing
@@ -180,6 +161,11 @@ TripleSet TaskGraphCodec::toRdf(const TaskDescription& task) const {
                    Vocabulary::xsd("integer"));
   }
   if (!task.tree) return out;
+  try {
+    bt::checkLimits(*task.tree, registry().limits());  // writeNode recurses once per level
+  } catch (const bt::TreeLimitExceeded& e) {
+    throw TaskGraphError(t, e.what());
+  }
 
   std::set<std::string> seen;
   auto writeNode = [&](auto& self, const bt::NodeSpec& node, int childIndex,
@@ -199,7 +185,14 @@ TripleSet TaskGraphCodec::toRdf(const TaskDescription& task) const {
     out.addIri(n, type, nodeClass(node));
     out.addLiteral(n, vocab_.kgs("nodeType"), node.type);
     for (const auto& [name, value] : node.params.entries()) {
-      if (name == "constraint") continue;  // the class says it
+      if (name == "constraint") {  // the class says it, so it must be one with a class
+        bool known = false;
+        for (const auto& cc : kConstraintClasses) known = known || value == cc.code;
+        if (!known)
+          throw TaskGraphError(
+              n, "parameter constraint: \"" + value + "\" is not p2p, p2l, l2l or par");
+        continue;
+      }
       if (name == "targets") {
         for (const std::string& target : words(value))
           out.addIri(n, vocab_.kgs("hasTarget"), target);
@@ -227,6 +220,11 @@ TripleSet TaskGraphCodec::toRdf(const TaskDescription& task) const {
       bool builtin = false;
       for (const auto& bp : kBuiltinParams) {
         if (name == bp.name) {
+          // Written as a typed literal, so it must be one (fromRdf checks the same).
+          if (std::string_view(bp.datatype) == "integer" ? !isInteger(value) : !isNumber(value))
+            throw TaskGraphError(
+                n, "parameter " + name + ": \"" + value + "\" is not " +
+                       (std::string_view(bp.datatype) == "integer" ? "an integer" : "a number"));
           out.addLiteral(n, vocab_.kgs(bp.name), value, Vocabulary::xsd(bp.datatype));
           builtin = true;
         }
@@ -309,8 +307,12 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
 
   if (const Term* frame = graph.object(t, vocab_.kb("initialFrame"));
       frame && !frame->isLiteral()) {
-    if (const Term* file = graph.object(*frame, vocab_.kb("sceneFile")))
+    if (const Term* file = graph.object(*frame, vocab_.kb("sceneFile"))) {
       task.scene = literalOf(file, *frame, "kb:sceneFile");
+      if (!isSceneName(task.scene))
+        throw TaskGraphError(frame->value, "kb:sceneFile \"" + task.scene +
+                                               "\" is not the name of a file of the scenes folder");
+    }
     if (const Term* seed = graph.object(*frame, vocab_.kb("sceneSeed"))) {
       const std::string lex = literalOf(seed, *frame, "kb:sceneSeed");
       unsigned v = 0;
@@ -326,12 +328,21 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
   iriOf(root, t, "kgs:hasRootNode");
 
   const std::string taskPrefix = task.id() + "_";
+  const bt::TreeLimits& limits = registry().limits();
+  // Parents per node, counted in one pass (a look-up per node would be quadratic).
+  std::map<std::string, std::size_t, std::less<>> parents;
+  const std::string hasChild = vocab_.kgs("hasChild");
+  for (const Triple& tr : graph.triples())
+    if (tr.p.value == hasChild) ++parents[tr.o.value];
   std::set<std::string> onPath, visited, names;
-  auto readNode = [&](auto& self, const Term& n) -> bt::NodeSpec {
+  auto readNode = [&](auto& self, const Term& n, std::size_t depth) -> bt::NodeSpec {
     if (!n.isIri()) throw TaskGraphError("_:" + n.value, "tree nodes must be IRIs");
+    if (depth > limits.maxDepth) throw TaskGraphError(n.value, bt::depthLimitMessage(limits));
+    if (visited.size() >= limits.maxNodes)
+      throw TaskGraphError(n.value, bt::nodeLimitMessage(limits));
     if (onPath.count(n.value)) throw TaskGraphError(n.value, "is its own ancestor (a cycle)");
     if (visited.count(n.value)) throw TaskGraphError(n.value, "is reached twice in the tree");
-    if (graph.subjects(vocab_.kgs("hasChild"), n).size() > 1)
+    if (auto p = parents.find(n.value); p != parents.end() && p->second > 1)
       throw TaskGraphError(n.value, "has more than one parent (kgs:hasChild)");
     onPath.insert(n.value);
     visited.insert(n.value);
@@ -362,16 +373,14 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
     for (const auto& cc : kConstraintClasses) {
       if (clsLocal == cc.cls) {
         spec.params.set("constraint", cc.code);
-        if (nodeType.empty()) nodeType = kDefaultConstraintType;
+        if (nodeType.empty()) {
+          const bt::NodeType* servo = registry().typeOfClass("GeometricConstraintEvent");
+          nodeType = servo != nullptr ? servo->name : kDefaultConstraintType;
+        }
       }
     }
     if (nodeType.empty()) {
-      for (const auto& tc : kTypeClasses) {
-        if (clsLocal == tc.cls) {
-          nodeType = tc.type;
-          break;
-        }
-      }
+      if (const bt::NodeType* implied = registry().typeOfClass(clsLocal)) nodeType = implied->name;
     }
     if (nodeType.empty())
       throw TaskGraphError(
@@ -447,11 +456,11 @@ TaskDescription TaskGraphCodec::fromRdf(const TripleSet& graph) const {
         throw TaskGraphError(n.value, "children <" + it->second->value + "> and <" + c->value +
                                           "> have the same kgs:childIndex " + lex);
     }
-    for (const auto& [i, c] : children) spec.children.push_back(self(self, *c));
+    for (const auto& [i, c] : children) spec.children.push_back(self(self, *c, depth + 1));
     onPath.erase(n.value);
     return spec;
   };
-  task.tree = readNode(readNode, *root);
+  task.tree = readNode(readNode, *root, 1);
   return task;
 }
 

@@ -11,6 +11,7 @@
 
 #include "executor/bt/registry.h"
 #include "executor/bt/spec.h"
+#include "executor/error.h"
 #include "executor/task/triples.h"
 #include "executor/task/vocabulary.h"
 
@@ -18,10 +19,10 @@ namespace rkg::executor::task {
 
 /// An invalid task graph or task description. `node()` is the IRI (or JSON path) of the
 /// offending resource, `problem()` what is wrong with it; what() is "<node>: <problem>".
-class TaskGraphError : public std::runtime_error {
+class TaskGraphError : public ExecutorError {
  public:
   TaskGraphError(std::string node, std::string problem)
-      : std::runtime_error(node + ": " + problem),
+      : ExecutorError(node + ": " + problem),
         node_(std::move(node)),
         problem_(std::move(problem)) {}
   const std::string& node() const { return node_; }
@@ -60,12 +61,13 @@ struct TaskDescription {
   std::string controlMode;  ///< kgs:WaypointControl | kgs:VelocityControl IRI
   std::string combination;  ///< kgs:SequentialCombination | kgs:ParallelCombination IRI
   double tickRate = 1.0;    ///< Hz
-  /// The simulator scene the task runs in (a file name of drivers/scenes or a path) and its
+  /// The simulator scene the task runs in (the plain name of a file of the scenes folder,
+  /// drivers/scenes: isSceneName; readers refuse anything else, paths included) and its
   /// jitter seed: `kb:initialFrame [a kb:CameraFrame; kb:sceneFile; kb:sceneSeed]`, as the
   /// knowledge base's experiences record it. Empty: the robot's default world.
   std::string scene;
   unsigned sceneSeed = 0;
-  std::string state;  ///< kgs:hasTaskState IRI (kgs:Queued when submitted)
+  std::string state;  ///< kgs:hasTaskState IRI (Vocabulary::state; kgs:Queued when submitted)
   std::optional<bt::NodeSpec> tree;
   /// Node name -> the node's IRI (its abstract node event). Names without an entry get
   /// `revt:<task id>_<name>` when written.
@@ -76,7 +78,11 @@ struct TaskDescription {
   bool operator==(const TaskDescription&) const = default;
 };
 
-/// Converts between TaskDescription and triples under one vocabulary.
+/// A scene name a task may give: a plain file name ([A-Za-z0-9_.-], not starting with '.').
+bool isSceneName(std::string_view name);
+
+/// Converts between TaskDescription and triples under one vocabulary. Node classes, the types
+/// classes imply and the tree limits come from the registry (the built-ins when null).
 class TaskGraphCodec {
  public:
   explicit TaskGraphCodec(Vocabulary vocabulary = {}, const bt::NodeRegistry* registry = nullptr)
@@ -87,14 +93,19 @@ class TaskGraphCodec {
   /// Reads the one kgs:Task of `graph` and its tree. Throws TaskGraphError naming the node and
   /// the problem (no task or several, no root, unknown node class without kgs:nodeType, a
   /// child without or with a duplicate kgs:childIndex, a node with two parents, a cycle,
-  /// malformed parameters or features).
+  /// malformed parameters or features, a scene that is not a plain name, a tree past the
+  /// registry's limits: checked while reading, so a graph of any depth is safe).
   TaskDescription fromRdf(const TripleSet& graph) const;
 
   /// The IRI a node of `task` is written with.
   std::string nodeIri(const TaskDescription& task, const std::string& name) const;
-  /// The node-event class of a node (kgs:SequenceNodeEvent, kgs:P2PConstraintEvent, ...).
+  /// The node-event class of a node: the class of its `constraint` parameter
+  /// (kgs:P2PConstraintEvent, ...), else its registered type's (NodeType::rdfClass), else
+  /// kgs:ActionNodeEvent.
   std::string nodeClass(const bt::NodeSpec& node) const;
   const Vocabulary& vocabulary() const { return vocab_; }
+  /// The registry given, or the built-ins.
+  const bt::NodeRegistry& registry() const;
 
  private:
   Vocabulary vocab_;

@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "executor/task/task_state.h"
+
 namespace rkg::executor::task {
 
 /// Fixed namespaces.
@@ -40,6 +42,8 @@ class Vocabulary {
   std::string kgr(std::string_view local) const { return ns_.kgr + std::string(local); }
   std::string revt(std::string_view local) const { return ns_.revt + std::string(local); }
   std::string kb(std::string_view local) const { return ns_.kb + std::string(local); }
+  /// The IRI of a task state: kgs:Queued, kgs:Executing, ...
+  std::string state(TaskState s) const { return kgs(toString(s)); }
   static std::string sem(std::string_view local) { return std::string(kSem) + std::string(local); }
   static std::string rdf(std::string_view local) { return std::string(kRdf) + std::string(local); }
   static std::string rdfs(std::string_view local) {

@@ -319,28 +319,36 @@ TEST(OntologyTest, StatusesAndEnumerationsAreIndividuals) {
   EXPECT_EQ(g.subjectsOfType(kKgs + "TaskState").size(), 5u);
 }
 
-TEST(OntologyTest, EveryBuiltinNodeTypeHasAClassAndItsParametersHaveProperties) {
+// Node classes come from the registrations (NodeType::rdfClass): every registered type's class
+// must be declared by the schema, as a node-event class, and its declared parameters must be
+// properties of that class.
+TEST(OntologyTest, EveryRegisteredNodeTypeHasASchemaClassAndItsParametersHaveProperties) {
   const Graph& g = schema();
   const std::set<std::string> declared = classes(g);
   const std::set<std::string> props = properties(g);
-  const NodeRegistry registry = NodeRegistry::withBuiltins();
+  NodeRegistry registry = NodeRegistry::withBuiltins();
+  ASSERT_GE(registry.typeNames().size(), 14u);
   for (const std::string& name : registry.typeNames()) {
     const NodeType& type = *registry.find(name);
-    std::string cls;
-    if (type.kind == NodeKind::Action) {
-      cls = kKgs + "ActionNodeEvent";
-    } else {
-      const std::string base = startsWith(name, "Reactive") ? name.substr(8) : name;
-      cls = kKgs + base + "NodeEvent";
-    }
+    ASSERT_FALSE(type.rdfClass.empty()) << name;
+    const std::string cls = kKgs + type.rdfClass;
     EXPECT_EQ(declared.count(cls), 1u) << name << ": no class " << cls;
-    for (const std::string& param : type.parameters.value_or(std::vector<std::string>{})) {
-      EXPECT_EQ(props.count(kKgs + param), 1u) << name << ": no property kgs:" << param;
-      const std::vector<Term> domain = g.objects(kKgs + param, kRdfs + "domain");
-      ASSERT_EQ(domain.size(), 1u);
-      EXPECT_EQ(domain[0].value, cls) << "kgs:" << param;
+    EXPECT_EQ(g.superClasses(cls).count(kKgs + "BtreeNodeEvent"), 1u)
+        << name << ": " << cls << " is no kgs:BtreeNodeEvent";
+    for (const ParamSpec& param : type.parameters.value_or(std::vector<ParamSpec>{})) {
+      EXPECT_EQ(props.count(kKgs + param.name), 1u) << name << ": no property kgs:" << param.name;
+      const std::vector<Term> domain = g.objects(kKgs + param.name, kRdfs + "domain");
+      ASSERT_EQ(domain.size(), 1u) << "kgs:" << param.name;
+      EXPECT_EQ(domain[0].value, cls) << "kgs:" << param.name;
     }
   }
+  // The check can fail: a type registered with a class the schema lacks is reported.
+  registry.add({"Gizmo", NodeKind::Action, "GizmoNodeEvent", std::vector<ParamSpec>{},
+                [](const NodeSpec&) -> std::unique_ptr<Node> { return nullptr; }, ""});
+  EXPECT_EQ(declared.count(kKgs + registry.find("Gizmo")->rdfClass), 0u);
+  // A type registered without a class gets its kind's generic one, which the schema has.
+  registry.addCondition("Holds", [](TickContext&, const NodeParams&) { return true; });
+  EXPECT_EQ(registry.find("Holds")->rdfClass, "ConditionNodeEvent");
 }
 
 TEST(OntologyTest, DefaultNamespacesAgreeAcrossFilesAndTheReadme) {

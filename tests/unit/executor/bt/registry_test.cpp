@@ -99,9 +99,9 @@ TEST_F(RegistryTest, TypesAreRegisteredOnce) {
   EXPECT_THROW(registry.addAction("Sequence",
                                   [](TickContext&, const NodeParams&) { return Status::Success; }),
                BtError);
-  EXPECT_THROW(registry.add(NodeType{"NoBuilder", NodeKind::Action, std::nullopt, {}, ""}),
+  EXPECT_THROW(registry.add(NodeType{"NoBuilder", NodeKind::Action, "", std::nullopt, {}, ""}),
                BtError);
-  EXPECT_THROW(registry.add(NodeType{"", NodeKind::Action, std::nullopt,
+  EXPECT_THROW(registry.add(NodeType{"", NodeKind::Action, "", std::nullopt,
                                      [](const NodeSpec&) { return std::unique_ptr<Node>(); }, ""}),
                BtError);
 }
@@ -113,7 +113,7 @@ TEST_F(RegistryTest, FreeFormParametersAreAcceptedWhenTheTypeSaysSo) {
 }
 
 TEST_F(RegistryTest, ABuilderOfTheWrongKindIsAProgrammingError) {
-  registry.add(NodeType{"Liar", NodeKind::Condition, std::nullopt,
+  registry.add(NodeType{"Liar", NodeKind::Condition, "", std::nullopt,
                         [](const NodeSpec&) -> std::unique_ptr<Node> {
                           return std::make_unique<ActionNode>(
                               [](TickContext&, const NodeParams&) { return Status::Success; });
@@ -133,6 +133,98 @@ TEST_F(RegistryTest, TypeNamesAreSorted) {
   std::vector<std::string> names = registry.typeNames();
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_NE(std::find(names.begin(), names.end(), "Script"), names.end());
+}
+
+}  // namespace
+}  // namespace rkg::executor::bt::test
+
+namespace rkg::executor::bt::test {
+namespace {
+
+TEST_F(RegistryTest, EachTypeStatesItsClassAndParametersOnce) {
+  EXPECT_EQ(registry.find("Sequence")->rdfClass, "SequenceNodeEvent");
+  EXPECT_EQ(registry.find("ReactiveFallback")->rdfClass, "FallbackNodeEvent");
+  EXPECT_EQ(registry.find("Sleep")->rdfClass, "ActionNodeEvent");
+  // The first type registered with a class is the one the class implies; generic classes
+  // imply none.
+  EXPECT_EQ(registry.typeOfClass("SequenceNodeEvent")->name, "Sequence");
+  EXPECT_EQ(registry.typeOfClass("FallbackNodeEvent")->name, "Fallback");
+  EXPECT_EQ(registry.typeOfClass("TimeoutNodeEvent")->name, "Timeout");
+  EXPECT_EQ(registry.typeOfClass("ActionNodeEvent"), nullptr);
+  EXPECT_EQ(registry.typeOfClass("NoSuchNodeEvent"), nullptr);
+  const ParamSpec* ms = registry.find("Timeout")->parameter("timeoutMs");
+  ASSERT_NE(ms, nullptr);
+  EXPECT_EQ(ms->type, ParamType::Number);
+  EXPECT_TRUE(ms->required);
+  EXPECT_EQ(registry.find("Retry")->parameter("numAttempts")->type, ParamType::Integer);
+  EXPECT_EQ(registry.find("Retry")->parameter("numCycles"), nullptr);
+  // A new type with a class of its own: the class comes from its registration.
+  registry.addStatefulAction(
+      "Wipe", [](const NodeSpec&) -> std::unique_ptr<StatefulAction> { return nullptr; },
+      NodeManifest{"WipeNodeEvent",
+                   std::vector<ParamSpec>{{"strokes", ParamType::Integer, true, 1.0, 10.0}},
+                   "wipes"});
+  EXPECT_EQ(registry.find("Wipe")->rdfClass, "WipeNodeEvent");
+  EXPECT_EQ(registry.typeOfClass("WipeNodeEvent")->name, "Wipe");
+  EXPECT_THROW(registry.add({"Twice", NodeKind::Action, "", stringParams({"a", "a"}),
+                             [](const NodeSpec&) -> std::unique_ptr<Node> { return nullptr; }, ""}),
+               BtError);
+}
+
+TEST_F(RegistryTest, ParameterValuesAreCheckedAgainstTheirDeclaration) {
+  auto check = [](const ParamSpec& p, const std::string& v) -> std::string {
+    try {
+      NodeRegistry::checkValue(p, v);
+    } catch (const BuildError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const ParamSpec count{"count", ParamType::Integer, false, 1.0, 10.0};
+  EXPECT_EQ(check(count, "3"), "");
+  EXPECT_EQ(check(count, "10"), "");
+  EXPECT_EQ(check(count, "11"), "parameter 'count' must be >= 1 and <= 10, got '11'");
+  EXPECT_EQ(check(count, "0"), "parameter 'count' must be >= 1 and <= 10, got '0'");
+  EXPECT_EQ(check(count, "2.5"), "parameter 'count' must be an integer, got '2.5'");
+  const ParamSpec ms{"ms", ParamType::Number, true, 0.0, std::nullopt, true};
+  EXPECT_EQ(check(ms, "0.5"), "");
+  EXPECT_EQ(check(ms, "0"), "parameter 'ms' must be > 0, got '0'");
+  EXPECT_EQ(check(ms, "nan"), "parameter 'ms' must be a finite number, got 'nan'");
+  EXPECT_EQ(check(ms, "1e400"), "parameter 'ms' must be a number, got '1e400'");
+  EXPECT_EQ(check(ms, "ten"), "parameter 'ms' must be a number, got 'ten'");
+  EXPECT_EQ(check({"on", ParamType::Boolean}, "yes"),
+            "parameter 'on' must be true or false, got 'yes'");
+  EXPECT_EQ(check({"label"}, "anything at all"), "");
+  // Through build: the node is named, and a required parameter must be there.
+  EXPECT_EQ(buildError(*this, N("Sleep", "nap", {}, {{"sleepMs", "-1"}})),
+            "node 'nap' (Sleep): parameter 'sleepMs' must be > 0 and <= 9000000000000, got '-1'");
+  EXPECT_EQ(buildError(*this, N("Sleep", "nap")),
+            "node 'nap' (Sleep): parameter 'sleepMs' is required");
+}
+
+TEST_F(RegistryTest, TreesPastTheLimitsAreRefusedBeforeTheyAreBuilt) {
+  NodeSpec deep = N("AlwaysSuccess", "leaf");
+  for (int i = 0; i < 10000; ++i) deep = N("Inverter", "", {std::move(deep)});
+  try {
+    registry.build(deep);
+    ADD_FAILURE() << "built";
+  } catch (const TreeLimitExceeded& e) {
+    EXPECT_STREQ(e.what(), "the tree is deeper than max-tree-depth 64");
+  }
+  EXPECT_THROW(checkLimits(deep, {}), TreeLimitExceeded);
+  EXPECT_NO_THROW(checkLimits(deep, {.maxDepth = 10001, .maxNodes = 10001}));
+  registry.setLimits({.maxDepth = 2, .maxNodes = 3});
+  EXPECT_NO_THROW(
+      registry.build(N("Sequence", "s", {N("AlwaysSuccess", "a"), N("AlwaysSuccess", "b")})));
+  try {
+    registry.build(N("Sequence", "s",
+                     {N("AlwaysSuccess", "a"), N("AlwaysSuccess", "b"), N("AlwaysSuccess", "c")}));
+    ADD_FAILURE() << "built";
+  } catch (const TreeLimitExceeded& e) {
+    EXPECT_STREQ(e.what(), "the tree has more nodes than max-tree-nodes 3");
+  }
+  EXPECT_THROW(registry.build(N("Inverter", "i", {N("Inverter", "j", {N("AlwaysSuccess", "a")})})),
+               TreeLimitExceeded);
 }
 
 }  // namespace

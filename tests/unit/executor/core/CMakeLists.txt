@@ -10,6 +10,7 @@ if(TARGET rkg_executor)
     latency_histogram_test.cpp
     shared_queue_test.cpp
     service_test.cpp
+    limits_test.cpp
     throughput_test.cpp
   )
   target_link_libraries(rkg_executor_tests PRIVATE rkg_executor GTest::gtest_main)

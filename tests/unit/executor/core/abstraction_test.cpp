@@ -28,7 +28,7 @@ TEST(Abstraction, CollapsesIdenticalTicksAndKeepsStatusChanges) {
   rig.service->submitJson(longTask("ab", 100));
   ASSERT_TRUE(rig.executor->runNext());
   auto s = rig.service->get("ab");
-  EXPECT_EQ(s.state, "Succeeded");
+  EXPECT_EQ(s.state, task::TaskState::Succeeded);
   EXPECT_EQ(s.ticks, 101u);
   ASSERT_EQ(s.knowledgeGraph, kVocab.knowledgeGraph("ab"));
   const std::string kb = s.knowledgeGraph;
@@ -56,7 +56,7 @@ TEST(Abstraction, CollapsesIdenticalTicksAndKeepsStatusChanges) {
   EXPECT_TRUE(pairs(*rig.store, kb, Vocabulary::owl("sameAs"))
                   .count({kVocab.kgr("Apple_2"), "http://dbpedia.org/resource/Apple"}));
   EXPECT_TRUE(pairs(*rig.store, kb, kVocab.kgs("hasTaskState"))
-                  .count({kVocab.taskIri("ab"), kVocab.kgs("Succeeded")}));
+                  .count({kVocab.taskIri("ab"), kVocab.state(task::TaskState::Succeeded)}));
   EXPECT_TRUE(
       pairs(*rig.store, kb, kVocab.kgs("hasChild")).count({node("ab", "root"), node("ab", "a")}));
 }
@@ -90,7 +90,7 @@ TEST(Abstraction, RawTicksCanBeDroppedAfterSuccess) {
   EXPECT_EQ(pairs(*rig.store, kVocab.knowledgeGraph("drop"), Vocabulary::sem("hasSubEvent")).size(),
             4u);
   // A failed task keeps its history whatever the option says.
-  EXPECT_EQ(rig.service->get("fail").state, "Failed");
+  EXPECT_EQ(rig.service->get("fail").state, task::TaskState::Failed);
   EXPECT_TRUE(graphExists(*rig.store, rig.history("fail")));
   EXPECT_FALSE(graphExists(*rig.store, kVocab.knowledgeGraph("fail")));
 }
@@ -103,22 +103,22 @@ TEST(Executor, CancelsARunningTaskAndAQueuedOne) {
   auto sub = rig.service->subscribe("run", [&](const TaskEvent& e) {
     if (e.kind != TaskEvent::Kind::State) return;
     std::lock_guard lock(m);
-    states.push_back(e.state);
+    states.push_back(std::string(task::toString(e.state)));
   });
   rig.service->submitJson(longTask("waiting", 1));
   rig.executor->start();
   for (int i = 0; i < 2000 && rig.service->get("run").ticks < 20; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_GE(rig.service->get("run").ticks, 20u);
-  EXPECT_EQ(rig.service->get("run").state, "Executing");
+  EXPECT_EQ(rig.service->get("run").state, task::TaskState::Executing);
   EXPECT_EQ(rig.service->get("run").currentNode, "a");
   // The queued one is cancelled at once, and never runs.
-  EXPECT_EQ(rig.service->cancel("waiting").state, "Cancelled");
+  EXPECT_EQ(rig.service->cancel("waiting").state, task::TaskState::Cancelled);
   rig.service->cancel("run");
-  for (int i = 0; i < 2000 && rig.service->get("run").state == "Executing"; ++i)
+  for (int i = 0; i < 2000 && rig.service->get("run").state == task::TaskState::Executing; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   auto s = rig.service->get("run");
-  EXPECT_EQ(s.state, "Cancelled");
+  EXPECT_EQ(s.state, task::TaskState::Cancelled);
   EXPECT_EQ(s.message, "cancelled");
   EXPECT_FALSE(graphExists(*rig.store, kVocab.knowledgeGraph("run")));
   // The cancellation halted the running root and leaf: both halts are events in the history,
@@ -133,8 +133,8 @@ TEST(Executor, CancelsARunningTaskAndAQueuedOne) {
     rootSubEvents += parent == node("run", "root");
   EXPECT_EQ(s.ticks + 1, rootSubEvents);
   EXPECT_EQ(rig.service->get("waiting").ticks, 0u);
-  EXPECT_EQ(rig.service->get("waiting").state, "Cancelled");
-  EXPECT_THROW(rig.service->cancel("run"), TaskServiceError);
+  EXPECT_EQ(rig.service->get("waiting").state, task::TaskState::Cancelled);
+  EXPECT_THROW(rig.service->cancel("run"), TaskError);
   std::lock_guard lock(m);
   EXPECT_EQ(states, (std::vector<std::string>{"Executing", "Cancelled"}));
 }
@@ -187,7 +187,7 @@ TEST(Executor, PerTickWriterCommitsOncePerTick) {
   EXPECT_EQ(writer.stats().commits, 10u);
   EXPECT_EQ(writer.stats().batches, 10u);
   EXPECT_EQ(writer.stats().quads, 10u * 2 * 6);  // type, status, index, stamp, actor, subEvent
-  EXPECT_EQ(service.get("pt").state, "Succeeded");
+  EXPECT_EQ(service.get("pt").state, task::TaskState::Succeeded);
 }
 
 }  // namespace
@@ -208,7 +208,7 @@ TEST(Executor, RealTimeTicksAtTheTaskRateAndCancelInterruptsTheWait) {
   const auto elapsed = std::chrono::steady_clock::now() - t0;
   EXPECT_GE(elapsed, std::chrono::milliseconds(45));  // ticks 0..9, 5 ms apart
   EXPECT_EQ(service.get("rt").ticks, 10u);
-  EXPECT_EQ(service.get("rt").state, "Succeeded");
+  EXPECT_EQ(service.get("rt").state, task::TaskState::Succeeded);
 
   // At 0.1 Hz the executor waits 10 s between ticks; a cancel ends the wait.
   service.submitJson(R"({"id": "slow", "tickRate": 0.1, "tree": {"type": "Sim", "name": "a",
@@ -219,9 +219,9 @@ TEST(Executor, RealTimeTicksAtTheTaskRateAndCancelInterruptsTheWait) {
   ASSERT_EQ(service.get("slow").ticks, 1u);
   t0 = std::chrono::steady_clock::now();
   service.cancel("slow");
-  for (int i = 0; i < 2500 && service.get("slow").state == "Executing"; ++i)
+  for (int i = 0; i < 2500 && service.get("slow").state == task::TaskState::Executing; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  EXPECT_EQ(service.get("slow").state, "Cancelled");
+  EXPECT_EQ(service.get("slow").state, task::TaskState::Cancelled);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
   executor.stop();
 }

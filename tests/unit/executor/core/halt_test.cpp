@@ -41,7 +41,7 @@ TEST(Halts, AParallelThatSucceedsHaltsItsRunningChild) {
                  "children": [)" +
                          sim("a", 2) + "," + sim("b", 5) + "]}"));
   ASSERT_TRUE(rig.executor->runNext());
-  EXPECT_EQ(rig.service->get("hp").state, "Succeeded");
+  EXPECT_EQ(rig.service->get("hp").state, task::TaskState::Succeeded);
   const std::string h = rig.history("hp");
   // Ticks 0, 1: a R, b R. Tick 2: a S reaches the threshold, par S halts b (not ticked).
   const std::string H = kVocab.revt("Halted");
@@ -76,7 +76,7 @@ TEST(Halts, AnExpiredTimeoutHaltsItsChild) {
                           "children": [)" +
                          sim("a", 100) + "]}"));
   ASSERT_TRUE(rig.executor->runNext());
-  EXPECT_EQ(rig.service->get("ht").state, "Failed");
+  EXPECT_EQ(rig.service->get("ht").state, task::TaskState::Failed);
   const std::string h = rig.history("ht");
   EXPECT_EQ(halted(*rig.store, h), (P{{halt("ht", "a", 3), kVocab.revt("Halted")}}));
   EXPECT_EQ(pairs(*rig.store, h, kVocab.kgs("haltedBy")),

@@ -66,7 +66,7 @@ TEST(Routing, SequenceChainsConsecutiveChildren) {
     EXPECT_TRUE(storage::isInlineId(*id));
   }
   auto s = rig.service->get("seq");
-  EXPECT_EQ(s.state, "Succeeded");
+  EXPECT_EQ(s.state, task::TaskState::Succeeded);
   EXPECT_EQ(s.ticks, 2u);
   EXPECT_EQ(s.events, 6u);
 }
@@ -84,7 +84,7 @@ TEST(Routing, FallbackRoutesOnlyFromAFailedChild) {
             (P{{inst("fb", "root", 0), kVocab.revt("Success")},
                {inst("fb", "a", 0), kVocab.revt("Failure")},
                {inst("fb", "b", 0), kVocab.revt("Success")}}));
-  EXPECT_EQ(rig.service->get("fb").state, "Succeeded");
+  EXPECT_EQ(rig.service->get("fb").state, task::TaskState::Succeeded);
 }
 
 TEST(Routing, ParallelLinksEveryTickedChild) {
@@ -125,7 +125,7 @@ TEST(Executor, FailureStaysInHistoryButNotInTheKnowledgeBase) {
       "bad", R"({"type": "Sequence", "name": "root", "children": [)" + sim("a", 2, "F") + "]}"));
   ASSERT_TRUE(rig.executor->runNext());
   auto s = rig.service->get("bad");
-  EXPECT_EQ(s.state, "Failed");
+  EXPECT_EQ(s.state, task::TaskState::Failed);
   EXPECT_EQ(s.message, "the root node returned Failure");
   EXPECT_EQ(s.ticks, 3u);
   EXPECT_TRUE(s.knowledgeGraph.empty());
@@ -143,7 +143,7 @@ TEST(Executor, PullsQueuedTasksFromTheStoreInOrder) {
   {
     task::TaskDescription d;
     d.iri = kVocab.taskIri("second");
-    d.state = kVocab.kgs("Queued");
+    d.state = kVocab.state(task::TaskState::Queued);
     d.tree = bt::NodeSpec{"Sim", "a", {}, {}};
     task::TaskGraphCodec codec;
     auto rdf = codec.toRdf(d);
@@ -153,10 +153,10 @@ TEST(Executor, PullsQueuedTasksFromTheStoreInOrder) {
     w.commit();
   }
   ASSERT_TRUE(rig.executor->runNext());
-  EXPECT_EQ(rig.service->get("first").state, "Succeeded");
-  EXPECT_EQ(rig.service->get("second").state, "Queued");
+  EXPECT_EQ(rig.service->get("first").state, task::TaskState::Succeeded);
+  EXPECT_EQ(rig.service->get("second").state, task::TaskState::Queued);
   ASSERT_TRUE(rig.executor->runNext());
-  EXPECT_EQ(rig.service->get("second").state, "Succeeded");
+  EXPECT_EQ(rig.service->get("second").state, task::TaskState::Succeeded);
   EXPECT_EQ(rig.service->get("second").ticks, 1u);
   EXPECT_FALSE(rig.executor->runNext());
 }
@@ -168,7 +168,7 @@ TEST(Executor, TickLimitFails) {
   rig.service->submitJson(taskJson("slow", sim("a", 1000)));
   ASSERT_TRUE(rig.executor->runNext());
   auto s = rig.service->get("slow");
-  EXPECT_EQ(s.state, "Failed");
+  EXPECT_EQ(s.state, task::TaskState::Failed);
   EXPECT_EQ(s.ticks, 50u);
 }
 
@@ -186,14 +186,14 @@ TEST(Executor, TasksInterruptedByARestartAreFailed) {
     auto g = *w.lookup(storage::Term::iri(kVocab.taskGraph("stale")));
     auto t = *w.lookup(storage::Term::iri(kVocab.taskIri("stale")));
     auto p = *w.lookup(storage::Term::iri(kVocab.kgs("hasTaskState")));
-    w.erase({t, p, *w.lookup(storage::Term::iri(kVocab.kgs("Queued"))), g});
-    w.insert({t, p, w.intern(storage::Term::iri(kVocab.kgs("Executing"))), g});
+    w.erase({t, p, *w.lookup(storage::Term::iri(kVocab.state(task::TaskState::Queued))), g});
+    w.insert({t, p, w.intern(storage::Term::iri(kVocab.state(task::TaskState::Executing))), g});
     w.commit();
   }
   rig.executor->start();
   rig.executor->stop();
   auto s = rig.service->get("stale");
-  EXPECT_EQ(s.state, "Failed");
+  EXPECT_EQ(s.state, task::TaskState::Failed);
   EXPECT_EQ(s.message, "interrupted: the executor restarted");
 }
 

@@ -12,15 +12,15 @@ namespace {
 
 using task::Vocabulary;
 
-TaskServiceError::Kind errorKind(const std::function<void()>& f, std::string* message = nullptr) {
+TaskErrorKind errorKind(const std::function<void()>& f, std::string* message = nullptr) {
   try {
     f();
-  } catch (const TaskServiceError& e) {
+  } catch (const TaskError& e) {
     if (message) *message = e.what();
     return e.kind();
   }
-  ADD_FAILURE() << "no TaskServiceError";
-  return TaskServiceError::Kind::Conflict;
+  ADD_FAILURE() << "no TaskError";
+  return TaskErrorKind::Conflict;
 }
 
 std::size_t namedGraphCount(storage::QuadStore& store) { return store.read().namedGraphs().size(); }
@@ -34,7 +34,7 @@ TEST(TaskService, InvalidSubmissionsAre400AndStoreNothing) {
                                  {"type": "Teleport", "name": "beam"}]}})");
       },
       &message);
-  EXPECT_EQ(kind, TaskServiceError::Kind::InvalidInput);
+  EXPECT_EQ(kind, TaskErrorKind::Invalid);
   EXPECT_NE(message.find("Teleport"), std::string::npos) << message;
   EXPECT_EQ(message, kVocab.revt("task_1_beam") + ": unknown node type \"Teleport\"");
   EXPECT_EQ(
@@ -44,24 +44,21 @@ TEST(TaskService, InvalidSubmissionsAre400AndStoreNothing) {
                 R"({"id": "p", "tree": {"type": "Sim", "name": "s", "params": {"speed": 1}}})");
           },
           &message),
-      TaskServiceError::Kind::InvalidInput);
+      TaskErrorKind::Invalid);
   EXPECT_EQ(message, kVocab.revt("p_s") + ": unknown parameter \"speed\" for node type Sim");
   EXPECT_EQ(errorKind([&] {
               rig.service->submitJson(R"({"tree": {"type": "Retry", "name": "r",
                 "params": {"numAttempts": "many"}, "children": [{"type": "AlwaysSuccess"}]}})");
             }),
-            TaskServiceError::Kind::InvalidInput);
-  EXPECT_EQ(errorKind([&] { rig.service->submitJson("{not json"); }),
-            TaskServiceError::Kind::InvalidInput);
+            TaskErrorKind::Invalid);
+  EXPECT_EQ(errorKind([&] { rig.service->submitJson("{not json"); }), TaskErrorKind::Invalid);
   EXPECT_EQ(
       errorKind([&] { rig.service->submitRdf("<a> <b> .", storage::RdfSyntax::Turtle); }, &message),
-      TaskServiceError::Kind::InvalidInput);
+      TaskErrorKind::Invalid);
   EXPECT_TRUE(message.starts_with("line 1")) << message;
-  EXPECT_EQ(errorKind([&] { rig.service->submit("x", "text/plain"); }),
-            TaskServiceError::Kind::InvalidInput);
+  EXPECT_EQ(errorKind([&] { rig.service->submit("x", "text/plain"); }), TaskErrorKind::Invalid);
   EXPECT_EQ(namedGraphCount(*rig.store), 0u);
   EXPECT_TRUE(rig.service->list().empty());
-  EXPECT_EQ(TaskServiceError(TaskServiceError::Kind::InvalidInput, "x").httpStatus(), 400);
 }
 
 TEST(TaskService, AssignsIdsAndListsTasks) {
@@ -71,7 +68,7 @@ TEST(TaskService, AssignsIdsAndListsTasks) {
                                "application/json; charset=utf-8");
   EXPECT_EQ(a.id, "task_1");
   EXPECT_EQ(b.id, "task_2");
-  EXPECT_EQ(a.state, "Queued");
+  EXPECT_EQ(a.state, task::TaskState::Queued);
   EXPECT_EQ(a.context, "one");
   EXPECT_EQ(TaskService::location(a.id), "/tasks/task_1");
   auto all = rig.service->list();
@@ -79,8 +76,8 @@ TEST(TaskService, AssignsIdsAndListsTasks) {
   EXPECT_EQ(all[0].id, "task_1");
   EXPECT_EQ(all[1].id, "task_2");
   EXPECT_EQ(errorKind([&] { rig.service->submitJson(R"({"id": "task_1"})"); }),
-            TaskServiceError::Kind::Conflict);
-  EXPECT_EQ(errorKind([&] { rig.service->get("task_9"); }), TaskServiceError::Kind::NotFound);
+            TaskErrorKind::Conflict);
+  EXPECT_EQ(errorKind([&] { rig.service->get("task_9"); }), TaskErrorKind::NotFound);
   // A JSON body is what GET /tasks/{id} returns.
   EXPECT_NE(a.toJson().find(R"("state":"Queued")"), std::string::npos);
   // A new service over the same store continues the numbering.
@@ -108,12 +105,12 @@ TEST(TaskService, RunsAHandWrittenTriGTaskGraph) {
   auto s = rig.service->submit(kTriG, "application/trig");
   EXPECT_EQ(s.id, "task_9");
   EXPECT_EQ(s.iri, "http://example.org/tasks/task_9");  // any IRI; its local name is the id
-  EXPECT_EQ(s.state, "Queued");                         // whatever the document said
+  EXPECT_EQ(s.state, task::TaskState::Queued);          // whatever the document said
   EXPECT_EQ(s.taskGraph, kVocab.taskGraph("task_9"));
   ASSERT_TRUE(rig.executor->runNext());
   s = rig.service->get("task_9");
-  EXPECT_EQ(errorKind([&] { rig.service->cancel("task_9"); }), TaskServiceError::Kind::Conflict);
-  EXPECT_EQ(s.state, "Succeeded");
+  EXPECT_EQ(errorKind([&] { rig.service->cancel("task_9"); }), TaskErrorKind::Conflict);
+  EXPECT_EQ(s.state, task::TaskState::Succeeded);
   EXPECT_EQ(s.ticks, 3u);
   EXPECT_EQ(s.events, 3u * 2 + 1);  // root+Align on ticks 0-1; root, Align, Grip on tick 2
   // The history uses the graph's own node IRIs.
@@ -122,7 +119,7 @@ TEST(TaskService, RunsAHandWrittenTriGTaskGraph) {
   EXPECT_FALSE(graphExists(*rig.store, "urn:any-graph-name"));
   std::string message;
   EXPECT_EQ(errorKind([&] { rig.service->submit(kTriG, "application/trig"); }, &message),
-            TaskServiceError::Kind::Conflict);
+            TaskErrorKind::Conflict);
 }
 
 TEST(TaskService, SubscribersReceiveEvents) {
@@ -147,7 +144,7 @@ TEST(TaskService, SubscribersReceiveEvents) {
   ASSERT_TRUE(rig.executor->runNext());
   EXPECT_EQ(seen.size(), 5u);
   EXPECT_EQ(errorKind([&] { rig.service->subscribe("nope", [](const TaskEvent&) {}); }),
-            TaskServiceError::Kind::NotFound);
+            TaskErrorKind::NotFound);
 }
 
 TEST(TaskService, QueuedSubscriptionsDropTicksButNeverStates) {
@@ -160,8 +157,8 @@ TEST(TaskService, QueuedSubscriptionsDropTicksButNeverStates) {
   std::vector<TaskEvent> got;
   while (auto e = queue->pop(std::chrono::milliseconds(0))) got.push_back(*e);
   ASSERT_EQ(got.size(), 4u);
-  EXPECT_EQ(got.front().state, "Executing");
-  EXPECT_EQ(got.back().state, "Succeeded");
+  EXPECT_EQ(got.front().state, task::TaskState::Executing);
+  EXPECT_EQ(got.back().state, task::TaskState::Succeeded);
   EXPECT_EQ(got[2].tick, 20u);  // the latest ticks are kept
   EXPECT_EQ(queue->dropped(), 21u - 2u);
   EXPECT_FALSE(queue->pop(std::chrono::milliseconds(1)));
@@ -172,7 +169,7 @@ TEST(TaskService, TasksWithoutATreeAreSpecifiedOrFail) {
   rig.service->submitJson(R"({"id": "open", "context": "apple to bowl"})");
   ASSERT_TRUE(rig.executor->runNext());
   auto s = rig.service->get("open");
-  EXPECT_EQ(s.state, "Failed");
+  EXPECT_EQ(s.state, task::TaskState::Failed);
   EXPECT_EQ(s.message, "the task has no behaviour tree and none was specified");
   // With a specification hook (issue 7 will query the knowledge base), the task runs.
   rig.executor->setSpecifier([](task::TaskDescription& d, const storage::Snapshot&) {
@@ -180,7 +177,7 @@ TEST(TaskService, TasksWithoutATreeAreSpecifiedOrFail) {
   });
   rig.service->submitJson(R"({"id": "specified", "context": "apple to bowl"})");
   ASSERT_TRUE(rig.executor->runNext());
-  EXPECT_EQ(rig.service->get("specified").state, "Succeeded");
+  EXPECT_EQ(rig.service->get("specified").state, task::TaskState::Succeeded);
   EXPECT_EQ(rig.service->get("specified").ticks, 1u);
 }
 

@@ -157,7 +157,7 @@ TEST(SharedQueue, TheExecutorsTaskWritesGoThroughTheQueue) {
   EXPECT_EQ(queue.stats().writes, 1u);  // the submission
   ASSERT_TRUE(executor.runNext());
   EXPECT_FALSE(executor.runNext());  // nothing queued: a poll writes nothing
-  EXPECT_EQ(service.get("q").state, "Succeeded");
+  EXPECT_EQ(service.get("q").state, task::TaskState::Succeeded);
   const std::uint64_t ticks = events.stats().batches;
   EXPECT_EQ(ticks, 5u);
   // submit + pull (Executing) + ticks + finish (Succeeded, experience): all queue writes.

@@ -59,13 +59,13 @@ TEST_F(ServiceRig, ContextOnlySubmissionIsSpecifiedAndExplained) {
   try {
     service->submitJson(R"({"context": "juggle"})");
     FAIL() << "no error";
-  } catch (const TaskServiceError& e) {
-    EXPECT_EQ(e.httpStatus(), 400);
+  } catch (const TaskError& e) {
+    EXPECT_EQ(e.kind(), TaskErrorKind::Invalid);
     EXPECT_NE(std::string(e.what()).find("nothing like it"), std::string::npos) << e.what();
   }
   EXPECT_EQ(quads(), before);  // nothing half-stored
   EXPECT_THROW(service->submitJson(R"({"id": "x"})"),
-               TaskServiceError);  // neither tree nor context
+               TaskError);  // neither tree nor context
 
   const TaskSummary s = service->submitJson(R"({"id": "p", "context": "grasp the pen"})");
   EXPECT_NE(s.toJson().find(R"("specification":{"experience":"exp_1"})"), std::string::npos)
@@ -78,7 +78,7 @@ TEST_F(ServiceRig, ContextOnlySubmissionIsSpecifiedAndExplained) {
   ASSERT_TRUE(p);
   EXPECT_EQ(snap.count({.p = *p, .g = *g}), 1u);
   EXPECT_TRUE(executor->runNext());
-  EXPECT_EQ(service->get("p").state, "Succeeded");
+  EXPECT_EQ(service->get("p").state, task::TaskState::Succeeded);
 }
 
 /// Records the executor's calls.

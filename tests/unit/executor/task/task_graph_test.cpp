@@ -57,7 +57,7 @@ TaskDescription exampleTask() {
   t.controlMode = kVocab.kgs("VelocityControl");
   t.combination = kVocab.kgs("ParallelCombination");
   t.tickRate = 10.0;
-  t.state = kVocab.kgs("Queued");
+  t.state = kVocab.state(TaskState::Queued);
   t.tree = exampleTree();
   return t;
 }
@@ -263,8 +263,62 @@ TEST(JsonTask, ErrorsNameTheJsonPath) {
   EXPECT_EQ(err(R"({"tree": {"type": "A", "params": {"x": [1]}}})"),
             "$.tree.params.x: must be a string, number or boolean");
   EXPECT_EQ(requestedJsonId(R"({"id": "task_42"})"), "task_42");
-  EXPECT_EQ(err(R"({"scene": 3})"), "$.scene: must be a scene file name");
+  EXPECT_EQ(err(R"({"scene": 3})"),
+            "$.scene: must be the plain name of a file of the scenes folder ([A-Za-z0-9_.-], no "
+            "path), not 3");
+  EXPECT_EQ(err(R"({"scene": "../x.json"})"),
+            "$.scene: must be the plain name of a file of the scenes folder ([A-Za-z0-9_.-], no "
+            "path), not \"../x.json\"");
+  EXPECT_EQ(err(R"({"tree": {"type": "Sequence", "name": "a/b"}})"),
+            "$.tree.name: must be a name of letters, digits, '_', '-' and '.', not \"a/b\"");
+  EXPECT_EQ(err(R"({"tree": {"type": "Sleep", "params": {"sleepMs": "10"}}})"),
+            "$.tree.params.sleepMs: must be a number (parameter sleepMs of Sleep), not string "
+            "\"10\"");
   EXPECT_EQ(err(R"({"seed": -2})"), "$.seed: must be a non-negative integer");
+  // What would not read back as itself is refused (found by tests/fuzz/task_json_fuzz.cpp).
+  EXPECT_EQ(err(R"({"tree": {"type": "A", "params": {"a b": 1}}})"),
+            "$.tree.params.a b: a parameter name is letters, digits and '_'");
+  EXPECT_EQ(err(R"({"tree": {"type": "A", "params": {"targets": "Apple_2"}}})"),
+            "$.tree.params.targets: must be an array of object names");
+  EXPECT_EQ(err(R"({"tree": {"type": "A", "params": {"targets": ["a\tb"]}}})"),
+            "$.tree.params.targets[0]: \"a\tb\" is not a valid name");
+}
+
+TEST(TaskGraph, ParametersThatWouldNotReadBackAreRefused) {
+  TaskGraphCodec codec;
+  TaskDescription t = exampleTask();
+  t.tree->children[0].children[1].params.set("constraint", "p2$p");
+  EXPECT_THROW(codec.toRdf(t), TaskGraphError);
+  t = exampleTask();
+  t.tree->children[0].children[1].params.set("tolerance", "abc");
+  try {
+    codec.toRdf(t);
+    ADD_FAILURE() << "written";
+  } catch (const TaskGraphError& e) {
+    EXPECT_EQ(e.problem(), "parameter tolerance: \"abc\" is not a number");
+  }
+}
+
+TEST(TaskGraph, NodeClassesComeFromTheRegistry) {
+  bt::NodeRegistry registry = bt::NodeRegistry::withBuiltins();
+  registry.addStatefulAction(
+      "Wipe", [](const bt::NodeSpec&) -> std::unique_ptr<bt::StatefulAction> { return nullptr; },
+      bt::NodeManifest{"WipeNodeEvent", std::nullopt, "wipes"});
+  registry.addCondition("Holds", [](bt::TickContext&, const bt::NodeParams&) { return true; });
+  const TaskGraphCodec codec(kVocab, &registry);
+  EXPECT_EQ(codec.nodeClass({"Wipe", "w", {}, {}}), kVocab.kgs("WipeNodeEvent"));
+  EXPECT_EQ(codec.nodeClass({"Holds", "h", {}, {}}), kVocab.kgs("ConditionNodeEvent"));
+  EXPECT_EQ(codec.nodeClass({"ReactiveSequence", "s", {}, {}}), kVocab.kgs("SequenceNodeEvent"));
+  EXPECT_EQ(codec.nodeClass({"Unknown", "u", {}, {}}), kVocab.kgs("ActionNodeEvent"));
+  // A class without kgs:nodeType reads as the first type registered with it.
+  const TaskDescription t = codec.fromRdf(parseTurtle(R"(
+    @prefix kgs: <https://w3id.org/rkg/kgs#> . @prefix kgr: <https://w3id.org/rkg/kgr#> .
+    @prefix revt: <https://w3id.org/rkg/revt#> .
+    kgr:t a kgs:Task ; kgs:hasRootNode revt:t_root .
+    revt:t_root a kgs:FallbackNodeEvent ; kgs:hasChild revt:t_w .
+    revt:t_w a kgs:WipeNodeEvent ; kgs:childIndex 0 .)"));
+  ASSERT_TRUE(t.tree);
+  EXPECT_EQ(bt::toString(*t.tree), "(Fallback root (Wipe w))");
 }
 
 TEST(JsonTask, SceneTravelsAsTheInitialFrame) {
