@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "executor/specify/hook.h"
 #include "executor/specify/specifier.h"
 
 namespace rkg::executor::specify {
@@ -16,8 +17,12 @@ namespace {
 
 int usage() {
   std::cerr << "usage: rkg specify --db PATH \"CONTEXT\" [--image FILE] "
-               "[--method symbolic|canonical|image|combined] [--load-kb DIR] [--scenes DIR] "
-               "[--json] [--scene FILE --seed N [--save-frame PNG]]\n"
+               "[--method symbolic|canonical|image|combined] [--kb DIR | --no-kb] [--load-kb DIR] "
+               "[--scenes DIR] [--json] [--scene FILE --seed N [--save-frame PNG]]\n"
+               "  the bundled knowledge base (ontology/kb) is loaded into the store unless it is "
+               "there already;\n"
+               "  --kb DIR uses another one, --no-kb only what the store holds, --load-kb DIR "
+               "loads DIR even if a knowledge base is there\n"
                "  --scene/--seed render the first camera frame of a simulator scene as the image\n";
   return 2;
 }
@@ -25,8 +30,12 @@ int usage() {
 }  // namespace
 
 int specifyMain(int argc, char** argv) {
-  std::string db, context, image, kbDir, scenes, scene, saveFrame;
+  std::string db, context, image, kbDir, loadDir, scenes, scene, saveFrame;
+  bool noKb = false;
   unsigned seed = 0;
+#ifdef RKG_SPECIFY_KB_DIR
+  kbDir = RKG_SPECIFY_KB_DIR;  // the bundled knowledge base, ontology/kb
+#endif
 #ifdef RKG_SPECIFY_SCENES_DIR
   scenes = RKG_SPECIFY_SCENES_DIR;
 #endif
@@ -40,7 +49,11 @@ int specifyMain(int argc, char** argv) {
     else if (a == "--image")
       image = value();
     else if (a == "--load-kb")
+      loadDir = value();
+    else if (a == "--kb")
       kbDir = value();
+    else if (a == "--no-kb")
+      noKb = true;
     else if (a == "--scenes")
       scenes = value();
     else if (a == "--json")
@@ -66,13 +79,17 @@ int specifyMain(int argc, char** argv) {
       return usage();
     }
   }
-  if (db.empty() || context.empty()) return usage();
+  if (db.empty() || context.empty() || (noKb && !loadDir.empty())) return usage();
   try {
     storage::QuadStore store(db);
     SpecifierConfig config;
     config.scenesDir = scenes;
-    if (!kbDir.empty())
-      std::cerr << "loaded " << loadKnowledgeBase(store, kbDir, config) << " quads\n";
+    if (!loadDir.empty()) {
+      std::cerr << "loaded " << loadKnowledgeBase(store, loadDir, config) << " quads\n";
+    } else if (!noKb && !kbDir.empty()) {
+      if (const std::size_t n = ensureKnowledgeBase(store, kbDir, config); n > 0)
+        std::cerr << "loaded the knowledge base " << kbDir << ": " << n << " quads\n";
+    }
     const Specifier specifier(config);
     SpecifyRequest request;
     request.context = context;

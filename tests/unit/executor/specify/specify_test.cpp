@@ -356,3 +356,33 @@ TEST(SpecifyCli, PrintsConstraintsAndExplanation) {
 
 }  // namespace
 }  // namespace rkg::executor::specify
+
+namespace rkg::executor::specify {
+namespace {
+
+/// `rkg specify ARGS... --db <fresh store>`: the exit code.
+int specifyInFreshStore(std::vector<std::string> args) {
+  const std::filesystem::path db = std::filesystem::temp_directory_path() /
+                                   ("rkg_specify_cli_" + std::to_string(::getpid()) + ".db");
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + ext);
+  args.insert(args.begin(), {"specify", "--db", db.string()});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  const int code = specifyMain(static_cast<int>(argv.size()), argv.data());
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + ext);
+  return code;
+}
+
+TEST(SpecifyCli, UsesTheBundledKnowledgeBaseUnlessToldNotTo) {
+  // Issue 18 point 5: a fresh store specifies from ontology/kb without --load-kb.
+  EXPECT_EQ(specifyInFreshStore({"grasp the marker pen", "--method", "symbolic", "--json"}), 0);
+  EXPECT_EQ(specifyInFreshStore({"grasp the marker pen", "--method", "symbolic", "--no-kb"}), 1);
+  EXPECT_EQ(
+      specifyInFreshStore({"grasp the marker pen", "--method", "symbolic", "--kb", kKb, "--json"}),
+      0);
+  EXPECT_EQ(specifyInFreshStore({"grasp the marker pen", "--kb", "/nonexistent/kb"}), 1);
+  EXPECT_EQ(specifyInFreshStore({"grasp the marker pen", "--no-kb", "--load-kb", kKb}), 2);
+}
+
+}  // namespace
+}  // namespace rkg::executor::specify
