@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "server/console/assets.h"
@@ -32,20 +33,18 @@ const console::Asset* findAsset(std::string_view path) {
   return it != all.end() && it->path == path ? &*it : nullptr;
 }
 
-/// True when an Accept-Encoding value allows gzip (not "gzip;q=0").
+/// True when an Accept-Encoding value allows gzip: it names gzip (not with q=0) or "*".
 bool acceptsGzip(std::string_view acceptEncoding) {
-  for (std::size_t at = 0; (at = acceptEncoding.find("gzip", at)) != std::string_view::npos;
-       at += 4) {
-    std::string_view rest = acceptEncoding.substr(at + 4);
-    std::size_t end = rest.find(',');
-    std::string_view params = rest.substr(0, end);
-    params.remove_prefix(std::min(params.find_first_not_of(' '), params.size()));
-    if (params.starts_with(";q=0") &&
-        params.find_first_of("123456789", 4) == std::string_view::npos)
-      return false;
-    return true;
+  const std::size_t at = acceptEncoding.find("gzip");
+  if (at == std::string_view::npos) return acceptEncoding.find('*') != std::string_view::npos;
+  std::string params;  // what follows "gzip" up to the next coding, without spaces
+  for (char c : acceptEncoding.substr(at + 4)) {
+    if (c == ',') break;
+    if (c != ' ') params += c;
   }
-  return acceptEncoding.find('*') != std::string_view::npos;
+  const bool refused =
+      params.starts_with(";q=0") && params.find_first_of("123456789", 4) == std::string::npos;
+  return !refused;
 }
 
 /// The asset as it was before gzip, for a client that does not accept gzip.
