@@ -263,6 +263,8 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
   auto t0 = Clock::now();
   parse::Options po;
   po.baseIri = options.baseIri;
+  po.maxDepth = options.maxDepth;
+  po.deadline = options.deadline;
   algebra::Query q = algebra::translate(parse::parseQuery(sparql, po));
   st.parseMicros = microsSince(t0);
 
@@ -382,6 +384,8 @@ std::string QueryEngine::explain(const storage::Snapshot& snapshot, std::string_
                                  const QueryOptions& options) const {
   parse::Options po;
   po.baseIri = options.baseIri;
+  po.maxDepth = options.maxDepth;
+  po.deadline = options.deadline;
   algebra::Query q = algebra::translate(parse::parseQuery(sparql, po));
   eval::ExecContext ctx(snapshot, makeDataset(snapshot, q, options), q.baseIri, options.deadline,
                         options.cancel);

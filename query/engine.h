@@ -35,6 +35,9 @@ struct QueryOptions {
   std::vector<std::string> namedGraphUris;
   /// The query fails with DeadlineExceeded past this point (query/error.h).
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// The deepest query the parser accepts (parse::Options::maxDepth); deeper ones fail with
+  /// LimitExceeded "max-query-depth".
+  unsigned maxDepth = 400;
   /// Set to true by another thread to stop the query (QueryCancelled).
   const std::atomic<bool>* cancel = nullptr;
   /// At most this many solutions (or triples) are sent; 0 means no limit.

@@ -124,6 +124,9 @@ bool isInternal(std::string_view var) { return !var.empty() && (var[0] == '?' ||
 
 // ---------------------------------------------------------------- translation
 
+// Sequence paths up to this many steps become triples with fresh variables (§18.2.2.4).
+constexpr std::size_t kExpandedSequenceSteps = 32;
+
 class Translator {
  public:
   Op group(const ast::GroupGraphPattern& g) {
@@ -256,6 +259,10 @@ class Translator {
         }
         break;
       case Path::Kind::Sequence: {
+        // One triple a step lets the optimizer order a short sequence; a long one (a row
+        // slot for each of its thousands of fresh variables) is evaluated as a path, step by
+        // step, with the same solutions.
+        if (p.children.size() > kExpandedSequenceSteps) break;
         Node cur = s;
         for (std::size_t i = 0; i < p.children.size(); ++i) {
           Node nextNode = i + 1 < p.children.size() ? Node::var(internalName(".P", pathVar_++)) : o;

@@ -59,6 +59,8 @@ class StoreEstimator final : public opt::Estimator {
  public:
   StoreEstimator(ExecContext& ctx, const storage::StoreStats* stats, CountCache* counts = nullptr);
   double triple(const algebra::Triple& t, const std::set<std::string>& bound) const override;
+  /// The query's deadline and cancellation.
+  void check() const override { ctx_.check(); }
   /// The number of quads matching `pattern`, counting at most `cap`.
   std::uint64_t count(const storage::QuadPattern& pattern, std::uint64_t cap) const;
 

@@ -138,6 +138,57 @@ std::optional<Term> evalBuiltin(const CompiledExpr& e, const TermId* row, ExecCo
   return expr::callBuiltin(b, views, ctx.functions());
 }
 
+// The execution context as extension functions on ids see it.
+class Scope final : public expr::IdScope {
+ public:
+  explicit Scope(ExecContext& ctx) : ctx_(ctx) {}
+  const storage::Snapshot& snapshot() const override { return ctx_.snapshot(); }
+  const Term& term(TermId id) override { return ctx_.term(id); }
+  TermId intern(const Term& t) override { return ctx_.intern(t); }
+  expr::FunctionContext& functions() override { return ctx_.functions(); }
+
+ private:
+  ExecContext& ctx_;
+};
+
+bool arityFits(const expr::ExtensionFunction* f, std::size_t n) {
+  return f && n >= f->arity.min && (f->arity.max == expr::kVariadic || n <= f->arity.max);
+}
+
+// A call of an extension function with onIds: its arguments as ids.
+std::optional<TermId> callOnIds(const CompiledExpr& e, const TermId* row, ExecContext& ctx) {
+  std::vector<TermId> ids;
+  ids.reserve(e.args.size());
+  for (const auto& a : e.args) {
+    auto id = evalId(a, row, ctx);
+    if (!id) return std::nullopt;
+    ids.push_back(*id);
+  }
+  Scope scope(ctx);
+  return e.function->onIds(ids, scope);
+}
+
+// A call of an extension function: on ids when it has onIds, else on the argument terms.
+std::optional<Term> evalFunction(const CompiledExpr& e, const TermId* row, ExecContext& ctx) {
+  if (!arityFits(e.function, e.args.size())) return std::nullopt;
+  if (e.function->onIds) {
+    auto id = callOnIds(e, row, ctx);
+    if (!id) return std::nullopt;
+    return ctx.term(*id);
+  }
+  std::vector<Term> vals;
+  vals.reserve(e.args.size());
+  for (const auto& a : e.args) {
+    auto v = evalTerm(a, row, ctx);
+    if (!v) return std::nullopt;
+    vals.push_back(std::move(*v));
+  }
+  std::vector<storage::TermView> views;
+  views.reserve(vals.size());
+  for (const auto& v : vals) views.push_back(v.view());
+  return e.function->onValues(views, ctx.functions());
+}
+
 std::optional<Term> evalTerm(const CompiledExpr& e, const TermId* row, ExecContext& ctx) {
   switch (e.kind) {
     case ExprKind::Constant:
@@ -185,12 +236,8 @@ std::optional<Term> evalTerm(const CompiledExpr& e, const TermId* row, ExecConte
     case ExprKind::Builtin:
       if (!e.builtin) return std::nullopt;
       return evalBuiltin(e, row, ctx);
-    case ExprKind::Function: {
-      if (!e.cast || e.args.size() != 1) return std::nullopt;
-      auto a = evalTerm(e.args[0], row, ctx);
-      if (!a) return std::nullopt;
-      return expr::castTo(*e.cast, a->view());
-    }
+    case ExprKind::Function:
+      return evalFunction(e, row, ctx);
     case ExprKind::Aggregate:
       return std::nullopt;
   }
@@ -265,6 +312,9 @@ std::optional<TermId> evalId(const CompiledExpr& e, const TermId* row, ExecConte
     return id;
   }
   if (e.kind == ExprKind::Constant && e.constId != 0) return e.constId;
+  if (e.kind == ExprKind::Function && e.function && e.function->onIds &&
+      arityFits(e.function, e.args.size()))
+    return callOnIds(e, row, ctx);
   auto t = evalTerm(e, row, ctx);
   if (!t) return std::nullopt;
   return ctx.intern(*t);

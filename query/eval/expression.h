@@ -10,6 +10,7 @@
 #include "query/algebra/algebra.h"
 #include "query/eval/context.h"
 #include "query/eval/operator.h"
+#include "query/expr/extension.h"
 #include "query/expr/functions.h"
 #include "query/expr/operators.h"
 
@@ -23,8 +24,8 @@ struct CompiledExpr {
   TermId constId = 0;  // Constant (0 when absent from store and query)
   Term constTerm;      // Constant
   std::optional<expr::Builtin> builtin;
-  std::optional<expr::CastTarget> cast;
-  std::string name;  // Builtin / Function name
+  const expr::ExtensionFunction* function = nullptr;  // Function: null when unknown
+  std::string name;                                   // Builtin / Function name
   std::vector<CompiledExpr> args;
   std::shared_ptr<Operator> exists;
 };

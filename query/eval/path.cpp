@@ -45,7 +45,7 @@ class PathEvaluator {
         return out;
       }
       case Path::Kind::Sequence:
-        return sequence(p, 0, s, o);
+        return sequence(p, s, o);
       case Path::Kind::ZeroOrOne:
       case Path::Kind::ZeroOrMore:
       case Path::Kind::OneOrMore:
@@ -100,27 +100,31 @@ class PathEvaluator {
     }
   }
 
-  Pairs sequence(const Path& p, std::size_t i, TermId s, TermId o) {
-    if (i + 1 == p.children.size()) return eval(p.children[i], s, o);
-    Pairs out;
-    if (s || !o) {
-      Pairs first = eval(p.children[i], s, 0);
+  // A sequence step by step from its bound end (from the start when neither is bound): the
+  // pairs (x, m) so far are extended by each step's pairs from m, each m evaluated once per
+  // step. A loop, not a recursion: a sequence may have thousands of steps.
+  Pairs sequence(const Path& p, TermId s, TermId o) {
+    const std::size_t n = p.children.size();
+    const bool forward = s || !o;
+    Pairs cur = forward ? eval(p.children[0], s, n == 1 ? o : 0)
+                        : eval(p.children[n - 1], n == 1 ? s : 0, o);
+    for (std::size_t k = 1; k < n && !cur.empty(); ++k) {
+      const bool last = k + 1 == n;
+      const Path& step = p.children[forward ? k : n - 1 - k];
       std::unordered_map<TermId, Pairs> memo;
-      for (auto [x, m] : first) {
+      Pairs next;
+      for (auto [a, b] : cur) {
+        ctx_.check();
+        const TermId m = forward ? b : a;
         auto it = memo.find(m);
-        if (it == memo.end()) it = memo.emplace(m, sequence(p, i + 1, m, o)).first;
-        for (auto [m2, y] : it->second) out.emplace_back(x, y);
+        if (it == memo.end())
+          it = memo.emplace(m, forward ? eval(step, m, last ? o : 0) : eval(step, last ? s : 0, m))
+                   .first;
+        for (auto [c, d] : it->second) next.emplace_back(forward ? a : c, forward ? d : b);
       }
-    } else {
-      Pairs rest = sequence(p, i + 1, 0, o);
-      std::unordered_map<TermId, Pairs> memo;
-      for (auto [m, y] : rest) {
-        auto it = memo.find(m);
-        if (it == memo.end()) it = memo.emplace(m, eval(p.children[i], 0, m)).first;
-        for (auto [x, m2] : it->second) out.emplace_back(x, y);
-      }
+      cur = std::move(next);
     }
-    return out;
+    return cur;
   }
 
   std::vector<TermId> allNodes() {

@@ -324,6 +324,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
   }
 
   OperatorPtr plan(const Op& op, const GraphSpec& g, const std::set<std::string>& bound) {
+    ctx_.check();
     OperatorPtr out = std::visit([&](const auto& n) { return planNode(n, op, g, bound); }, op.v);
     out->width = vars_.size();
     return out;
@@ -370,7 +371,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
       c.constId = id ? *id : 0;
     }
     if (e.kind == ExprKind::Builtin) c.builtin = expr::lookupBuiltin(e.name);
-    if (e.kind == ExprKind::Function) c.cast = expr::lookupCast(e.name);
+    if (e.kind == ExprKind::Function) c.function = expr::FunctionRegistry::global().find(e.name);
     for (const auto& a : e.args) c.args.push_back(compile(a, g));
     if ((e.kind == ExprKind::Exists || e.kind == ExprKind::NotExists) && e.pattern)
       c.exists = std::shared_ptr<Operator>(plan(*e.pattern, g, {}).release());

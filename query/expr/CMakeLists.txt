@@ -15,6 +15,7 @@ add_library(rkg_query_expr
   regex.cpp
   iri.cpp
   functions.cpp
+  extension.cpp
   order.cpp
   aggregate.cpp
 )

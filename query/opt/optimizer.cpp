@@ -27,6 +27,7 @@ algebra::Op optimize(algebra::Op op, const Options& options, const Estimator* es
   };
   for (const auto& p : passes) {
     if (!p.enabled) continue;
+    if (estimator) estimator->check();
     auto t0 = std::chrono::steady_clock::now();
     op = p.run(std::move(op));
     if (timings)

@@ -18,6 +18,9 @@ class Estimator {
   virtual ~Estimator() = default;
   /// Estimated matches of `t` when the variables in `bound` already have values.
   virtual double triple(const algebra::Triple& t, const std::set<std::string>& bound) const = 0;
+  /// Called between passes and in long loops; throws to stop optimizing (the query's
+  /// deadline or cancellation).
+  virtual void check() const {}
 };
 
 /// Which passes run (all by default).
@@ -40,7 +43,10 @@ algebra::Op optimize(algebra::Op op, const Options& options, const Estimator* es
                      std::vector<PassTiming>* timings = nullptr);
 
 /// Orders a BGP's triples greedily: the cheapest next (given the variables bound so far),
-/// preferring triples that share a variable with those already placed.
+/// preferring triples that share a variable with those already placed. Above
+/// kGreedyTriples triples (a long sequence path becomes one triple a step) each triple is
+/// estimated once: the cheapest first, then the cheapest connected to those placed.
+inline constexpr std::size_t kGreedyTriples = 64;
 std::vector<algebra::Triple> orderTriples(std::vector<algebra::Triple> triples,
                                           std::set<std::string> bound, const Estimator& est);
 

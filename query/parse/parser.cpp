@@ -4,10 +4,12 @@
 #include "query/parse/parser.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "query/expr/extension.h"
 #include "query/expr/functions.h"
 #include "query/parse/detail/lexer.h"
 #include "storage/iri.h"
@@ -133,7 +135,11 @@ void varsOutsideAggregates(const Expr& e, std::vector<const std::string*>& out) 
 class Parser {
  public:
   Parser(std::string_view text, const Options& options)
-      : lex_(text), base_(options.baseIri), baseIsAbsolute_(storage::hasIriScheme(base_)) {
+      : lex_(text),
+        base_(options.baseIri),
+        baseIsAbsolute_(storage::hasIriScheme(base_)),
+        maxDepth_(options.maxDepth),
+        deadline_(options.deadline) {
     for (const auto& [p, ns] : options.prefixes) prefixes_[p] = ns;
     next();
   }
@@ -153,14 +159,34 @@ class Parser {
   }
 
  private:
-  // Bounds recursion so that hostile input cannot overflow the stack.
+  // Bounds the depth of the AST, and so the recursion of every stage after the parser, so
+  // that hostile input cannot overflow a stack: a nested group, expression, path or triples
+  // node is one level (DepthGuard), and so is each link of a chain the AST or the algebra
+  // nests (ChainGuard): a binary operator, a UNION branch, a group element other than a
+  // FILTER or a triples block, a SELECT expression.
   struct DepthGuard {
     Parser& p;
     explicit DepthGuard(Parser& p) : p(p) {
-      if (++p.depth_ > kMaxDepth) p.errorAt(p.tok_, "query nested too deeply");
+      if (++p.depth_ > p.maxDepth_) p.tooDeep();
     }
     ~DepthGuard() { --p.depth_; }
   };
+  struct ChainGuard {
+    Parser& p;
+    unsigned links = 0;
+    explicit ChainGuard(Parser& p) : p(p) {}
+    void link() {
+      ++links;
+      if (++p.depth_ > p.maxDepth_) p.tooDeep();
+    }
+    ~ChainGuard() { p.depth_ -= links; }
+  };
+  [[noreturn]] void tooDeep() const {
+    throw LimitExceeded("max-query-depth", maxDepth_,
+                        "line " + std::to_string(tok_.line) + ", column " +
+                            std::to_string(columnOf(lex_.source(), tok_.lineStart, tok_.offset)) +
+                            ": the query's nesting depth");
+  }
 
   // Where a token was; the column is computed only when an error is reported.
   struct Pos {
@@ -171,7 +197,11 @@ class Parser {
 
   // ---------------------------------------------------------------- tokens
 
-  void next() { lex_.next(tok_); }
+  void next() {
+    lex_.next(tok_);
+    if (deadline_ && (++tokens_ & 1023) == 0 && std::chrono::steady_clock::now() > *deadline_)
+      throw DeadlineExceeded();
+  }
 
   [[noreturn]] void errorAt(const Token& t, const std::string& msg) const {
     throw ParseError(msg, t.line, columnOf(lex_.source(), t.lineStart, t.offset));
@@ -453,11 +483,13 @@ class Parser {
       q.selectStar = true;
       return;
     }
+    ChainGuard chain(*this);
     for (;;) {
       if (is(TokenKind::Var)) {
         positions.push_back(pos(tok_));
         q.select.push_back(SelectItem{var(), std::nullopt});
       } else if (is(TokenKind::LParen)) {
+        chain.link();
         next();
         Expr e = withAggregates([&] { return expression(); });
         if (!isKw("AS")) expected("AS in a SELECT expression");
@@ -825,6 +857,7 @@ class Parser {
     // label rule they share a block number).
     int lastTriplesIndex = -1;
     int lastBlock = 0;
+    ChainGuard chain(*this);
     for (;;) {
       if (atTriplesStart()) {
         if (lastTriplesIndex < 0) lastBlock = ++blockCounter_;
@@ -834,6 +867,7 @@ class Parser {
             static_cast<std::size_t>(lastTriplesIndex) + 1 == g.elements.size()) {
           block = &std::get<TriplesBlock>(g.elements.back().v);
         } else {
+          chain.link();
           g.elements.push_back(Element{TriplesBlock{}});
           block = &std::get<TriplesBlock>(g.elements.back().v);
           lastTriplesIndex = static_cast<int>(g.elements.size()) - 1;
@@ -844,7 +878,10 @@ class Parser {
       if (is(TokenKind::LBrace) || isKw("OPTIONAL") || isKw("MINUS") || isKw("GRAPH") ||
           isKw("SERVICE") || isKw("FILTER") || isKw("BIND") || isKw("VALUES")) {
         bool isFilter = isKw("FILTER");
-        if (!isFilter) lastTriplesIndex = -1;
+        if (!isFilter) {
+          lastTriplesIndex = -1;
+          chain.link();
+        }
         graphPatternNotTriples(g);
         accept(TokenKind::Dot);
         continue;
@@ -925,7 +962,11 @@ class Parser {
   UnionElement groupOrUnionGraphPattern() {
     UnionElement u;
     u.branches.push_back(groupGraphPattern());
-    while (acceptKw("UNION")) u.branches.push_back(groupGraphPattern());
+    ChainGuard chain(*this);
+    while (acceptKw("UNION")) {
+      chain.link();
+      u.branches.push_back(groupGraphPattern());
+    }
     return u;
   }
 
@@ -941,10 +982,28 @@ class Parser {
   Expr functionCall() {
     Expr e;
     e.kind = ExprKind::Function;
+    const Pos at = pos(tok_);
     e.name = iri();
     if (!is(TokenKind::LParen) && !is(TokenKind::Nil)) expected("'(' for a function call");
     argList(e);
+    checkArity(e, at);
     return e;
+  }
+
+  // A registered extension function (expr/extension.h) called with a count outside its
+  // arity; calls of unknown IRIs are expression errors when evaluated (§17.6).
+  void checkArity(const Expr& e, const Pos& at) {
+    const expr::ExtensionFunction* f = expr::FunctionRegistry::global().find(e.name);
+    if (!f) return;
+    const std::size_t n = e.args.size(), min = f->arity.min, max = f->arity.max;
+    if (n >= min && (max == expr::kVariadic || n <= max)) return;
+    std::string range = std::to_string(min);
+    if (max == expr::kVariadic)
+      range += " or more";
+    else if (max != min)
+      range += " to " + std::to_string(max);
+    errorAt(at, "<" + e.name + "> takes " + range + " argument" + (max == 1 ? "" : "s") + ", not " +
+                    std::to_string(n));
   }
 
   // [71] ArgList ::= NIL | '(' 'DISTINCT'? Expression ( ',' Expression )* ')'
@@ -1207,16 +1266,22 @@ class Parser {
   // [111] ConditionalOrExpression ::= ConditionalAndExpression ( '||' ConditionalAndExpression )*
   Expr conditionalOrExpression() {
     Expr e = conditionalAndExpression();
-    while (accept(TokenKind::OrOr))
+    ChainGuard chain(*this);
+    while (accept(TokenKind::OrOr)) {
+      chain.link();
       e = Expr::binary(ExprKind::Or, std::move(e), conditionalAndExpression());
+    }
     return e;
   }
 
   // [112] ConditionalAndExpression ::= ValueLogical ( '&&' ValueLogical )*
   Expr conditionalAndExpression() {
     Expr e = relationalExpression();  // [113] ValueLogical ::= RelationalExpression
-    while (accept(TokenKind::AndAnd))
+    ChainGuard chain(*this);
+    while (accept(TokenKind::AndAnd)) {
+      chain.link();
       e = Expr::binary(ExprKind::And, std::move(e), relationalExpression());
+    }
     return e;
   }
 
@@ -1266,7 +1331,10 @@ class Parser {
   //       ( ( '*' UnaryExpression ) | ( '/' UnaryExpression ) )* )*
   Expr additiveExpression() {
     Expr e = multiplicativeExpression();
+    ChainGuard chain(*this);
     for (;;) {
+      if (is(TokenKind::Plus) || is(TokenKind::Minus) || (atNumber() && tok_.signedNumber))
+        chain.link();
       if (is(TokenKind::Plus) || is(TokenKind::Minus)) {
         ExprKind k = is(TokenKind::Plus) ? ExprKind::Add : ExprKind::Subtract;
         next();
@@ -1277,7 +1345,9 @@ class Parser {
         Node n = numericLiteral();
         n.value.erase(0, 1);
         Expr rhs = Expr::constant(std::move(n));
+        ChainGuard factors(*this);
         while (is(TokenKind::Star) || is(TokenKind::Slash)) {
+          factors.link();
           ExprKind m = is(TokenKind::Star) ? ExprKind::Multiply : ExprKind::Divide;
           next();
           rhs = Expr::binary(m, std::move(rhs), unaryExpression());
@@ -1293,8 +1363,10 @@ class Parser {
   //       UnaryExpression )*
   Expr multiplicativeExpression() {
     Expr e = unaryExpression();
+    ChainGuard chain(*this);
     for (;;) {
       if (is(TokenKind::Star) || is(TokenKind::Slash)) {
+        chain.link();
         ExprKind k = is(TokenKind::Star) ? ExprKind::Multiply : ExprKind::Divide;
         next();
         e = Expr::binary(k, std::move(e), unaryExpression());
@@ -1361,12 +1433,14 @@ class Parser {
 
   // [128] iriOrFunction ::= iri ArgList?
   Expr iriOrFunction() {
+    const Pos at = pos(tok_);
     std::string i = iri();
     if (is(TokenKind::LParen) || is(TokenKind::Nil)) {
       Expr e;
       e.kind = ExprKind::Function;
       e.name = std::move(i);
       argList(e);
+      checkArity(e, at);
       return e;
     }
     return Expr::constant(Node::iri(std::move(i)));
@@ -1739,8 +1813,6 @@ class Parser {
 
   // ---------------------------------------------------------------- state
 
-  static constexpr int kMaxDepth = 400;
-
   Lexer lex_;
   Token tok_;
   std::string base_;
@@ -1748,7 +1820,10 @@ class Parser {
   std::unordered_map<std::string, std::string> prefixes_;
 
   unsigned anonCounter_ = 0;
-  int depth_ = 0;
+  unsigned depth_ = 0;
+  unsigned maxDepth_;
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  std::uint64_t tokens_ = 0;
   bool aggregatesAllowed_ = false;
   bool noVariables_ = false;
   bool noBlankNodes_ = false;

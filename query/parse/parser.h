@@ -2,6 +2,8 @@
 // SPARQL 1.1 Query and Update parser: text -> AST (query/parse/ast.h).
 #pragma once
 
+#include <chrono>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -21,6 +23,12 @@ struct Options {
   std::string baseIri;
   /// Prefixes known before the prologue (prefix without ':', namespace IRI).
   std::vector<std::pair<std::string, std::string>> prefixes;
+  /// The deepest AST the parser builds (nesting, and chains that nest: binary operators,
+  /// UNION branches, group elements, SELECT expressions); beyond it LimitExceeded
+  /// "max-query-depth". Every later stage recurses at most this deep.
+  unsigned maxDepth = 400;
+  /// Parsing past this point throws DeadlineExceeded.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 /// Parses a SPARQL 1.1 query (Query production [2]); throws ParseError.

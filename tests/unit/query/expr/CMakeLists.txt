@@ -4,6 +4,7 @@ add_executable(rkg_query_expr_tests
   value_test.cpp
   operators_test.cpp
   functions_test.cpp
+  extension_test.cpp
   order_aggregate_test.cpp
 )
 target_link_libraries(rkg_query_expr_tests PRIVATE rkg_query_expr GTest::gtest_main)

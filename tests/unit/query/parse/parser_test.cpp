@@ -321,9 +321,27 @@ TEST(Parser, ValuesRowsMustMatchVariables) {
 
 TEST(Parser, HostileInputFailsCleanly) {
   std::string deep(100000, '(');
-  EXPECT_THROW(parseQuery("SELECT * { FILTER" + deep + " }"), ParseError);
+  EXPECT_THROW(parseQuery("SELECT * { FILTER" + deep + " }"), LimitExceeded);
   std::string groups(100000, '{');
-  EXPECT_THROW(parseQuery("SELECT * " + groups), ParseError);
+  EXPECT_THROW(parseQuery("SELECT * " + groups), LimitExceeded);
+  std::string sum = "1";
+  for (int i = 0; i < 100000; ++i) sum += "+1";
+  EXPECT_THROW(parseQuery("SELECT * { FILTER(" + sum + ") }"), LimitExceeded);
+  std::string unions = "{}";
+  for (int i = 0; i < 100000; ++i) unions += " UNION {}";
+  EXPECT_THROW(parseQuery("SELECT * { " + unions + " }"), LimitExceeded);
+  // The limit counts nesting and chains alike, and can be set.
+  parse::Options o;
+  o.maxDepth = 3;
+  EXPECT_NO_THROW(parseQuery("SELECT * { FILTER(1+1) }", o));
+  EXPECT_THROW(parseQuery("SELECT * { FILTER(1+1+1+1) }", o), LimitExceeded);
+  try {
+    parseQuery("SELECT * {\n {{{ }}} }", o);
+    FAIL();
+  } catch (const LimitExceeded& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "line 2, column 3: the query's nesting depth exceeds the limit max-query-depth = 3");
+  }
   EXPECT_THROW(parseQuery(std::string("SELECT * { ?s ?p \"\xff\" }")), ParseError);
   EXPECT_THROW(parseQuery(""), ParseError);
 }
