@@ -115,14 +115,16 @@ std::optional<std::string> canonicalFloating(std::string_view s, bool isFloat) {
   return std::string(buf);
 }
 
-/// The datatype family and canonical value of a numeric literal, if it is one.
+/// The datatype and canonical value of a numeric literal, if it is one. Only the lexical
+/// form is normalized ("01" and "1", "1.0e6" and "1.0E6"): the datatype stays as written, so
+/// xsd:int 1 and xsd:integer 1 remain different terms.
 std::optional<std::pair<std::string_view, std::string>> numericValue(const Term& t) {
   if (!t.isLiteral() || !t.lang.empty()) return std::nullopt;
   std::optional<std::string> v;
   std::string_view family;
   if (isIntegerType(t.datatype)) {
     v = canonicalDecimal(t.value, false);
-    family = vocab::kXsdInteger;
+    family = t.datatype;
   } else if (t.datatype == vocab::kXsdDecimal) {
     v = canonicalDecimal(t.value, true);
     family = vocab::kXsdDecimal;

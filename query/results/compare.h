@@ -14,8 +14,9 @@ struct CompareOptions {
   /// Solutions as a sequence (ORDER BY queries) instead of a bag.
   bool ordered = false;
   /// Numeric literals of the same datatype compare by value ("1.0e6" and "1.0E6" as
-  /// xsd:double, "01" and "1" as xsd:integer; the integer types derived from xsd:integer
-  /// count as xsd:integer). Off by default: terms compare exactly, lexical form included.
+  /// xsd:double, "01" and "1" as xsd:integer): the lexical forms the W3C results files
+  /// abbreviate. Datatypes still compare exactly (xsd:int 1 is not xsd:integer 1). Off by
+  /// default: terms compare exactly, lexical form included.
   bool numericByValue = false;
   /// Compare both tables through csvProjection(): what survives a CSV round trip.
   bool csv = false;

@@ -73,7 +73,7 @@ std::vector<TermQuad> load(const fs::path& file, const std::string& base) {
 }
 
 struct Counts {
-  int passed = 0, failed = 0;
+  int passed = 0, failed = 0, skipped = 0;
 };
 
 }  // namespace
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   Counts total;
-  std::vector<std::string> failures;
+  std::vector<std::string> failures, skips;
   for (int a = 1; a < argc; ++a) {
     fs::path manifest = argv[a];
     if (fs::is_directory(manifest)) manifest /= "manifest.ttl";
@@ -113,7 +113,13 @@ int main(int argc, char** argv) {
       auto type = g.object(id, std::string(vocab::kRdfType));
       auto action = g.object(id, std::string(kMf) + "action");
       auto result = g.object(id, std::string(kMf) + "result");
-      if (!type || !action) continue;
+      const std::string name = suite + " " + test.value.substr(test.value.find('#') + 1);
+      if (!type || !action) {
+        // Counted and listed, never dropped silently.
+        ++counts.skipped;
+        skips.push_back(name + ": no " + std::string(!type ? "rdf:type" : "mf:action"));
+        continue;
+      }
       std::string t = type->value.substr(kRdft.size());
       fs::path actionPath = urlToPath(action->value);
       // Evaluation tests resolve relative IRIs against the test's published location.
@@ -121,13 +127,18 @@ int main(int argc, char** argv) {
           testBase ? testBase->value + actionPath.filename().string() : action->value;
       bool negative = t.find("Negative") != std::string::npos;
       bool eval = t.find("Eval") != std::string::npos && !negative;
+      if (eval && !result) {
+        ++counts.skipped;
+        skips.push_back(name + " (" + t + "): no mf:result to compare with");
+        continue;
+      }
       bool ok = false;
       std::string why;
       try {
         auto got = load(actionPath, base);
         if (negative) {
           why = "parsed, but the test expects a syntax error";
-        } else if (eval && result) {
+        } else if (eval) {
           auto expected = load(urlToPath(result->value), base);
           ok = isomorphic(expected, got, &why);
         } else {
@@ -141,15 +152,18 @@ int main(int argc, char** argv) {
         ++counts.passed;
       } else {
         ++counts.failed;
-        failures.push_back(suite + " " + test.value.substr(test.value.find('#') + 1) + " (" + t +
-                           "): " + why);
+        failures.push_back(name + " (" + t + "): " + why);
       }
     }
-    std::cout << suite << ": " << counts.passed << " passed, " << counts.failed << " failed\n";
+    std::cout << suite << ": " << counts.passed << " passed, " << counts.failed << " failed, "
+              << counts.skipped << " skipped\n";
     total.passed += counts.passed;
     total.failed += counts.failed;
+    total.skipped += counts.skipped;
   }
+  for (const auto& s : skips) std::cout << "SKIP " << s << "\n";
   for (const auto& f : failures) std::cout << "FAIL " << f << "\n";
-  std::cout << total.passed << " passed, " << total.failed << " failed\n";
+  std::cout << total.passed << " passed, " << total.failed << " failed, " << total.skipped
+            << " skipped\n";
   return total.failed == 0 ? 0 : 1;
 }

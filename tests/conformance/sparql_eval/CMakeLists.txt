@@ -4,6 +4,6 @@ find_package(EXPAT REQUIRED)
 add_executable(rkg_sparql_eval sparql_eval.cpp rdf_xml.cpp)
 target_link_libraries(rkg_sparql_eval PRIVATE rkg_query rkg_sparql_test_manifest EXPAT::EXPAT)
 
-# Fails when fewer tests pass than the recorded floor (raise it as the engine improves).
+# Fails on any failing test; skipped tests are listed with their reasons.
 rkg_w3c_test(NAME conformance.sparql11.eval SUITE sparql11/manifest-all.ttl
-             COMMAND rkg_sparql_eval --quiet-skips --min-pass 236 ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)
+             COMMAND rkg_sparql_eval ${RKG_W3C_DIR}/sparql11/manifest-all.ttl)

@@ -191,25 +191,22 @@ struct Counts {
 
 int main(int argc, char** argv) {
   std::vector<std::string> inputs;
-  int minPass = 0;
   bool listSkips = true;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--min-pass" && i + 1 < argc) {
-      minPass = std::stoi(argv[++i]);
-    } else if (a == "--verbose") {
+    if (a == "--verbose") {
       verbose = true;
     } else if (a == "--quiet-skips") {
       listSkips = false;
     } else if (a.rfind("--", 0) == 0) {
-      std::cerr << "usage: rkg_sparql_eval [--min-pass N] [--quiet-skips] MANIFEST_OR_FOLDER...\n";
+      std::cerr << "usage: rkg_sparql_eval [--verbose] [--quiet-skips] MANIFEST_OR_FOLDER...\n";
       return 2;
     } else {
       inputs.push_back(a);
     }
   }
   if (inputs.empty()) {
-    std::cerr << "usage: rkg_sparql_eval [--min-pass N] [--quiet-skips] MANIFEST_OR_FOLDER...\n";
+    std::cerr << "usage: rkg_sparql_eval [--verbose] [--quiet-skips] MANIFEST_OR_FOLDER...\n";
     return 2;
   }
   query::QueryEngine engine;
@@ -267,6 +264,5 @@ int main(int argc, char** argv) {
   }
   std::cout << "TOTAL                        " << total.pass << "\t" << total.fail << "\t"
             << total.skip << "\n";
-  if (minPass > 0) return total.pass >= minPass ? 0 : 1;
   return total.fail == 0 ? 0 : 1;
 }

@@ -104,7 +104,11 @@ TEST(Compare, NumericByValueOnlyWhenAsked) {
   EXPECT_TRUE(check(N("1000000", vocab::kXsdDouble), N("1E6", vocab::kXsdDouble)));
   EXPECT_TRUE(check(N("2.50", vocab::kXsdDecimal), N("2.5", vocab::kXsdDecimal)));
   EXPECT_TRUE(check(N("NaN", vocab::kXsdDouble), N("NaN", vocab::kXsdDouble)));
-  EXPECT_TRUE(check(N("-3", "http://www.w3.org/2001/XMLSchema#negativeInteger"), N("-03")));
+  const std::string xsdInt = "http://www.w3.org/2001/XMLSchema#int";
+  EXPECT_TRUE(check(N("07", xsdInt), N("7", xsdInt)));
+  // Derived integer types are other datatypes: RDF term equality, not numeric equality.
+  EXPECT_FALSE(check(N("-3", "http://www.w3.org/2001/XMLSchema#negativeInteger"), N("-3")));
+  EXPECT_FALSE(check(N("1", xsdInt), N("1")));
   EXPECT_FALSE(check(N("1"), N("1.0", vocab::kXsdDecimal)));  // datatypes still differ
   EXPECT_FALSE(check(N("1", vocab::kXsdDouble), N("1.0000001", vocab::kXsdDouble)));
   EXPECT_FALSE(check(N("x"), N("y")));  // ill-typed: compared as written
