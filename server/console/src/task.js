@@ -318,12 +318,12 @@ async function start() {
     renderSummary();
     await loadAndDrawTree();
     tick = summary.ticks;
+    // The stream first: the store read below may wait behind a busy query pool.
+    if (!FINISHED.includes(summary.state)) connect();
     await resync();
     if (FINISHED.includes(summary.state)) {
       liveLine.textContent = `${summary.state} after ${summary.ticks} ticks`;
       await finishReplay();
-    } else {
-      connect();
     }
     scheduleRedraw();
   } catch (e) {
