@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
-# The rkgd server and the rkg command-line tool.
+# The rkgd server and the rkg command-line tool. With the executor (every build but one whose
+# RKG_ONLY leaves it out, e.g. -DRKG_ONLY="storage;query;server"), rkgd also runs tasks and the
+# robot and rkg simulates and specifies; without, they serve and query the store only.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(nlohmann_json REQUIRED)
@@ -15,7 +17,6 @@ add_library(rkg_server
   endpoint.cpp
   engine_query_service.cpp
   http_server.cpp
-  task_routes.cpp
   detail/connection_hub.cpp
   detail/query_scheduler.cpp
   error_mapping.cpp
@@ -24,15 +25,26 @@ add_library(rkg_server
   thread_policy.cpp
 )
 target_link_libraries(rkg_server
-  PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query rkg_executor
+  PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json OpenSSL::Crypto)
+if(TARGET rkg_executor)
+  # The /tasks routes and the executor's errors (RKG_WITH_EXECUTOR in the sources).
+  target_sources(rkg_server PRIVATE task_routes.cpp)
+  target_link_libraries(rkg_server PUBLIC rkg_executor)
+  target_compile_definitions(rkg_server PUBLIC RKG_WITH_EXECUTOR=1)
+endif()
 add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 
 add_executable(rkg rkg_cli.cpp)
-target_link_libraries(rkg PRIVATE rkg_storage rkg_query rkg_control rkg_specify)
+target_link_libraries(rkg PRIVATE rkg_storage rkg_query)
 
 add_executable(rkgd rkgd_main.cpp)
-target_link_libraries(rkgd PRIVATE rkg_server rkg_specify PkgConfig::SYSTEMD)
+target_link_libraries(rkgd PRIVATE rkg_server PkgConfig::SYSTEMD)
+if(TARGET rkg_specify)
+  target_link_libraries(rkg PRIVATE rkg_control rkg_specify)
+  target_compile_definitions(rkg PRIVATE RKG_WITH_EXECUTOR=1)
+  target_link_libraries(rkgd PRIVATE rkg_specify)
+endif()
 # The schema files rkgd loads into the ontology graph unless --ontology-dir says otherwise.
 target_compile_definitions(rkgd PRIVATE RKG_ONTOLOGY_DIR="${PROJECT_SOURCE_DIR}/ontology")
 

@@ -4,8 +4,10 @@
 #include "server/http_server.h"
 
 #include "server/console_routes.h"
+#if RKG_WITH_EXECUTOR
 #include "server/robot_routes.h"
 #include "server/task_routes.h"
+#endif
 
 #include <arpa/inet.h>
 #include <httplib.h>
@@ -445,6 +447,7 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
 
 HttpServer::~HttpServer() = default;
 
+#if RKG_WITH_EXECUTOR
 void HttpServer::mountTasks(TaskRoutes& tasks) {
   auto& s = *http_;
   s.Post("/tasks", withBody([&tasks](const HttpRequest& r) { return tasks.submit(r); }));
@@ -460,6 +463,7 @@ void HttpServer::mountTasks(TaskRoutes& tasks) {
     apply(tasks.events(req.matches[1].str()), res);
   });
 }
+#endif
 
 void HttpServer::addMetrics(Metrics& metrics) {
   detail::ConnectionHub& hub = static_cast<Server&>(*http_).hub();
@@ -499,6 +503,7 @@ bool HttpServer::serveBytes(int fd, std::string bytes) {
   return static_cast<Server&>(*http_).serveBytes(fd, std::move(bytes));
 }
 
+#if RKG_WITH_EXECUTOR
 void HttpServer::mountRobot(RobotRoutes& robot) {
   auto& s = *http_;
   s.Get("/robot",
@@ -517,6 +522,7 @@ void HttpServer::mountRobot(RobotRoutes& robot) {
     apply(robot.testHook(toRequest(req), req.matches[1].str()), res);
   });
 }
+#endif
 
 bool HttpServer::bind() {
   bool ok;

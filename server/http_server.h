@@ -34,10 +34,12 @@ class HttpServer {
   void listen();
   /// Stops accepting and returns from listen() once running requests are answered.
   void stop();
+#if RKG_WITH_EXECUTOR
   /// Adds the /tasks routes (call before listen()).
   void mountTasks(TaskRoutes& tasks);
   /// Adds the /robot routes (robot_routes.h; call before listen()).
   void mountRobot(RobotRoutes& robot);
+#endif
   /// Registers the connection figures (open, waiting, workers, closed by timeouts) in
   /// `metrics`; this server must outlive its use.
   void addMetrics(Metrics& metrics);

@@ -18,9 +18,12 @@
 #include <string>
 #include <vector>
 
+#if RKG_WITH_EXECUTOR
+#include "drivers/factory.h"
 #include "executor/control/scenario.h"
 #include "executor/robot/scenario_task.h"
 #include "executor/specify/cli.h"
+#endif
 #include "query/engine.h"
 #include "query/results/writer.h"
 #include "storage/bulk_loader.h"
@@ -370,6 +373,7 @@ int cmdQuery(const Args& a) {
   return 0;
 }
 
+#if RKG_WITH_EXECUTOR
 constexpr const char* kSimulateUsage =
     R"(usage: rkg simulate SCENARIO.json [--sim kinematic|mujoco] [--mode waypoint|velocity]
                     [--seed N] [--db PATH]
@@ -447,6 +451,8 @@ int cmdSimulate(const Args& a) {
   return r.success ? 0 : 1;
 }
 
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -461,8 +467,16 @@ int main(int argc, char** argv) {
     if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {"check"}));
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
+#if RKG_WITH_EXECUTOR
     if (cmd == "simulate") return cmdSimulate(parseArgs(argc, argv, 2, {}));
     if (cmd == "specify") return rkg::executor::specify::specifyMain(argc - 1, argv + 1);
+#else
+    if (cmd == "simulate" || cmd == "specify") {
+      std::fprintf(stderr, "rkg %s: this rkg is built without the executor (RKG_ONLY)\n",
+                   cmd.c_str());
+      return 2;
+    }
+#endif
     std::fprintf(stderr, "rkg: unknown command %s\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {

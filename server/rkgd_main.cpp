@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#if RKG_WITH_EXECUTOR
 #include "executor/bt/clock.h"
 #include "executor/conceptualizer.h"
 #include "executor/executor.h"
@@ -25,14 +26,17 @@
 #include "executor/specify/hook.h"
 #include "executor/specify/specifier.h"
 #include "executor/task_service.h"
+#endif
 #include "query/update/engine_evaluator.h"
 #include "server/config.h"
 #include "server/endpoint.h"
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
+#if RKG_WITH_EXECUTOR
 #include "server/robot_routes.h"
 #include "server/task_routes.h"
+#endif
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
 
@@ -89,10 +93,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const ServerConfig& config = cl.config;
+#if RKG_WITH_EXECUTOR
   // Empty directories mean the built-in defaults.
   const std::string kbDir = config.kbDir.empty() ? std::string(RKG_SPECIFY_KB_DIR) : config.kbDir;
   const std::string ontologyDir =
       config.ontologyDir.empty() ? std::string(RKG_ONTOLOGY_DIR) : config.ontologyDir;
+#endif
   setLogLevel(logLevelFromName(config.logLevel));
   try {
     std::vector<std::string> tokens;
@@ -132,6 +138,7 @@ int main(int argc, char** argv) {
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
     server.addMetrics(metrics);
+#if RKG_WITH_EXECUTOR
     // The executor ticks submitted tasks and writes their events into the same store.
     std::unique_ptr<rkg::executor::StoreEventWriter> events;
     std::unique_ptr<rkg::executor::robot::RobotSession> robot;
@@ -141,6 +148,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<rkg::executor::TaskService> tasks;
     std::unique_ptr<TaskRoutes> taskRoutes;
     std::unique_ptr<RobotRoutes> robotRoutes;
+#endif
     // The store's hot-range cache (storage/README.md): what it holds and how often it turns over.
     metrics.addGauge("rkg_hot_cache_bytes", "Memory held by the hot-range cache's arrays.",
                      [&store] { return static_cast<double>(store.hotCacheStats().bytes); });
@@ -153,6 +161,7 @@ int main(int argc, char** argv) {
                        [&store] { return static_cast<double>(store.hotCacheStats().resets); });
     metrics.addCounter("rkg_hot_cache_refused_total", "Builds refused by the memory cap.",
                        [&store] { return static_cast<double>(store.hotCacheStats().refused); });
+#if RKG_WITH_EXECUTOR
     if (!config.readOnly) {
       if (!config.noOntology) {
         // The schema in its own named graph (issue 5): unchanged files write nothing.
@@ -259,6 +268,11 @@ int main(int argc, char** argv) {
       }
       executor->start();
     }
+#else
+    log(LogLevel::Info,
+        "this rkgd is built without the executor (RKG_ONLY): no /tasks, no robot, "
+        "no schema graph");
+#endif
     if (!server.bind()) {
       log(LogLevel::Error, "cannot listen on " + config.bind + ":" + std::to_string(config.port));
       return 1;
@@ -283,8 +297,10 @@ int main(int argc, char** argv) {
       pthread_kill(stopper.native_handle(), SIGTERM);  // if listen ended for another reason
       stopper.join();
     }
+#if RKG_WITH_EXECUTOR
     if (executor) executor->stop();  // halts a running task and flushes its events
-    writer.stop();                   // commits the writes in flight before the store closes
+#endif
+    writer.stop();  // commits the writes in flight before the store closes
     log(LogLevel::Info, "stopped");
   } catch (const std::exception& e) {
     log(LogLevel::Error, e.what());

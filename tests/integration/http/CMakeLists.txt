@@ -2,11 +2,18 @@
 # HTTP tests: each script starts a real rkgd on a free loopback port and drives it with
 # Python's urllib (curl is not guaranteed to be installed).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(t graph_store sparql_protocol security limits concurrency lifecycle tasks connection idle_connections)
+set(rkg_http_tests graph_store sparql_protocol security limits concurrency lifecycle connection
+    idle_connections)
+set(rkg_with_executor 0)
+if(TARGET rkg_executor)
+  list(APPEND rkg_http_tests tasks)  # /tasks needs the executor
+  set(rkg_with_executor 1)
+endif()
+foreach(t ${rkg_http_tests})
   add_test(NAME integration.http.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
   set_tests_properties(integration.http.${t} PROPERTIES
-    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};RKG_WITH_EXECUTOR=${rkg_with_executor}"
     TIMEOUT 300)
 endforeach()
 

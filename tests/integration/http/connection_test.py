@@ -3,6 +3,7 @@
 100-continue, Connection: close, malformed requests get a 400 with a message, many requests
 on one connection, and a live event stream whose events arrive while it stays open."""
 import json
+import os
 import socket
 import time
 import unittest
@@ -135,6 +136,7 @@ class Connection(RkgdTest):
             self.assertEqual(status, 400, raw)
             self.assertIn("error", json.loads(body), raw)
 
+    @unittest.skipIf(os.environ.get("RKG_WITH_EXECUTOR") == "0", "no executor in this build (RKG_ONLY)")
     def test_live_events_arrive_while_the_stream_is_open(self):
         task = {"id": "live", "tickRate": 10, "tree": {
             "type": "Repeat", "params": {"numCycles": -1},
