@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// /tasks routes: TaskService errors become 400/404/409 JSON replies; events stream as SSE.
+// /tasks routes over the executor's TaskService; events stream as SSE.
 #include "server/task_routes.h"
 
 #include <chrono>
@@ -11,37 +11,13 @@ namespace rkg::server {
 
 namespace {
 
-int status(executor::TaskErrorKind kind) {
-  switch (kind) {
-    case executor::TaskErrorKind::Invalid:
-      return 400;
-    case executor::TaskErrorKind::NotFound:
-      return 404;
-    case executor::TaskErrorKind::Conflict:
-      return 409;
-    case executor::TaskErrorKind::Unavailable:
-      return 503;
-  }
-  return 500;
-}
-
 template <typename Fn>
 Reply guarded(Fn&& fn) {
   try {
     return fn();
-  } catch (const executor::TaskError& e) {
-    return errorReply(status(e.kind()), e.what());
-  } catch (...) {
+  } catch (...) {  // a TaskError by its kind: server/error_mapping.cpp
     return errorReply(std::current_exception());
   }
-}
-
-Reply json(int status, std::string body) {
-  Reply r;
-  r.status = status;
-  r.contentType = "application/json";
-  r.body = std::move(body);
-  return r;
 }
 
 bool finished(std::optional<executor::task::TaskState> state) {
@@ -57,7 +33,7 @@ Reply TaskRoutes::submit(const HttpRequest& request) {
     if (auto semi = type.find(';'); semi != std::string::npos) type.resize(semi);
     if (type.empty()) type = "application/json";
     executor::TaskSummary s = service_.submit(request.body, type);
-    Reply r = json(201, s.toJson());
+    Reply r = jsonReply(201, s.toJson());
     r.headers.emplace_back("Location", executor::TaskService::location(s.id));
     return r;
   });
@@ -73,18 +49,18 @@ Reply TaskRoutes::list() {
       body += s.toJson();
     }
     body += ']';
-    return json(200, std::move(body));
+    return jsonReply(200, std::move(body));
   });
 }
 
 Reply TaskRoutes::get(std::string_view id) {
-  return guarded([&] { return json(200, service_.get(id).toJson()); });
+  return guarded([&] { return jsonReply(200, service_.get(id).toJson()); });
 }
 
 Reply TaskRoutes::cancel(const HttpRequest& request, std::string_view id) {
   return guarded([&] {
     auth_.authorizeWrite(request);
-    return json(200, service_.cancel(id).toJson());
+    return jsonReply(200, service_.cancel(id).toJson());
   });
 }
 
