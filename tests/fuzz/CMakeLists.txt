@@ -24,6 +24,7 @@ add_custom_target(rkg_fuzz)
 # One line per target, naming what it links (a target without a line links the whole stack).
 rkg_fuzz_target(turtle LIBS rkg_storage)
 rkg_fuzz_target(task_json LIBS rkg_task)
+rkg_fuzz_target(http LIBS rkg_server)
 
 # Every other *_fuzz.cpp present: linked to rkg_server, which brings every library.
 file(GLOB fuzz_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
