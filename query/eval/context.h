@@ -18,11 +18,6 @@
 
 namespace rkg::query::eval {
 
-// The old spellings, until server/ names the classes of query/error.h.
-using query::DeadlineExceeded;
-using query::EvaluationError;
-using query::QueryCancelled;
-
 using storage::Term;
 using storage::TermId;
 

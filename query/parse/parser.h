@@ -14,9 +14,6 @@
 
 namespace rkg::query::parse {
 
-// The old spelling, until server/ names rkg::query::ParseError (query/error.h).
-using query::ParseError;
-
 struct Options {
   /// The base IRI relative IRIs resolve against before any BASE (empty: relative IRIs are
   /// resolved only against a BASE in the text, else kept as written).

@@ -124,11 +124,12 @@ int specificity(const MediaRange& range, const MediaRange& candidate) {
   }
   // A range parameter the candidate also carries must agree; parameters the candidate does
   // not state are not held against it (servers ignore e.g. charset on these types).
-  for (const auto& [name, value] : range.params) {
+  // (No structured binding: clang 14 cannot capture one in the lambda.)
+  for (const auto& param : range.params) {
     auto it = std::find_if(candidate.params.begin(), candidate.params.end(),
-                           [&](const auto& p) { return p.first == name; });
+                           [&](const auto& p) { return p.first == param.first; });
     if (it == candidate.params.end()) continue;
-    if (it->second != value) return -1;
+    if (it->second != param.second) return -1;
     ++score;
   }
   return score;

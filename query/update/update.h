@@ -17,9 +17,6 @@ namespace rkg::query::update {
 
 namespace ast = query::ast;
 
-// The old spelling, until server/ names rkg::query::UpdateError (query/error.h).
-using query::UpdateError;
-
 /// The RDF dataset a WHERE clause is matched against; an unset list means the store's own
 /// (its default graph, resp. all of its named graphs).
 struct UpdateDataset {

@@ -23,6 +23,7 @@ add_custom_target(rkg_fuzz)
 
 # One line per target, naming what it links (a target without a line links the whole stack).
 rkg_fuzz_target(turtle LIBS rkg_storage)
+rkg_fuzz_target(sparql LIBS rkg_query rkg_query_update)
 rkg_fuzz_target(task_json LIBS rkg_task)
 rkg_fuzz_target(http LIBS rkg_server)
 
