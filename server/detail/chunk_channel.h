@@ -66,6 +66,11 @@ class ChunkChannel {
     waitingFor_ = 0;
     return ready;
   }
+  /// Waits until the producer finished, at most until `until`; true when it did.
+  bool waitFinished(Clock::time_point until) {
+    std::unique_lock lock(mu_);
+    return cv_.wait_until(lock, until, [&] { return done_; });
+  }
   /// True when the producer finished (and so everything it made is queued).
   bool done() const {
     std::lock_guard lock(mu_);

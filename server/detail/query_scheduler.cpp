@@ -35,6 +35,8 @@ constexpr std::chrono::nanoseconds kCheapWall = std::chrono::milliseconds(4);
 /// again on the pool: a query that was cheap and is not any more (the data grew) holds the
 /// HTTP thread's priority this long at most.
 constexpr std::chrono::nanoseconds kHereCap = std::chrono::milliseconds(20);
+/// How long a query past its deadline may take to stop before the HTTP side answers 504.
+constexpr std::chrono::milliseconds kStopGrace{250};
 
 using storage::threadCpuTime;
 
@@ -203,7 +205,10 @@ Reply QueryScheduler::runOnPool(QueryRun query) {
   Reply r;
   r.contentType = query.format.contentType;
   if (!channel.waitForOutput(kWholeReplyBytes, deadline)) {
-    channel.close();  // the query stops at its next check; its slot is freed then
+    // The query stops at its next check (the engine checks per row); it gets a moment so
+    // that its concurrency slot is free before the 504 reaches the client.
+    channel.close();
+    channel.waitFinished(Clock::now() + kStopGrace);
     return errorReply(std::make_exception_ptr(query::DeadlineExceeded()));
   }
   if (channel.done()) {
