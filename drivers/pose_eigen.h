@@ -37,6 +37,17 @@ inline Twist toTwist(const Eigen::Matrix<double, 6, 1>& v) {
   return Twist{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
 }
 
+/// The pose a relative move from `now` by `delta` aims at: `delta` composed in the tool frame,
+/// or (base frame) its translation added and its rotation applied before the current one.
+inline Eigen::Isometry3d relativeTarget(const Eigen::Isometry3d& now,
+                                        const Eigen::Isometry3d& delta, ReferenceFrame frame) {
+  if (frame == ReferenceFrame::Tool) return now * delta;
+  Eigen::Isometry3d target = now;
+  target.translation() += delta.translation();
+  target.linear() = delta.linear() * now.linear();
+  return target;
+}
+
 /// Pose error from `current` to `target`: translation and rotation vector, both in the base frame.
 inline Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& current,
                                              const Eigen::Isometry3d& target) {

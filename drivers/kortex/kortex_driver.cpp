@@ -220,16 +220,7 @@ void KortexDriver::moveToPose(const Pose& target, const MoveOptions& o) {
 }
 
 void KortexDriver::moveRelative(const Pose& delta, ReferenceFrame frame, const MoveOptions& o) {
-  const Eigen::Isometry3d now = toIsometry(toolPose());
-  const Eigen::Isometry3d d = toIsometry(delta);
-  Eigen::Isometry3d target = now;
-  if (frame == ReferenceFrame::Tool) {
-    target = now * d;
-  } else {
-    target.translation() += d.translation();
-    target.linear() = d.linear() * now.linear();
-  }
-  moveToPose(toPose(target), o);
+  moveToPose(toPose(relativeTarget(toIsometry(toolPose()), toIsometry(delta), frame)), o);
 }
 
 void KortexDriver::moveToJoints(std::span<const double> target, const MoveOptions& o) {

@@ -350,16 +350,8 @@ void SafetyDriver::moveToPose(const Pose& target, const MoveOptions& options) {
 void SafetyDriver::moveRelative(const Pose& delta, ReferenceFrame frame,
                                 const MoveOptions& options) {
   require("moveRelative");
-  const Eigen::Isometry3d now = toIsometry(inner_.toolPose());
-  const Eigen::Isometry3d d = toIsometry(delta);
-  Eigen::Isometry3d target = now;
-  if (frame == ReferenceFrame::Tool) {
-    target = now * d;
-  } else {
-    target.translation() += d.translation();
-    target.linear() = d.linear() * now.linear();
-  }
-  moveToPose(toPose(target), options);
+  moveToPose(toPose(relativeTarget(toIsometry(inner_.toolPose()), toIsometry(delta), frame)),
+             options);
 }
 
 void SafetyDriver::moveToJoints(std::span<const double> target, const MoveOptions& options) {

@@ -116,16 +116,7 @@ void SimArm::moveToPose(const Pose& target, const MoveOptions& o) {
 
 void SimArm::moveRelative(const Pose& delta, ReferenceFrame frame, const MoveOptions& o) {
   requireNoFault("moveRelative");
-  const Eigen::Isometry3d d = toIsometry(delta);
-  const Eigen::Isometry3d now = toolIsometry();
-  Eigen::Isometry3d target = now;
-  if (frame == ReferenceFrame::Tool) {
-    target = now * d;
-  } else {
-    target.translation() += d.translation();
-    target.linear() = d.linear() * now.linear();
-  }
-  moveToPose(toPose(target), o);
+  moveToPose(toPose(relativeTarget(toolIsometry(), toIsometry(delta), frame)), o);
 }
 
 void SimArm::moveToJoints(std::span<const double> target, const MoveOptions& o) {
