@@ -10,6 +10,7 @@ add_library(rkg_storage
   clock.cpp
   quad_store.cpp
   transaction.cpp
+  commit_observer.cpp
   detail/scan.cpp
   detail/connection.cpp
   detail/hot_cache.cpp

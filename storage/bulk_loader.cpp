@@ -142,7 +142,9 @@ struct BulkLoader::Impl {
       prev = &q;
       detail::Connection::bindQuad(st, q);
       st.run();
-      result.added += static_cast<std::uint64_t>(sqlite3_changes(db));
+      if (sqlite3_changes(db) == 0) continue;
+      ++result.added;
+      if (conn->delta) txn.noteInserted(q);
     }
     batch.clear();
   }

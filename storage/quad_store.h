@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -121,6 +122,10 @@ struct StoreStats {
   std::vector<Predicate> predicates;
 };
 
+class CommitObserver;
+class CommitContext;
+class SqlStatement;
+
 namespace detail {
 class Connection;
 class ConnectionPool;
@@ -211,6 +216,10 @@ class Snapshot {
   StoreStats stats() const;
   /// SQLite's PRAGMA integrity_check: "ok", or the problems found.
   std::string integrityCheck() const;
+  /// SQL on this transaction's connection, seeing the data this snapshot sees: for other
+  /// modules' tables written by commit observers (commit_observer.h). Prepared once per
+  /// connection (cached by its text), reset when the transaction ends; bind, step, reset.
+  SqlStatement& statement(std::string_view sql) const;
 
  protected:
   explicit Snapshot(detail::Connection* c) : conn_(c) {}
@@ -251,13 +260,20 @@ class WriteTxn : public Snapshot {
   std::uint64_t clearGraph(TermId g, bool drop);
   /// Recomputes the per-predicate statistics.
   void analyze();
+  /// Tells the commit observers (commit_observer.h) what the transaction changed, then
+  /// commits. An observer's exception rolls the transaction back and is rethrown.
   void commit();
   void rollback();
 
  private:
   friend class QuadStore;
   friend class BulkLoader;
+  friend class CommitContext;
   WriteTxn(std::shared_ptr<detail::ConnectionPool> pool);
+  /// Records a quad the bulk loader inserted (it writes the table itself).
+  void noteInserted(const Quad& q);
+  /// Reports the delta recorded so far to the observers (a part, or the last one).
+  void notifyObservers(bool last);
   std::shared_ptr<detail::ConnectionPool> pool_;
   bool open_ = false;
 };
@@ -282,6 +298,13 @@ class QuadStore {
   CheckpointStats checkpointStats() const;
   /// What the hot-range cache holds.
   HotCacheStats hotCacheStats() const;
+  /// Registers an observer of every write transaction that changes quads (commit_observer.h):
+  /// runs its onAttach in a write transaction of its own (waiting for the writer), then calls
+  /// its onCommit inside each changing transaction before COMMIT. Without observers the write
+  /// path records nothing.
+  void addCommitObserver(std::shared_ptr<CommitObserver> observer);
+  /// Waits for the writer; no later transaction calls `observer`.
+  void removeCommitObserver(const std::shared_ptr<CommitObserver>& observer);
 
  private:
   std::shared_ptr<detail::ConnectionPool> pool_;

@@ -6,6 +6,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "storage/commit_observer.h"
 #include "storage/detail/connection.h"
 #include "storage/detail/connection_pool.h"
 #include "storage/detail/hot_cache.h"
@@ -220,6 +221,8 @@ StoreStats Snapshot::stats() const {
   return s;
 }
 
+SqlStatement& Snapshot::statement(std::string_view sql) const { return conn_->userStatement(sql); }
+
 std::string Snapshot::integrityCheck() const {
   detail::Stmt st(conn_->db.get(), "PRAGMA integrity_check");
   std::string out;
@@ -251,6 +254,7 @@ ReadTxn::ReadTxn(ReadTxn&& o) noexcept : Snapshot(o.conn_), pool_(std::move(o.po
 
 ReadTxn::~ReadTxn() {
   if (!conn_) return;
+  if (conn_->hasUserStatements()) conn_->resetUserStatements();
   try {
     conn_->endRead();
   } catch (...) {
@@ -274,6 +278,8 @@ WriteTxn::WriteTxn(std::shared_ptr<detail::ConnectionPool> pool)
     conn_->maxTermId.step();
     conn_->nextSeq = (conn_->maxTermId.int64(0) >> 3) + 1;
     conn_->maxTermId.reset();
+    conn_->recorder.clear();
+    conn_->delta = pool_->observers.empty() ? nullptr : &conn_->recorder;
   } catch (...) {
     if (open_) conn_->rollback.run();
     pool_->releaseWriter();
@@ -317,13 +323,24 @@ bool WriteTxn::insert(const Quad& q) {
     conn_->insertGraph.run();
     conn_->knownGraphs.insert(q.g);
   }
+  if (conn_->delta) noteInserted(q);
   return true;
+}
+
+void WriteTxn::noteInserted(const Quad& q) {
+  conn_->delta->inserted(q);
+  if (conn_->delta->size() >= detail::DeltaRecorder::kPartQuads) notifyObservers(false);
 }
 
 bool WriteTxn::erase(const Quad& q) {
   detail::Connection::bindQuad(conn_->deleteQuad, q);
   conn_->deleteQuad.run();
-  return sqlite3_changes(conn_->db.get()) > 0;
+  if (sqlite3_changes(conn_->db.get()) == 0) return false;
+  if (conn_->delta) {
+    conn_->delta->erased(q);
+    if (conn_->delta->size() >= detail::DeltaRecorder::kPartQuads) notifyObservers(false);
+  }
+  return true;
 }
 
 bool WriteTxn::createGraph(TermId g) {
@@ -338,11 +355,14 @@ std::uint64_t WriteTxn::clearGraph(TermId g, bool drop) {
   st.bind(1, toSql(g));
   st.run();
   std::uint64_t removed = static_cast<std::uint64_t>(sqlite3_changes(conn_->db.get()));
+  bool forgotten = false;
   if (drop && g != kDefaultGraph) {
     conn_->deleteGraph.bind(1, toSql(g));
     conn_->deleteGraph.run();
+    forgotten = sqlite3_changes(conn_->db.get()) > 0;
     conn_->knownGraphs.erase(g);
   }
+  if (conn_->delta && (removed > 0 || forgotten)) conn_->delta->cleared(g, forgotten);
   return removed;
 }
 
@@ -385,18 +405,40 @@ void WriteTxn::analyze() {
   }
 }
 
+void WriteTxn::notifyObservers(bool last) {
+  detail::DeltaRecorder& rec = *conn_->delta;
+  if (rec.empty() && !(last && rec.reported)) return;
+  const Delta delta = rec.take(last);
+  rec.reported = !last;
+  CommitContext ctx(*this);
+  for (const auto& observer : pool_->observers) observer->onCommit(ctx, delta);
+}
+
 void WriteTxn::commit() {
   if (!open_) throw StorageError("commit without an open write transaction");
+  if (conn_->delta) {
+    try {
+      notifyObservers(true);
+    } catch (...) {
+      rollback();
+      throw;
+    }
+  }
+  if (conn_->hasUserStatements()) conn_->resetUserStatements();
   // Inside the transaction, so that a snapshot's version names exactly the data it sees.
   if (sqlite3_total_changes64(conn_->db.get()) != conn_->changesAtBegin) conn_->bumpVersion.run();
   conn_->commit.run();
   open_ = false;
+  conn_->delta = nullptr;
 }
 
 void WriteTxn::rollback() {
   if (!open_) return;
   open_ = false;
+  conn_->delta = nullptr;
+  conn_->recorder.clear();
   conn_->clearCaches();  // ids handed out in this transaction may be reused later
+  if (conn_->hasUserStatements()) conn_->resetUserStatements();
   conn_->rollback.run();
 }
 

@@ -12,6 +12,8 @@
 #include <unordered_set>
 #include <vector>
 
+#include "storage/commit_observer.h"
+#include "storage/detail/delta.h"
 #include "storage/detail/hot_cache.h"
 #include "storage/detail/sqlite.h"
 #include "storage/quad_store.h"
@@ -75,6 +77,16 @@ class Connection {
   /// nothing keeps the data version).
   std::int64_t changesAtBegin = 0;
 
+  // ---- commit observers (writer; commit_observer.cpp)
+  /// The transaction's delta while someone observes commits; null (nothing recorded) else.
+  DeltaRecorder* delta = nullptr;
+  DeltaRecorder recorder;
+  /// Other modules' SQL on this connection (Snapshot::statement), prepared once.
+  SqlStatement& userStatement(std::string_view sql);
+  /// Resets them at the end of a transaction (none may keep it open).
+  void resetUserStatements();
+  bool hasUserStatements() const { return !userStatements_.empty(); }
+
   // ---- read transactions: the data version seen and the hot arrays usable for it
   // (hot_cache.cpp).
   /// Starts the snapshot: reads the data version and the cache's arrays for it.
@@ -108,6 +120,7 @@ class Connection {
   std::unordered_map<unsigned, std::vector<std::unique_ptr<StatementSlot>>> scans_;
   std::unordered_map<TermId, Term> decodeCache_;
   std::unordered_map<std::string, TermId> lookupCache_;
+  std::unordered_map<std::string, std::unique_ptr<SqlStatement>> userStatements_;
 };
 
 }  // namespace rkg::storage::detail

@@ -33,6 +33,8 @@ class ConnectionPool {
 
   const std::string path_;
   const StoreOptions options_;
+  /// Commit observers (QuadStore::addCommitObserver); read and changed under the writer lock.
+  std::vector<std::shared_ptr<CommitObserver>> observers;
 
  private:
   std::mutex mutex_;
