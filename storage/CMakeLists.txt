@@ -11,6 +11,7 @@ add_library(rkg_storage
   quad_store.cpp
   transaction.cpp
   commit_observer.cpp
+  backup.cpp
   detail/scan.cpp
   detail/connection.cpp
   detail/hot_cache.cpp

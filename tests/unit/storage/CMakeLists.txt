@@ -13,6 +13,7 @@ add_executable(rkg_storage_tests
   nesting_test.cpp
   clock_test.cpp
   commit_observer_test.cpp
+  backup_test.cpp
 )
 target_link_libraries(rkg_storage_tests PRIVATE rkg_storage GTest::gtest_main)
 gtest_discover_tests(rkg_storage_tests TEST_PREFIX "storage." DISCOVERY_TIMEOUT 60)
