@@ -128,6 +128,72 @@ HeadCheck checkHead(std::string_view head, std::size_t maxBodyBytes) {
   return ok;
 }
 
+std::string acceptedEncoding(std::string_view acceptEncoding) {
+  std::optional<bool> gzip, star;  // listed, and with q > 0
+  std::string_view rest = acceptEncoding;
+  while (!rest.empty()) {
+    const auto comma = rest.find(',');
+    std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    const auto semi = item.find(';');
+    const std::string_view name = trim(item.substr(0, semi));
+    bool accepted = true;
+    for (std::string_view params = semi == std::string_view::npos ? std::string_view{}
+                                                                  : item.substr(semi + 1);
+         !params.empty();) {
+      const auto next = params.find(';');
+      std::string_view param = trim(params.substr(0, next));
+      params = next == std::string_view::npos ? std::string_view{} : params.substr(next + 1);
+      if (param.size() < 2 || (param[0] != 'q' && param[0] != 'Q')) continue;
+      param = trim(param.substr(1));
+      if (param.empty() || param[0] != '=') continue;
+      param = trim(param.substr(1));
+      // q is 0, 0., 0.0.. (refused) or anything else (accepted), RFC 9110 12.4.2.
+      bool zero = !param.empty() && param[0] == '0';
+      for (std::size_t i = 1; zero && i < param.size(); ++i)
+        zero = param[i] == '.' || param[i] == '0';
+      accepted = !zero;
+    }
+    if (equalsIgnoreCase(name, "gzip") || equalsIgnoreCase(name, "x-gzip"))
+      gzip = gzip.value_or(false) || accepted;
+    else if (name == "*")
+      star = star.value_or(false) || accepted;
+  }
+  return gzip.value_or(star.value_or(false)) ? "gzip" : "";
+}
+
+std::size_t rewriteAcceptEncoding(std::string& input, std::size_t headLength) {
+  std::string value;
+  bool found = false;
+  std::size_t pos = 0;
+  while (input.compare(pos, 2, "\r\n") == 0) pos += 2;  // blank lines before a request
+  pos = input.find("\r\n", pos);                        // the end of the request line
+  while (pos != std::string::npos && pos + 4 <= headLength) {
+    const std::size_t start = pos + 2, end = input.find("\r\n", start);
+    if (end == std::string::npos || end == start) break;  // the blank line ends the head
+    std::string_view line(input.data() + start, end - start);
+    const auto colon = line.find(':');
+    if (colon != std::string_view::npos &&
+        equalsIgnoreCase(trim(line.substr(0, colon)), "accept-encoding")) {
+      if (found) value += ',';
+      value += line.substr(colon + 1);
+      found = true;
+      input.erase(start, end + 2 - start);
+      headLength -= end + 2 - start;
+      continue;  // pos stays: the next line now starts at start
+    }
+    pos = end;
+  }
+  if (!found) return headLength;
+  const std::string coding = acceptedEncoding(value);
+  if (!coding.empty()) {
+    const std::string line = "Accept-Encoding: " + coding + "\r\n";
+    input.insert(headLength - 2, line);
+    headLength += line.size();
+  }
+  return headLength;
+}
+
 struct ConnectionHub::Conn {
   enum class State { Waiting, Busy, Draining };
   Connection io;
@@ -268,10 +334,12 @@ void ConnectionHub::makeRoomFor(const std::string& peer, Conn& incoming) {
 }
 
 HeadCheck ConnectionHub::prepareHead(Connection& c) const {
-  const std::size_t head = headLength(c.input);
+  std::size_t head = headLength(c.input);
   HeadCheck check = checkHead(std::string_view(c.input).substr(0, head), options_.maxBodyBytes);
-  if (check.status == 0 && check.noLength) c.input.insert(head - 2, "Content-Length: 0\r\n");
   c.headAt = Clock::now();
+  if (check.status != 0) return check;
+  head = rewriteAcceptEncoding(c.input, head);
+  if (check.noLength) c.input.insert(head - 2, "Content-Length: 0\r\n");
   return check;
 }
 

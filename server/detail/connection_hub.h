@@ -59,6 +59,18 @@ struct HeadCheck {
 /// beside Transfer-Encoding (400), and at most `maxBodyBytes` (413).
 HeadCheck checkHead(std::string_view head, std::size_t maxBodyBytes);
 
+/// What Accept-Encoding httplib is shown: "gzip" when the client accepts gzip (named, or by
+/// "*", with q > 0), "" (no header: identity) otherwise. Debian's cpp-httplib is built with
+/// Brotli and compresses every text and JSON reply at Brotli's quality 11 when the header
+/// so much as contains "br" (a 64 KiB CSV answer: 344 ms instead of 23 ms), and gzips on
+/// "gzip;q=0"; so no request reaches it with "br" or a refused coding.
+std::string acceptedEncoding(std::string_view acceptEncoding);
+
+/// Replaces the Accept-Encoding lines of the request head at the start of `input` (the
+/// first `headLength` bytes) by one line "Accept-Encoding: gzip" or none
+/// (acceptedEncoding); returns the head's new length.
+std::size_t rewriteAcceptEncoding(std::string& input, std::size_t headLength);
+
 /// The bytes of a JSON error answer that closes the connection.
 std::string refusal(int status, const std::string& message, bool retryAfter = false);
 
@@ -117,7 +129,8 @@ class ConnectionHub {
   Stats stats() const;
 
   /// Checks the request head at the start of `c.input` (there must be one) and makes it
-  /// ready for httplib; a non-zero status in the result is to be answered instead.
+  /// ready for httplib (an explicit Content-Length: 0, Accept-Encoding rewritten by
+  /// rewriteAcceptEncoding); a non-zero status in the result is to be answered instead.
   HeadCheck prepareHead(Connection& c) const;
 
  private:

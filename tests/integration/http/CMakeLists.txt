@@ -3,7 +3,7 @@
 # Python's urllib (curl is not guaranteed to be installed).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(rkg_http_tests graph_store sparql_protocol security limits concurrency lifecycle connection
-    idle_connections)
+    idle_connections encoding)
 set(rkg_with_executor 0)
 if(TARGET rkg_executor)
   list(APPEND rkg_http_tests tasks hardening)  # /tasks needs the executor

@@ -140,6 +140,38 @@ TEST(HeadTest, LengthAndChecks) {
             std::string::npos);
 }
 
+TEST(HeadTest, AcceptEncodingOffersHttplibGzipOrNothing) {
+  // Debian's httplib would compress at Brotli quality 11 on any "br" in the header.
+  EXPECT_EQ(acceptedEncoding("br"), "");
+  EXPECT_EQ(acceptedEncoding("br, gzip"), "gzip");
+  EXPECT_EQ(acceptedEncoding("gzip, deflate, br"), "gzip");
+  EXPECT_EQ(acceptedEncoding("GZIP"), "gzip");
+  EXPECT_EQ(acceptedEncoding("x-gzip"), "gzip");
+  EXPECT_EQ(acceptedEncoding("gzip;q=0"), "");
+  EXPECT_EQ(acceptedEncoding("gzip; q=0.000, br"), "");
+  EXPECT_EQ(acceptedEncoding("gzip; q=0.5"), "gzip");
+  EXPECT_EQ(acceptedEncoding("*"), "gzip");
+  EXPECT_EQ(acceptedEncoding("*;q=0"), "");
+  EXPECT_EQ(acceptedEncoding("gzip;q=0, *"), "");  // gzip named: its own q counts
+  EXPECT_EQ(acceptedEncoding("identity"), "");
+  EXPECT_EQ(acceptedEncoding(""), "");
+
+  auto rewrite = [](std::string head) {
+    const std::size_t n = rewriteAcceptEncoding(head, headLength(head));
+    EXPECT_EQ(n, headLength(head));
+    return head;
+  };
+  EXPECT_EQ(rewrite("GET / HTTP/1.1\r\nHost: x\r\nAccept-Encoding: br, gzip\r\nA: b\r\n\r\nbody"),
+            "GET / HTTP/1.1\r\nHost: x\r\nA: b\r\nAccept-Encoding: gzip\r\n\r\nbody");
+  EXPECT_EQ(rewrite("GET / HTTP/1.1\r\naccept-encoding: br\r\n\r\n"), "GET / HTTP/1.1\r\n\r\n");
+  EXPECT_EQ(rewrite("GET / HTTP/1.1\r\nAccept-Encoding: br\r\nAccept-Encoding: gzip\r\n\r\n"),
+            "GET / HTTP/1.1\r\nAccept-Encoding: gzip\r\n\r\n");
+  EXPECT_EQ(rewrite("\r\nGET / HTTP/1.1\r\nAccept-Encoding: br\r\nHost: x\r\n\r\n"),
+            "\r\nGET / HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_EQ(rewrite("GET / HTTP/1.1\r\nHost: x\r\n\r\nAccept-Encoding: br\r\n"),
+            "GET / HTTP/1.1\r\nHost: x\r\n\r\nAccept-Encoding: br\r\n");  // body untouched
+}
+
 TEST_F(Fixture, ServesARequestAndKeepsTheConnection) {
   start({});
   int fd = connect();
