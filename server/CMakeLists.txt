@@ -23,6 +23,9 @@ add_library(rkg_server
   negotiation.cpp
   reply.cpp
   thread_policy.cpp
+  upstream/update_text.cpp
+  upstream/shipper.cpp
+  upstream/replication.cpp
 )
 target_link_libraries(rkg_server
   PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query
@@ -35,7 +38,7 @@ if(TARGET rkg_executor)
 endif()
 add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 
-add_executable(rkg rkg_cli.cpp)
+add_executable(rkg rkg_cli.cpp upstream/outbox_cli.cpp)
 target_link_libraries(rkg PRIVATE rkg_storage rkg_query)
 
 add_executable(rkgd rkgd_main.cpp)

@@ -165,6 +165,23 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.ontologyDir = v;
   } else if (key == "no-ontology") {
     c.noOntology = parseBool(key, v);
+  } else if (key == "upstream") {
+    if (!v.empty() && v.rfind("http://", 0) != 0)
+      throw ConfigError("upstream: expected an http:// URL, got '" + v + "'");
+    c.upstream = v;
+  } else if (key == "upstream-token-file") {
+    c.upstreamTokenFile = v;
+  } else if (key == "upstream-graph-prefix") {
+    c.upstreamGraphPrefix = v;
+  } else if (key == "upstream-outbox-max-bytes") {
+    c.upstreamOutboxMaxBytes = parseNumber<std::uint64_t>(key, v, 4096, UINT64_MAX);
+  } else if (key == "upstream-batch-quads") {
+    c.upstreamBatchQuads = parseNumber<std::size_t>(key, v, 1, 1000000);
+  } else if (key == "service-allow") {
+    if (v.rfind("http://", 0) != 0 && v.rfind("https://", 0) != 0)
+      throw ConfigError("service-allow: expected an http:// or https:// URL prefix, got '" + v +
+                        "'");
+    c.serviceAllow.push_back(v);
   } else {
     throw ConfigError("unknown option '" + std::string(key) + "'");
   }
@@ -322,6 +339,22 @@ Robot and task specification (the executor's):
                              graph https://w3id.org/rkg/graph/ontology when they changed
                              (default ontology/ of the source tree; installed: share/rkg/ontology)
   --no-ontology              do not load the schema graph
+
+Fleet (replication and federation):
+  --upstream URL             replicate every committed change to this SPARQL 1.1 Update
+                             endpoint (INSERT DATA / DELETE DATA in commit order, from a durable
+                             outbox in the store written in the same transaction; default: off)
+  --upstream-token-file FILE bearer token for the upstream (its first line)
+  --upstream-graph-prefix IRI
+                             upstream graph = IRI + local graph IRI (the default graph: IRI +
+                             "default"; blank nodes: IRI + ".well-known/genid/" + id). Default:
+                             graphs keep their names
+  --upstream-outbox-max-bytes N
+                             the outbox's cap (default 268435456); once full, changed graphs are
+                             replaced whole upstream instead; /health and /metrics warn at 80%
+  --upstream-batch-quads N   quads in one update request at most (default 10000)
+  --service-allow PREFIX     SERVICE may call endpoints whose URL starts with PREFIX
+                             (repeatable; default: SERVICE is refused with 403)
 )";
 }
 

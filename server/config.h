@@ -69,6 +69,13 @@ struct ServerConfig {
   std::string specifyMethod = "combined";  ///< specify-method: symbolic|canonical|image|combined
   std::string ontologyDir;                 ///< ontology-dir: sem.ttl, kgs.ttl, prefixes.ttl
   bool noOntology = false;                 ///< no-ontology: do not load the schema graph
+  // Fleet (issue 16): replication to an upstream SPARQL 1.1 Update endpoint, and SERVICE.
+  std::string upstream;             ///< upstream: the update endpoint's URL (empty: off)
+  std::string upstreamTokenFile;    ///< upstream-token-file: its bearer token (first line)
+  std::string upstreamGraphPrefix;  ///< upstream-graph-prefix: prepended to graph IRIs
+  std::uint64_t upstreamOutboxMaxBytes = std::uint64_t{256} << 20;  ///< upstream-outbox-max-bytes
+  std::size_t upstreamBatchQuads = 10000;  ///< upstream-batch-quads: quads a request at most
+  std::vector<std::string> serviceAllow;   ///< service-allow: SERVICE URL prefixes (repeatable)
 };
 
 /// Applies `key = value` lines to `config`. Blank lines and lines starting with '#' are

@@ -302,7 +302,9 @@ Reply Endpoint::health() {
   try {
     auto txn = store_.read();
     (void)txn.count(storage::QuadPattern{}, 1);
-    return jsonReply(200, R"({"status":"ok"})");
+    std::string body = R"({"status":"ok")";
+    for (const auto& [name, part] : healthParts_) body += ",\"" + name + "\":" + part();
+    return jsonReply(200, body + "}");
   } catch (...) {
     return errorReply(503, "the store does not answer");
   }

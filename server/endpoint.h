@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,8 +46,12 @@ class Endpoint {
   Reply sparql(const HttpRequest& request, Clock::time_point received = Clock::now());
   /// /data: SPARQL 1.1 Graph Store HTTP Protocol.
   Reply graphStore(const HttpRequest& request);
-  /// GET /health: 200 when the store answers a read.
+  /// GET /health: 200 when the store answers a read, with each added part as a member.
   Reply health();
+  /// Adds `name: part()` (a JSON value's text) to /health (at start-up, before serving).
+  void addHealthPart(std::string name, std::function<std::string()> part) {
+    healthParts_.emplace_back(std::move(name), std::move(part));
+  }
   /// GET /metrics: Prometheus text.
   Reply metrics();
   /// GET /stats: store counts as JSON.
@@ -74,6 +79,7 @@ class Endpoint {
   std::vector<std::string> tokenDigests_;  ///< SHA-256 of each accepted token
   Metrics& metrics_;
   std::unique_ptr<detail::QueryScheduler> scheduler_;
+  std::vector<std::pair<std::string, std::function<std::string()>>> healthParts_;
 };
 
 }  // namespace rkg::server

@@ -26,6 +26,7 @@
 #endif
 #include "query/engine.h"
 #include "query/results/writer.h"
+#include "server/upstream/outbox_cli.h"
 #include "storage/bulk_loader.h"
 #include "storage/quad_store.h"
 #include "storage/rdf_writer.h"
@@ -41,6 +42,7 @@ Commands:
   dump    write a store's quads as N-Quads, TriG, N-Triples or Turtle
   stats   print counts of a store
   query   run a SPARQL query against a store
+  outbox  show the replication outbox of a store (rkgd --upstream)
   simulate  run a manipulation scenario in the Kinova Gen3 simulator
   specify   choose constraints for a task context from the knowledge base
 
@@ -465,6 +467,13 @@ int main(int argc, char** argv) {
     if (cmd == "load") return cmdLoad(parseArgs(argc, argv, 2, {"quiet"}));
     if (cmd == "dump") return cmdDump(parseArgs(argc, argv, 2, {}));
     if (cmd == "stats") return cmdStats(parseArgs(argc, argv, 2, {"check"}));
+    if (cmd == "outbox") {
+      Args a = parseArgs(argc, argv, 2, {});
+      if (a.help) return std::fputs("usage: rkg outbox --db PATH [--rows N]\n", stdout), 0;
+      auto rows = a.opts.find("rows");
+      return rkg::server::upstream::printOutbox(
+          requireDb(a), rows == a.opts.end() ? 0 : std::stoul(rows->second));
+    }
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));
 #if RKG_WITH_EXECUTOR

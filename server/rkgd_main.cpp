@@ -33,6 +33,7 @@
 #include "server/http_server.h"
 #include "server/log.h"
 #include "server/query_service.h"
+#include "server/upstream/replication.h"
 #if RKG_WITH_EXECUTOR
 #include "server/robot_routes.h"
 #include "server/task_routes.h"
@@ -138,6 +139,11 @@ int main(int argc, char** argv) {
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
     server.addMetrics(metrics);
+    // Replication (issue 16): the outbox observes every commit from here on.
+    auto replication = upstream::startReplication(config, store, writer, metrics);
+    if (replication)
+      endpoint.addHealthPart("upstream",
+                             [r = replication.get()] { return r->shipper().healthJson(); });
 #if RKG_WITH_EXECUTOR
     // The executor ticks submitted tasks and writes their events into the same store.
     std::unique_ptr<rkg::executor::StoreEventWriter> events;
@@ -300,7 +306,8 @@ int main(int argc, char** argv) {
 #if RKG_WITH_EXECUTOR
     if (executor) executor->stop();  // halts a running task and flushes its events
 #endif
-    writer.stop();  // commits the writes in flight before the store closes
+    if (replication) replication->stop();  // before the writer: it removes sent rows through it
+    writer.stop();                         // commits the writes in flight before the store closes
     log(LogLevel::Info, "stopped");
   } catch (const std::exception& e) {
     log(LogLevel::Error, e.what());

@@ -12,6 +12,7 @@ add_library(rkg_storage
   transaction.cpp
   commit_observer.cpp
   backup.cpp
+  outbox.cpp
   detail/scan.cpp
   detail/connection.cpp
   detail/hot_cache.cpp

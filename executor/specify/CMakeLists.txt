@@ -10,6 +10,7 @@ if(TARGET rkg_query AND TARGET rkg_storage AND TARGET rkg_task)
     image_descriptor.cpp
     specifier.cpp
     taxonomy.cpp
+    wordnet.cpp
   )
   target_link_libraries(rkg_specify
     PUBLIC rkg_query rkg_storage rkg_task ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

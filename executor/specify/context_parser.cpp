@@ -44,7 +44,8 @@ std::string lowerCase(std::string_view text) {
   return out;
 }
 
-ParsedContext parseContext(std::string_view context, const std::vector<std::string>& phrases) {
+ParsedContext parseContext(std::string_view context, const std::vector<std::string>& phrases,
+                           const std::function<bool(std::string_view)>& isNoun) {
   ParsedContext out;
   std::vector<std::vector<std::string>> phraseWords;
   for (const std::string& p : phrases) {
@@ -56,6 +57,15 @@ ParsedContext parseContext(std::string_view context, const std::vector<std::stri
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
 
   const std::vector<std::string> w = words(context);
+  auto isStop = [](const std::string& word) {
+    return std::find(kStopWords.begin(), kStopWords.end(), word) != kStopWords.end();
+  };
+  auto isPhrase = [&](std::size_t from, std::size_t to) {
+    return std::any_of(phraseWords.begin(), phraseWords.end(), [&](const auto& p) {
+      return p.size() == to - from &&
+             std::equal(p.begin(), p.end(), w.begin() + static_cast<std::ptrdiff_t>(from));
+    });
+  };
   std::size_t i = 0;
   while (i < w.size()) {
     if (out.action.empty()) {
@@ -67,9 +77,30 @@ ParsedContext parseContext(std::string_view context, const std::vector<std::stri
         continue;
       }
     }
-    if (std::find(kStopWords.begin(), kStopWords.end(), w[i]) != kStopWords.end()) {
+    if (isStop(w[i])) {
       ++i;
       continue;
+    }
+    if (isNoun) {
+      // The noun phrase up to the next stop word (or verb), and its longest noun suffix.
+      std::size_t end = i;
+      while (end < w.size() && !isStop(w[end]) &&
+             (end == i || std::none_of(kVerbs.begin(), kVerbs.end(),
+                                       [&](const Verb& v) { return v.word == w[end]; })))
+        ++end;
+      bool found = false;
+      for (std::size_t from = i; from < end && !found; ++from) {
+        std::string phrase;
+        for (std::size_t k = from; k < end; ++k) phrase += (phrase.empty() ? "" : " ") + w[k];
+        if (isPhrase(from, end) || isNoun(phrase)) {
+          out.mentions.push_back(std::move(phrase));
+          found = true;
+        }
+      }
+      if (found) {
+        i = end;
+        continue;
+      }
     }
     std::size_t taken = 0;
     for (const auto& p : phraseWords) {

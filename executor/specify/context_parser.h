@@ -2,6 +2,7 @@
 // Parses a task context ("move the apples to the basket") into an action and object mentions.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,8 +19,12 @@ struct ParsedContext {
 
 /// Splits `context` into lower-case words, finds the verb and groups the remaining content
 /// words into mentions, preferring the longest phrase of `phrases` (known multi-word labels
-/// such as "marker pen"); words not in any phrase are single-word mentions.
-ParsedContext parseContext(std::string_view context, const std::vector<std::string>& phrases);
+/// such as "marker pen"); words not in any phrase are single-word mentions. With `isNoun` (a
+/// lexicon, e.g. WordNet), a run of content words between stop words is one noun phrase whose
+/// mention is its longest suffix that is a phrase or a noun ("the ripe yellow tangerine" ->
+/// "tangerine", "a tin can" -> "tin can"); a run with no such suffix is split as without it.
+ParsedContext parseContext(std::string_view context, const std::vector<std::string>& phrases,
+                           const std::function<bool(std::string_view)>& isNoun = {});
 
 /// Lower case, ASCII.
 std::string lowerCase(std::string_view text);

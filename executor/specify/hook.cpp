@@ -50,6 +50,17 @@ SubmitResult specifyOnSubmit(const Specifier& specifier, task::TaskDescription& 
   return out;
 }
 
+namespace {
+
+/// WordNet's nouns into their graph, at the first use of a store (about 0.5 M quads).
+std::size_t ensureLexicon(storage::QuadStore& store, const SpecifierConfig& config) {
+  const std::string graph =
+      config.wordnetGraph.empty() ? config.namespaces.graphs + "wordnet" : config.wordnetGraph;
+  return ensureWordNet(store, defaultWordNetDir(), graph).quads;
+}
+
+}  // namespace
+
 std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
                                 const SpecifierConfig& config) {
   const task::Vocabulary v(config.namespaces);
@@ -65,9 +76,10 @@ std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kb
       hasTaxonomy = hasTaxonomy || iri == taxonomy;
       hasExperience = hasExperience || iri.starts_with(prefix);
     }
-    if (hasTaxonomy && hasExperience) return 0;
+    if (hasTaxonomy && hasExperience) return ensureLexicon(store, config);
   }
-  return loadKnowledgeBase(store, kbDir, config);
+  const std::size_t n = loadKnowledgeBase(store, kbDir, config);
+  return n + ensureLexicon(store, config);
 }
 
 TaskSpecifyHook makeSpecifyHook(std::shared_ptr<const Specifier> specifier, HookOptions options) {

@@ -55,7 +55,9 @@ SubmitResult specifyOnSubmit(const Specifier& specifier, task::TaskDescription& 
                              const storage::Snapshot& snapshot, const HookOptions& options = {});
 
 /// Loads `kbDir` (ontology/kb) into `store` with loadKnowledgeBase unless its graphs are there
-/// already (the taxonomy graph and at least one experience graph). Returns the quads loaded.
+/// already (the taxonomy graph and at least one experience graph), and WordNet's nouns
+/// (ensureWordNet, from defaultWordNetDir()) unless the WordNet graph is there. Returns the
+/// quads loaded.
 std::size_t ensureKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
                                 const SpecifierConfig& config = {});
 

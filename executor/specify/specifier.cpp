@@ -4,6 +4,7 @@
 #include "executor/specify/specifier.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -103,6 +104,7 @@ Specifier::Specifier(SpecifierConfig config)
     : config_(std::move(config)), vocab_(config_.namespaces), codec_(vocab_) {
   if (config_.knowledgePrefix.empty()) config_.knowledgePrefix = vocab_.knowledgePrefix();
   if (config_.taxonomyGraph.empty()) config_.taxonomyGraph = config_.namespaces.graphs + "taxonomy";
+  if (config_.wordnetGraph.empty()) config_.wordnetGraph = config_.namespaces.graphs + "wordnet";
 }
 
 Specifier::~Specifier() = default;
@@ -301,16 +303,44 @@ Specification Specifier::specify(const storage::Snapshot& snapshot,
       taxonomy.addLink(*cell(links, r, "s"), *cell(links, r, "p"), *cell(links, r, "o"));
   }
 
+  // WordNet, when its graph is in the store: the synsets of the concepts experiences use.
+  std::unique_ptr<WordNetClimber> wordnet;
+  if (useTaxonomy) {
+    bool present = false;
+    for (const storage::TermId g : snapshot.namedGraphs())
+      present = present || snapshot.decode(g).value == config_.wordnetGraph;
+    if (present) {
+      const auto t =
+          select(snapshot, "SELECT ?c ?s WHERE { GRAPH " + detail::iriRef(config_.taxonomyGraph) +
+                               " { ?c <" + std::string(kSkos) + "exactMatch> ?s } }");
+      std::map<std::string, std::string> mapped;
+      for (const auto& r : t.rows)
+        if (facts.concepts.count(*cell(t, r, "c")) != 0)
+          mapped[*cell(t, r, "s")] = *cell(t, r, "c");
+      wordnet = std::make_unique<WordNetClimber>(
+          [this, &snapshot](const std::string& q) { return select(snapshot, q); },
+          config_.wordnetGraph, std::move(mapped));
+    }
+  }
+
   std::vector<std::string> phrases = facts.labels;
   if (useTaxonomy)
     for (std::string& p : taxonomy.phrases()) phrases.push_back(std::move(p));
-  spec.parsed = parseContext(request.context, phrases);
+  std::function<bool(std::string_view)> isNoun;
+  if (wordnet) isNoun = [&wordnet](std::string_view p) { return wordnet->isNoun(p); };
+  spec.parsed = parseContext(request.context, phrases, isNoun);
 
   if (useTaxonomy) {
     std::vector<std::string> resolved;
     for (const std::string& m : spec.parsed.mentions) {
-      ConceptMatch c = taxonomy.canonicalize(m, facts.concepts, facts.cooccurring,
-                                             facts.experienceCount, resolved);
+      // A label or synonym of a concept experiences use; else WordNet's hypernyms; else the
+      // DBpedia slice's categories.
+      ConceptMatch c;
+      const std::string heard = taxonomy.lookUp(m).first;
+      if (wordnet && (heard.empty() || facts.concepts.count(heard) == 0)) c = wordnet->climb(m);
+      if (c.matched.empty())
+        c = taxonomy.canonicalize(m, facts.concepts, facts.cooccurring, facts.experienceCount,
+                                  resolved);
       if (!c.matched.empty()) resolved.push_back(c.matched);
       spec.concepts.push_back(std::move(c));
     }
@@ -502,6 +532,7 @@ task::TripleSet Specifier::explanationTriples(const Specification& spec,
     if (!c.heard.empty()) out.addIri(ci, kb + "heardConcept", c.heard);
     if (!c.matched.empty()) out.addIri(ci, kb + "matchedConcept", c.matched);
     if (!c.tieBreak.empty()) out.addIri(ci, kb + "tieBrokenBy", c.tieBreak);
+    if (!c.route.empty()) out.addLiteral(ci, kb + "route", c.route);
     out.addLiteral(ci, kb + "pathLength", std::to_string(c.path.size()), xsdInt);
     for (std::size_t k = 0; k < c.path.size(); ++k) {
       const std::string st = ci + "_step" + std::to_string(k + 1);
@@ -561,6 +592,7 @@ nlohmann::json toJson(const Specification& spec) {
                               {"matched", c.matched},
                               {"via", c.via},
                               {"path", p},
+                              {"route", c.route},
                               {"tieBreak", c.tieBreak}});
   }
   ex["experiences"] = nlohmann::json::array();
@@ -593,6 +625,10 @@ std::size_t loadKnowledgeBase(storage::QuadStore& store, const std::string& kbDi
   ttl.graph = storage::Term::iri(defaults.config().taxonomyGraph);
   ttl.baseIri = "file://" + kbDir + "/taxonomy.ttl";
   loader.loadString(readFile(kbDir + "/taxonomy.ttl"), ttl);
+  if (std::filesystem::exists(kbDir + "/wordnet.ttl")) {
+    ttl.baseIri = "file://" + kbDir + "/wordnet.ttl";
+    loader.loadString(readFile(kbDir + "/wordnet.ttl"), ttl);
+  }
   const storage::LoadResult r = loader.finish();
   txn.commit();
   return r.added;

@@ -19,6 +19,7 @@
 #include "executor/specify/context_parser.h"
 #include "executor/specify/image_descriptor.h"
 #include "executor/specify/taxonomy.h"
+#include "executor/specify/wordnet.h"
 #include "executor/task/task_graph.h"
 #include "executor/task/triples.h"
 #include "query/engine.h"
@@ -46,6 +47,8 @@ struct SpecifierConfig {
   std::string knowledgePrefix;
   /// The taxonomy graph (default `<graphs>taxonomy`).
   std::string taxonomyGraph;
+  /// The WordNet graph (default `<graphs>wordnet`); used by canonicalization when present.
+  std::string wordnetGraph;
   /// Directory of the simulator's scene files, for rendering the stored initial frames.
   std::string scenesDir;
   /// The `kb:` namespace of the frame and explanation terms.
@@ -148,8 +151,9 @@ class Specifier {
 /// The explanation and the result as JSON (REST response, `rkg specify`).
 nlohmann::json toJson(const Specification& spec);
 
-/// Loads ontology/kb into `store`: `experiences.trig` as is, `taxonomy.ttl` into the taxonomy
-/// graph of `config`. Returns the number of quads loaded.
+/// Loads ontology/kb into `store`: `experiences.trig` as is, `taxonomy.ttl` and `wordnet.ttl`
+/// (the concepts' synsets) into the taxonomy graph of `config`. Returns the number of quads
+/// loaded. WordNet itself is loaded by ensureWordNet (wordnet.h).
 std::size_t loadKnowledgeBase(storage::QuadStore& store, const std::string& kbDir,
                               const SpecifierConfig& config = {});
 

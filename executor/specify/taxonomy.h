@@ -23,9 +23,13 @@ struct ConceptMatch {
   std::string mention;  ///< the words of the context
   std::string heard;    ///< the concept the mention denotes (may be unknown to the KB)
   std::string matched;  ///< the knowledge-base concept it is matched to (empty: none)
-  /// "label" | "altLabel" (synonym or plural) | "taxonomy" (nearest known) | "none"
+  /// "label" | "altLabel" (synonym or plural) | "wordnet" (nearest known by hypernyms) |
+  /// "taxonomy" (nearest known in the DBpedia slice) | "none"
   std::string via;
   std::vector<TaxonomyStep> path;  ///< from `heard` to `matched` (via == "taxonomy")
+  /// The path as labels, e.g. "tangerine > mandarin > citrus > edible fruit < apple (Apple)"
+  /// (WordNet: ">" climbs to a hypernym, "<" descends to a hyponym).
+  std::string route;
   /// The co-occurring concept that broke a tie between equally near candidates, if any.
   std::string tieBreak;
 };

@@ -25,6 +25,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
   add_subdirectory(robot)
 endif()
 
+# Fleet replication and federation (issue 16).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet/CMakeLists.txt)
+  add_subdirectory(fleet)
+endif()
+
 # The web console in headless Chromium, when that folder exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/console/CMakeLists.txt)
   add_subdirectory(console)

@@ -10,3 +10,10 @@ if(TARGET rkg_specify AND TARGET rkg_executor)
   target_link_libraries(rkg_specify_tests PRIVATE rkg_executor)
   target_compile_definitions(rkg_specify_tests PRIVATE RKG_SPECIFY_TEST_EXECUTOR=1)
 endif()
+if(TARGET rkg_specify)
+  # WordNet's nouns (wordnet-base) and the climb; the suite skips what needs the database
+  # when /usr/share/wordnet (or RKG_WORDNET_DIR) has none.
+  add_executable(rkg_wordnet_tests wordnet_test.cpp)
+  target_link_libraries(rkg_wordnet_tests PRIVATE rkg_specify GTest::gtest_main)
+  gtest_discover_tests(rkg_wordnet_tests)
+endif()
