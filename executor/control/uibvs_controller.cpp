@@ -367,6 +367,9 @@ StepStatus UibvsController::Impl::explore() {
   }
   ePrev = *e;
   posePrev = pose;
+  // The error of this frame for the report (and GET /robot/servo) while exploring too.
+  report.error.assign(e->data(), e->data() + e->size());
+  report.errorNorm = e->norm();
   if (exploreAxis == options.axes.size()) {
     phase = Phase::Servo;
     jacobianValid = true;

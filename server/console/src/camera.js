@@ -11,6 +11,12 @@ const COLOURS = ['#ff3b30', '#34c759', '#0a84ff', '#ffcc00', '#bf5af2', '#64d2ff
 /// Node types that move the robot: a task with one of them gets the camera panel.
 export const ROBOT_NODES = ['Servo', 'Approach', 'Grasp', 'Release', 'Retreat'];
 
+/// A constraint's error norm as shown; a dash while its features are not measured (the
+/// controller reports no rows then, which is not an error of 0).
+function norm(error) {
+  return error.length ? Math.hypot(...error).toFixed(1) : '–';
+}
+
 export function cameraPanel(rateHz) {
   const frame = h('canvas', { id: 'camera', width: 640, height: 480, style: 'max-width:100%;background:#222' });
   const plot = h('canvas', { id: 'error-plot', width: 640, height: 200, style: 'max-width:100%;background:#fff;border:1px solid #d9dee4' });
@@ -28,6 +34,7 @@ export function cameraPanel(rateHz) {
 
   function record(constraints) {
     for (const c of constraints) {
+      if (!c.error.length) continue; // no error yet (a feature not in view): no sample
       let s = series.get(c.description);
       if (!s) {
         if (series.size >= COLOURS.length * 2) continue; // a bounded number of lines
@@ -97,7 +104,7 @@ export function cameraPanel(rateHz) {
       }
       g.setLineDash([]);
       g.font = '13px system-ui';
-      g.fillText(`${c.description}  |e| = ${Math.hypot(...c.error).toFixed(1)}`, 8, 18 + 16 * k);
+      g.fillText(`${c.description}  |e| = ${norm(c.error)}`, 8, 18 + 16 * k);
     });
   }
 
@@ -122,8 +129,9 @@ export function cameraPanel(rateHz) {
       record(servo.constraints);
       drawPlot();
     }
+    const measured = servo?.active && servo.constraints.some((c) => c.error.length);
     caption.textContent = servo
-      ? `frame ${frames} · ${servo.active ? `servoing (${servo.phase}), |e| = ${servo.errorNorm.toFixed(1)} px, rank ${servo.rank}` : 'not servoing'} · t = ${servo.time.toFixed(2)} s`
+      ? `frame ${frames} · ${servo.active ? `servoing (${servo.phase}), |e| = ${measured ? `${servo.errorNorm.toFixed(1)} px` : '– (features not measured yet)'}, rank ${servo.rank}` : 'not servoing'} · t = ${servo.time.toFixed(2)} s`
       : 'no robot on this rkgd';
     return servoReply.ok;
   }

@@ -299,16 +299,36 @@ class ConsoleTest(unittest.TestCase):
 
     def test_6_camera(self):
         # A robot task (the simulated Gen3): its view streams the camera with the servo overlay.
+        # A blocker holds the executor until the view is open, so that it sees the servo's
+        # exploratory motions (the Broyden Jacobian's first columns) from their start.
+        self.post_task({"id": "camera_blocker", "tree": {"type": "Sleep", "name": "hold", "params": {"sleepMs": 60000}}})
         with open(os.path.join(ONTOLOGY_TASKS, "grasp_marker_pen.json")) as f:
             task = json.load(f)
         task["id"] = "console_pen"
         self.post_task(task)
         self.open("/ui/tasks/console_pen")
+        wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#tree [data-node]"), what="the tree")
+        # Every caption the panel shows, recorded in the page as it changes.
+        self.driver.execute_script("""
+          window.rkgCaptions = [];
+          const seen = () => { const c = document.getElementById('camera-caption');
+            if (c && c.textContent !== window.rkgCaptions[window.rkgCaptions.length - 1]) window.rkgCaptions.push(c.textContent); };
+          new MutationObserver(seen).observe(document.body, {subtree: true, childList: true, characterData: true});""")
+        r = self.server.request("POST", "/tasks/camera_blocker/cancel", headers={"Authorization": f"Bearer {TOKEN}"})
+        self.assertEqual(r.status, 200, r.text)
         wait(self.driver, lambda d: d.find_elements(By.ID, "camera-panel"), what="the camera panel")
         caption = lambda: self.driver.find_element(By.ID, "camera-caption").text
         wait(self.driver, lambda d: re.match(r"frame ([2-9]|\d\d)", caption()), timeout=90, what=f"camera frames")
         wait(self.driver, lambda d: d.find_elements(By.CSS_SELECTOR, "#error-legend span"), timeout=90,
              what="a constraint's error in the plot")
+        # While the controller explores, the shown error is the frame's, not 0 (it was 0.0
+        # until the controller reported its error during exploration too).
+        explore = lambda: [c for c in self.driver.execute_script("return window.rkgCaptions;") if "(explore)" in c]
+        wait(self.driver, lambda d: any(re.search(r"\|e\| = \d+\.\d px", c) for c in explore()), timeout=90,
+             what="an error norm shown while exploring")
+        shown = [float(m.group(1)) for c in explore() for m in [re.search(r"\|e\| = (\d+\.\d) px", c)] if m]
+        print(f"camera while exploring: {len(explore())} captions, |e| shown {shown[:8]}")
+        self.assertTrue(shown and all(v > 0 for v in shown), explore())
         self.driver.execute_script("document.getElementById('camera-panel').scrollIntoView();")
         self.screenshot("task_camera.png")
         print(f"camera: {caption()}")
