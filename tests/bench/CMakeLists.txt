@@ -7,7 +7,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/specify/CMakeLists.txt AND TARGET rkg_spec
   add_subdirectory(specify)
 endif()
 # Further benchmark folders join when they have a CMakeLists.txt (each checks its own targets).
-foreach(part control query server executor mujoco)
+foreach(part control query server executor mujoco storage)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

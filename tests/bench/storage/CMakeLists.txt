@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# Storage benchmarks (plain binaries; never timed assertions).
+add_executable(rkg_commit_bench commit_bench.cpp)
+target_link_libraries(rkg_commit_bench PRIVATE rkg_storage)
