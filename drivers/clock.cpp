@@ -28,7 +28,7 @@ void SteadyClock::sleepFor(double seconds) {
 SimClock::SimClock(double stepSeconds)
     : stepNs_(std::max<std::int64_t>(1, std::llround(stepSeconds * 1e9))) {}
 
-double SimClock::now() const { return nowNs_ * 1e-9; }
+double SimClock::now() const { return nowNs_.load(std::memory_order_relaxed) * 1e-9; }
 
 void SimClock::sleepFor(double seconds) {
   if (!(seconds > 0)) return;
@@ -40,8 +40,8 @@ void SimClock::sleepFor(double seconds) {
 }
 
 void SimClock::step() {
-  nowNs_ += stepNs_;
-  ++ticks_;
+  nowNs_.fetch_add(stepNs_, std::memory_order_relaxed);
+  ticks_.fetch_add(1, std::memory_order_relaxed);
   const double dt = stepNs_ * 1e-9;
   for (auto& [id, stepper] : steppers_) stepper(dt);
 }

@@ -2,6 +2,7 @@
 // Time as the control stack sees it: a real steady clock or a virtual one that runs the simulator.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -32,6 +33,7 @@ class SteadyClock final : public Clock {
 
 /// A virtual clock that advances only when asked, in fixed steps (1 kHz by default). Each step
 /// calls the registered steppers with the step length, which is how the simulator integrates.
+/// One thread steps it (and registers steppers); `now()` and `ticks()` may be read from any.
 class SimClock final : public Clock {
  public:
   using Stepper = std::function<void(double dt)>;
@@ -43,16 +45,16 @@ class SimClock final : public Clock {
   /// Advances exactly one step.
   void step();
   double stepSeconds() const { return stepNs_ * 1e-9; }
-  std::int64_t ticks() const { return ticks_; }
+  std::int64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
   /// Registers a callback run on every step; returns its id.
   int addStepper(Stepper stepper);
   void removeStepper(int id);
 
  private:
   std::int64_t stepNs_;
-  std::int64_t nowNs_ = 0;
+  std::atomic<std::int64_t> nowNs_{0};
   std::int64_t debtNs_ = 0;
-  std::int64_t ticks_ = 0;
+  std::atomic<std::int64_t> ticks_{0};
   int nextId_ = 0;
   std::vector<std::pair<int, Stepper>> steppers_;
 };

@@ -53,40 +53,94 @@ MujocoArm::MujocoArm(MujocoWorld& world, SimClock& clock, const ArmOptions& opti
     stroke_ = 2 * m->jnt_range[2 * joint + 1];
   }
   tableGeom_ = requireId(m, mjOBJ_GEOM, ModelNames::kTable);
-  qRef_ = joints();
+  qRef_ = liveJoints();
   qdRef_.setZero();
   jointCommand_.setZero();
   twistCommand_.setZero();
+  publish();
 }
 
-Vector7 MujocoArm::joints() const {
+Vector7 MujocoArm::liveJoints() const {
   Vector7 q;
   for (int j = 0; j < 7; ++j) q[j] = world_.data()->qpos[qpos_[j]];
   return q;
 }
 
-Vector7 MujocoArm::jointVelocities() const {
+Vector7 MujocoArm::liveVelocities() const {
   Vector7 v;
   for (int j = 0; j < 7; ++j) v[j] = world_.data()->qvel[dof_[j]];
   return v;
 }
 
-Eigen::Isometry3d MujocoArm::toolIsometry() const { return kin_.forward(joints()); }
+double MujocoArm::liveOpening() const {
+  const mjData* d = world_.data();
+  return stroke_ - d->qpos[fingerQpos_[0]] - d->qpos[fingerQpos_[1]];
+}
+
+int MujocoArm::heldBodyLocked() const {
+  const mjModel* m = world_.model();
+  const mjData* d = world_.data();
+  // The object bodies each pad touches (a few at most); one touched by both is held.
+  constexpr int kMax = 8;
+  int touching[2][kMax];
+  int count[2] = {0, 0};
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    for (int f = 0; f < 2; ++f) {
+      const int other = c.geom1 == padGeom_[f] ? c.geom2 : c.geom2 == padGeom_[f] ? c.geom1 : -1;
+      if (other >= 0 && count[f] < kMax) touching[f][count[f]++] = m->geom_bodyid[other];
+    }
+  }
+  for (int a = 0; a < count[0]; ++a)
+    for (int b = 0; b < count[1]; ++b)
+      if (touching[0][a] == touching[1][b] && !world_.objectOfBody(touching[0][a]).empty())
+        return touching[0][a];
+  return -1;
+}
+
+void MujocoArm::publish() {
+  State s;
+  s.q = liveJoints();
+  s.qd = liveVelocities();
+  s.tool = kin_.forward(s.q);
+  s.opening = liveOpening();
+  s.time = clock_.now();
+  s.fault = fault_;
+  s.faultWhy = faultWhy_;
+  s.heldBody = heldBodyLocked();
+  const std::lock_guard lock(stateMutex_);
+  state_ = std::move(s);
+}
+
+Vector7 MujocoArm::joints() const {
+  const std::lock_guard lock(stateMutex_);
+  return state_.q;
+}
+
+Vector7 MujocoArm::jointVelocities() const {
+  const std::lock_guard lock(stateMutex_);
+  return state_.qd;
+}
+
+Eigen::Isometry3d MujocoArm::toolIsometry() const {
+  const std::lock_guard lock(stateMutex_);
+  return state_.tool;
+}
 
 JointState MujocoArm::jointState() {
-  const Vector7 q = joints(), v = jointVelocities();
   JointState s;
-  s.position.assign(q.data(), q.data() + 7);
-  s.velocity.assign(v.data(), v.data() + 7);
-  s.timestamp = clock_.now();
+  const std::lock_guard lock(stateMutex_);
+  s.position.assign(state_.q.data(), state_.q.data() + 7);
+  s.velocity.assign(state_.qd.data(), state_.qd.data() + 7);
+  s.timestamp = state_.time;
   return s;
 }
 
 Pose MujocoArm::toolPose() { return toPose(toolIsometry()); }
 
 double MujocoArm::gripperOpening() const {
-  const mjData* d = world_.data();
-  return stroke_ - d->qpos[fingerQpos_[0]] - d->qpos[fingerQpos_[1]];
+  const std::lock_guard lock(stateMutex_);
+  return state_.opening;
 }
 
 double MujocoArm::gripperPosition() {
@@ -94,25 +148,25 @@ double MujocoArm::gripperPosition() {
 }
 
 std::string MujocoArm::heldObject() const {
-  const mjModel* m = world_.model();
-  const mjData* d = world_.data();
-  // The objects each pad touches; one touched by both is held.
-  std::vector<std::string> touching[2];
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    for (int f = 0; f < 2; ++f) {
-      const int other = c.geom1 == padGeom_[f] ? c.geom2 : c.geom2 == padGeom_[f] ? c.geom1 : -1;
-      if (other < 0) continue;
-      std::string o = world_.objectOfBody(m->geom_bodyid[other]);
-      if (!o.empty()) touching[f].push_back(std::move(o));
-    }
+  int body = -1;
+  {
+    const std::lock_guard lock(stateMutex_);
+    body = state_.heldBody;
   }
-  for (const std::string& o : touching[0])
-    if (std::find(touching[1].begin(), touching[1].end(), o) != touching[1].end()) return o;
-  return {};
+  return body < 0 ? std::string() : world_.objectOfBody(body);
 }
 
-void MujocoArm::requireNoFault(const char* command) const {
+Fault MujocoArm::fault() const {
+  const std::lock_guard lock(stateMutex_);
+  return state_.fault;
+}
+
+std::string MujocoArm::faultReason() const {
+  const std::lock_guard lock(stateMutex_);
+  return state_.faultWhy;
+}
+
+void MujocoArm::requireNoFaultLocked(const char* command) const {
   if (fault_ != Fault::None)
     throw DriverError(fault_, std::string(command) + ": arm is faulted (" + faultName(fault_) +
                                   (faultWhy_.empty() ? "" : ": " + faultWhy_) + ")");
@@ -127,7 +181,8 @@ void MujocoArm::latch(Fault f, const std::string& why) {
 }
 
 void MujocoArm::sendJointVelocities(std::span<const double> v) {
-  requireNoFault("sendJointVelocities");
+  const std::lock_guard lock(world_.physicsMutex());
+  requireNoFaultLocked("sendJointVelocities");
   if (static_cast<int>(v.size()) != dof())
     throw DriverError(Fault::InvalidCommand, "sendJointVelocities: expected 7 speeds");
   for (int i = 0; i < dof(); ++i) {
@@ -139,7 +194,8 @@ void MujocoArm::sendJointVelocities(std::span<const double> v) {
 }
 
 void MujocoArm::sendTwist(const Twist& twist, ReferenceFrame frame) {
-  requireNoFault("sendTwist");
+  const std::lock_guard lock(world_.physicsMutex());
+  requireNoFaultLocked("sendTwist");
   const Eigen::Matrix<double, 6, 1> v = toVector(twist);
   if (!v.allFinite()) throw DriverError(Fault::InvalidCommand, "non-finite twist");
   twistCommand_ = clampTwist(v, options_.maxLinearSpeed, options_.maxAngularSpeed);
@@ -148,14 +204,18 @@ void MujocoArm::sendTwist(const Twist& twist, ReferenceFrame frame) {
 }
 
 void MujocoArm::runBlocking(double timeout, const char* what) {
+  // Called holding the physics mutex (the target is set); released while the clock steps.
+  std::unique_lock lock(world_.physicsMutex(), std::adopt_lock);
   const double limit = clock_.now() + (timeout > 0 ? timeout : options_.moveTimeout);
   targetReached_ = false;
   bestError_ = 1e9;
   bestErrorTime_ = clock_.now();
   while (true) {
+    lock.unlock();
     clock_.step();
-    requireNoFault(what);
-    if (targetReached_ && jointVelocities().cwiseAbs().maxCoeff() < kSettledSpeed &&
+    lock.lock();
+    requireNoFaultLocked(what);
+    if (targetReached_ && liveVelocities().cwiseAbs().maxCoeff() < kSettledSpeed &&
         qdRef_.cwiseAbs().maxCoeff() < kSettledSpeed)
       break;
     if (clock_.now() > limit) {
@@ -171,38 +231,50 @@ void MujocoArm::runBlocking(double timeout, const char* what) {
 }
 
 void MujocoArm::moveToPose(const Pose& target, const MoveOptions& o) {
-  requireNoFault("moveToPose");
-  poseTarget_ = toIsometry(target);
-  if (!poseTarget_.matrix().allFinite())
-    throw DriverError(Fault::InvalidCommand, "non-finite pose");
+  std::unique_lock lock(world_.physicsMutex());
+  requireNoFaultLocked("moveToPose");
+  const Eigen::Isometry3d goal = toIsometry(target);
+  if (!goal.matrix().allFinite()) throw DriverError(Fault::InvalidCommand, "non-finite pose");
+  poseTarget_ = goal;
   linearCap_ = o.maxLinearSpeed > 0 ? std::min(o.maxLinearSpeed, options_.maxLinearSpeed)
                                     : options_.maxLinearSpeed;
   angularCap_ = o.maxAngularSpeed > 0 ? std::min(o.maxAngularSpeed, options_.maxAngularSpeed)
                                       : options_.maxAngularSpeed;
   tolerance_ = o.positionTolerance > 0 ? o.positionTolerance : 5e-4;
   mode_ = Mode::PoseTarget;
+  lock.release();  // runBlocking adopts it
   runBlocking(o.timeout, "moveToPose");
 }
 
 void MujocoArm::moveRelative(const Pose& delta, ReferenceFrame frame, const MoveOptions& o) {
-  requireNoFault("moveRelative");
-  moveToPose(toPose(relativeTarget(toolIsometry(), toIsometry(delta), frame)), o);
+  Eigen::Isometry3d tool;
+  {
+    const std::lock_guard lock(world_.physicsMutex());
+    requireNoFaultLocked("moveRelative");
+    tool = kin_.forward(liveJoints());
+  }
+  moveToPose(toPose(relativeTarget(tool, toIsometry(delta), frame)), o);
 }
 
 void MujocoArm::moveToJoints(std::span<const double> target, const MoveOptions& o) {
-  requireNoFault("moveToJoints");
+  std::unique_lock lock(world_.physicsMutex());
+  requireNoFaultLocked("moveToJoints");
   if (static_cast<int>(target.size()) != dof())
     throw DriverError(Fault::InvalidCommand, "moveToJoints: expected 7 angles");
-  for (int i = 0; i < dof(); ++i) jointCommand_[i] = target[i];
-  if (!jointCommand_.allFinite() || !sim::Gen3Kinematics::withinLimits(jointCommand_))
+  Vector7 goal;
+  for (int i = 0; i < dof(); ++i) goal[i] = target[i];
+  if (!goal.allFinite() || !sim::Gen3Kinematics::withinLimits(goal))
     throw DriverError(Fault::InvalidCommand, "moveToJoints: target outside the joint limits");
+  jointCommand_ = goal;
   tolerance_ = o.positionTolerance > 0 ? o.positionTolerance : 2e-3;
   mode_ = Mode::JointTarget;
+  lock.release();  // runBlocking adopts it
   runBlocking(o.timeout, "moveToJoints");
 }
 
 void MujocoArm::setGripper(double position) {
-  requireNoFault("setGripper");
+  std::unique_lock lock(world_.physicsMutex());
+  requireNoFaultLocked("setGripper");
   if (!std::isfinite(position)) throw DriverError(Fault::InvalidCommand, "non-finite gripper");
   fingerTarget_ = std::clamp(position, 0.0, 1.0) * stroke_ / 2;
   const double limit = clock_.now() + options_.gripperTimeout;
@@ -214,8 +286,10 @@ void MujocoArm::setGripper(double position) {
   };
   double windowStart = clock_.now(), windowClosure = closure();
   while (true) {
+    lock.unlock();
     clock_.step();
-    requireNoFault("setGripper");
+    lock.lock();
+    requireNoFaultLocked("setGripper");
     if (clock_.now() > limit) throw DriverError(Fault::Timeout, "setGripper: fingers stuck");
     if (clock_.now() - windowStart < 0.06) continue;
     const double c = closure();
@@ -230,23 +304,31 @@ void MujocoArm::setGripper(double position) {
 }
 
 void MujocoArm::stop() {
+  const std::lock_guard lock(world_.physicsMutex());
   mode_ = Mode::Idle;
   jointCommand_.setZero();
   twistCommand_.setZero();
 }
 
-void MujocoArm::emergencyStop() { latch(Fault::EmergencyStop, "emergency stop"); }
+void MujocoArm::emergencyStop() {
+  const std::lock_guard lock(world_.physicsMutex());
+  latch(Fault::EmergencyStop, "emergency stop");
+  publish();
+}
 
 void MujocoArm::clearFaults() {
+  const std::lock_guard lock(world_.physicsMutex());
   fault_ = Fault::None;
   faultWhy_.clear();
   mode_ = Mode::Idle;
   braking_ = false;
-  qRef_ = joints();
+  qRef_ = liveJoints();
   qdRef_.setZero();
+  publish();
 }
 
 void MujocoArm::resetJoints(const Vector7& q) {
+  const std::lock_guard lock(world_.physicsMutex());
   mjData* d = world_.data();
   for (int j = 0; j < 7; ++j) {
     d->qpos[qpos_[j]] = q[j];
@@ -256,6 +338,7 @@ void MujocoArm::resetJoints(const Vector7& q) {
   qdRef_.setZero();
   mode_ = Mode::Idle;
   mj_forward(world_.model(), d);
+  publish();
 }
 
 Vector7 MujocoArm::command(const Vector7& q) {
@@ -317,7 +400,7 @@ Vector7 MujocoArm::command(const Vector7& q) {
 void MujocoArm::control(double dt) {
   const mjModel* m = world_.model();
   mjData* d = world_.data();
-  const Vector7 q = joints(), qd = jointVelocities();
+  const Vector7 q = liveJoints(), qd = liveVelocities();
   // The reference: the commanded speed reached within the acceleration limit (a hard stop at
   // the stop deceleration when faulted), integrated, and held inside the position limits.
   const Vector7 cmd = fault_ == Fault::None ? command(q) : Vector7::Zero();
@@ -381,7 +464,7 @@ void MujocoArm::check() {
       return;
     }
   }
-  const Vector7 err = qRef_ - joints();
+  const Vector7 err = qRef_ - liveJoints();
   if (err.cwiseAbs().maxCoeff() > options_.maxFollowingError)
     latch(Fault::Collision, "the arm is held back (following error over " +
                                 std::to_string(options_.maxFollowingError) + " rad)");

@@ -4,6 +4,7 @@
 // compensation; blocking moves; contact-driven two-finger gripper.
 #pragma once
 
+#include <mutex>
 #include <string>
 
 #include "drivers/clock.h"
@@ -32,7 +33,10 @@ struct ArmOptions {
 class MujocoWorld;
 
 /// The arm of a `MujocoWorld`. Commands are served on the world's clock: non-blocking ones
-/// take effect at the next physics step; blocking ones step the clock until done.
+/// take effect at the next physics step; blocking ones step the clock until done (on the thread
+/// that steps it). Every method may be called from any thread: commands take the world's physics
+/// mutex for their own duration only; state reads (joints, pose, gripper, fault, held object)
+/// copy the snapshot published after each physics step and never wait for the physics.
 class MujocoArm final : public RobotDriver {
  public:
   MujocoArm(MujocoWorld& world, SimClock& clock, const ArmOptions& options);
@@ -52,11 +56,12 @@ class MujocoArm final : public RobotDriver {
   double gripperPosition() override;
   void stop() override;
   void emergencyStop() override;
-  Fault fault() const override { return fault_; }
+  Fault fault() const override;
   void clearFaults() override;
 
   /// Places the arm at `q` at rest (no dynamics), e.g. for a scenario's start.
   void resetJoints(const sim::Gen3Kinematics::Vector7& q);
+  /// The published state (as of the last physics step).
   sim::Gen3Kinematics::Vector7 joints() const;
   sim::Gen3Kinematics::Vector7 jointVelocities() const;
   const sim::Gen3Kinematics& kinematics() const { return kin_; }
@@ -66,17 +71,37 @@ class MujocoArm final : public RobotDriver {
   /// The object both finger pads touch, or empty: what the gripper holds, by contact only.
   std::string heldObject() const;
   /// Why the latched fault happened (empty without one).
-  const std::string& faultReason() const { return faultWhy_; }
+  std::string faultReason() const;
   double now() const { return clock_.now(); }
 
-  /// Called by the world between `mj_step1` and `mj_step2`: sets the actuators.
+  /// Called by the world, holding its physics mutex, between `mj_step1` and `mj_step2`: sets
+  /// the actuators.
   void control(double dt);
-  /// Called by the world after a physics step: latches table collisions and following errors.
+  /// Called by the world, holding its physics mutex, after a physics step: latches table
+  /// collisions and following errors.
   void check();
+  /// Called by the world, holding its physics mutex, after `check`: publishes the state.
+  void publish();
 
  private:
   enum class Mode { Idle, JointVelocity, Twist, PoseTarget, JointTarget };
-  void requireNoFault(const char* command) const;
+  /// What readers see: a copy made after each physics step.
+  struct State {
+    sim::Gen3Kinematics::Vector7 q = sim::Gen3Kinematics::Vector7::Zero();
+    sim::Gen3Kinematics::Vector7 qd = sim::Gen3Kinematics::Vector7::Zero();
+    Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+    double opening = 0;
+    double time = 0;
+    Fault fault = Fault::None;
+    std::string faultWhy;
+    int heldBody = -1;  ///< a body both pads touch, or -1
+  };
+  // The *Locked functions need the world's physics mutex.
+  sim::Gen3Kinematics::Vector7 liveJoints() const;
+  sim::Gen3Kinematics::Vector7 liveVelocities() const;
+  double liveOpening() const;
+  int heldBodyLocked() const;
+  void requireNoFaultLocked(const char* command) const;
   void latch(Fault f, const std::string& why);
   void runBlocking(double timeout, const char* what);
   sim::Gen3Kinematics::Vector7 command(const sim::Gen3Kinematics::Vector7& q);
@@ -106,6 +131,9 @@ class MujocoArm final : public RobotDriver {
   Fault fault_ = Fault::None;
   std::string faultWhy_;
   bool braking_ = false;  ///< after a fault, until the arm stands still
+
+  mutable std::mutex stateMutex_;  ///< guards `state_` only (held for a copy)
+  State state_;
 };
 
 }  // namespace rkg::drivers::mujoco

@@ -114,8 +114,9 @@ Eigen::Isometry3d MujocoCamera::worldFromCamera() const {
 
 void MujocoCamera::record() {
   const long slot = static_cast<long>(std::floor(clock_.now() * options_.fps + 1e-9));
-  if (!snapshots_.empty() && snapshots_.back().slot == slot) return;
   const mjModel* m = world_.model();
+  const std::lock_guard lock(snapshotMutex_);
+  if (!snapshots_.empty() && snapshots_.back().slot == slot) return;
   Snapshot s;
   s.slot = slot;
   s.qpos.assign(world_.data()->qpos, world_.data()->qpos + m->nq);
@@ -130,35 +131,53 @@ bool MujocoCamera::dropped(long slot) const {
 }
 
 Frame MujocoCamera::grab() {
-  if (snapshots_.empty()) record();
+  const std::lock_guard renderLock(renderMutex_);
   const long want =
       static_cast<long>(std::floor((clock_.now() - options_.latency) * options_.fps + 1e-9));
-  // The newest kept slot not after `want` that was not dropped.
-  const Snapshot* pick = nullptr;
-  for (auto it = snapshots_.rbegin(); it != snapshots_.rend(); ++it) {
-    if (it->slot > want) continue;
-    if (dropped(it->slot) && !last_.color.empty()) break;  // lost: the previous frame stays
-    pick = &*it;
-    break;
+  // The newest kept slot not after `want` that was not dropped, copied out so that the physics
+  // can go on recording while this renders.
+  Snapshot pick;
+  bool picked = false;
+  {
+    const std::lock_guard lock(snapshotMutex_);
+    const Snapshot* p = nullptr;
+    for (auto it = snapshots_.rbegin(); it != snapshots_.rend(); ++it) {
+      if (it->slot > want) continue;
+      if (dropped(it->slot) && !last_.color.empty()) break;  // lost: the previous frame stays
+      p = &*it;
+      break;
+    }
+    if (p == nullptr && last_.color.empty() && !snapshots_.empty()) p = &snapshots_.front();
+    if (p != nullptr && (last_.color.empty() || p->slot > lastSlot_)) {
+      pick = *p;
+      picked = true;
+    }
   }
-  if (pick == nullptr) {
-    if (!last_.color.empty()) return last_;
-    pick = &snapshots_.front();
-  }
-  if (pick->slot == lastSlot_ && !last_.color.empty()) return last_;
-  if (pick->slot < lastSlot_) return last_;
-  last_ = render(pick->qpos, pick->slot);
-  last_.timestamp = pick->slot / options_.fps;
-  lastSlot_ = pick->slot;
+  if (!picked) return last_;
+  last_ = render(pick.qpos, pick.slot);
+  last_.timestamp = pick.slot / options_.fps;
+  lastSlot_ = pick.slot;
   return last_;
 }
 
 Frame MujocoCamera::renderNow() {
   const mjModel* m = world_.model();
-  std::vector<double> q(world_.data()->qpos, world_.data()->qpos + m->nq);
+  std::vector<double> q;
+  double t = 0;
+  {
+    const std::lock_guard lock(world_.physicsMutex());
+    q.assign(world_.data()->qpos, world_.data()->qpos + m->nq);
+    t = clock_.now();
+  }
+  const std::lock_guard renderLock(renderMutex_);
   Frame f = render(q, -1);
-  f.timestamp = clock_.now();
+  f.timestamp = t;
   return f;
+}
+
+void MujocoCamera::setIdeal(bool ideal) {
+  const std::lock_guard renderLock(renderMutex_);
+  ideal_ = ideal;
 }
 
 Frame MujocoCamera::render(const std::vector<double>& qpos, long /*slot*/) {

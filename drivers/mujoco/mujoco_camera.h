@@ -6,6 +6,7 @@
 
 #include <deque>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <vector>
 
@@ -45,6 +46,8 @@ struct CameraOptions {
 
 class MujocoWorld;
 
+/// Any thread may grab; grabs are served one at a time (one GL context), and a grab renders
+/// from a copy of the state, so it never holds the physics up.
 class MujocoCamera final : public Camera {
  public:
   /// Throws DriverError(Communication) when no offscreen OpenGL context can be made, or
@@ -64,9 +67,10 @@ class MujocoCamera final : public Camera {
   Eigen::Isometry3d worldFromCamera() const;
   const CameraOptions& options() const { return options_; }
   /// Renders without noise or holes (tests, calibration).
-  void setIdeal(bool ideal) { ideal_ = ideal; }
+  void setIdeal(bool ideal);
 
-  /// Called by the world after each physics step: keeps the state at each frame slot.
+  /// Called by the world after each physics step, holding its physics mutex: keeps the state at
+  /// each frame slot.
   void record();
 
  private:
@@ -75,6 +79,7 @@ class MujocoCamera final : public Camera {
     std::vector<double> qpos;
   };
   struct Gl;
+  /// Needs `renderMutex_`.
   Frame render(const std::vector<double>& qpos, long slot);
   void addNoise(Frame& f);
   bool dropped(long slot) const;
@@ -83,7 +88,9 @@ class MujocoCamera final : public Camera {
   SimClock& clock_;
   CameraOptions options_;
   std::unique_ptr<Gl> gl_;
+  std::mutex snapshotMutex_;  ///< guards `snapshots_` (held for a copy)
   std::deque<Snapshot> snapshots_;
+  std::mutex renderMutex_;  ///< guards the GL side and everything below
   Frame last_;
   long lastSlot_ = -1;
   long sequence_ = 0;

@@ -24,11 +24,11 @@ MujocoWorkcell::~MujocoWorkcell() { world_->clock().removeStepper(stepper_); }
 std::string MujocoWorkcell::heldObject() const { return world_->arm().heldObject(); }
 
 bool MujocoWorkcell::isInside(const std::string& object, const std::string& container) const {
-  return world_->scene().isInside(object, container);
+  return world_->isInside(object, container);
 }
 
 std::string MujocoWorkcell::containerOf(const std::string& object) const {
-  return world_->scene().containerOf(object);
+  return world_->containerOf(object);
 }
 
 std::string unavailableReason() {

@@ -105,10 +105,12 @@ MujocoWorld::~MujocoWorld() {
 }
 
 void MujocoWorld::step(double dt) {
+  const std::lock_guard lock(physics_);
   mj_step1(model_, data_);
   arm_->control(dt);
   mj_step2(model_, data_);
   arm_->check();
+  arm_->publish();
   if (camera_) camera_->record();
 }
 
@@ -118,6 +120,11 @@ MujocoCamera& MujocoWorld::camera() {
 }
 
 Eigen::Isometry3d MujocoWorld::objectPose(const std::string& name) const {
+  const std::lock_guard lock(physics_);
+  return objectPoseLocked(name);
+}
+
+Eigen::Isometry3d MujocoWorld::objectPoseLocked(const std::string& name) const {
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
     if (scene_.objects[i].name != name) continue;
     const int b = objectBodies_[i];
@@ -147,6 +154,24 @@ std::string MujocoWorld::objectOfBody(int body) const {
 }
 
 sim::Scene& MujocoWorld::scene() {
+  const std::lock_guard lock(physics_);
+  updateSceneLocked();
+  return scene_;
+}
+
+bool MujocoWorld::isInside(const std::string& object, const std::string& container) {
+  const std::lock_guard lock(physics_);
+  updateSceneLocked();
+  return scene_.isInside(object, container);
+}
+
+std::string MujocoWorld::containerOf(const std::string& object) {
+  const std::lock_guard lock(physics_);
+  updateSceneLocked();
+  return scene_.containerOf(object);
+}
+
+void MujocoWorld::updateSceneLocked() {
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
     sim::SceneObject& o = scene_.objects[i];
     if (o.fixed) continue;
@@ -155,12 +180,11 @@ sim::Scene& MujocoWorld::scene() {
       o.pose = o.joint->closedPose;
       o.pose.translation() += o.joint->axis * o.joint->position;
     } else {
-      o.pose = objectPose(o.name);
+      o.pose = objectPoseLocked(o.name);
     }
     // Containment is read from the poses (isInside), not from the kinematic bookkeeping.
     o.restingIn.clear();
   }
-  return scene_;
 }
 
 }  // namespace rkg::drivers::mujoco

@@ -33,15 +33,6 @@ bool capPart(std::vector<double>& v, std::size_t from, std::size_t n, double cap
   return true;
 }
 
-/// Marks a blocking move in progress for its duration.
-struct Blocking {
-  explicit Blocking(bool& flag) : flag_(flag) { flag_ = true; }
-  ~Blocking() { flag_ = false; }
-  Blocking(const Blocking&) = delete;
-  Blocking& operator=(const Blocking&) = delete;
-  bool& flag_;
-};
-
 }  // namespace
 
 bool WorkspaceBox::contains(const std::array<double, 3>& p) const {
@@ -115,15 +106,24 @@ void SafetyDriver::latch(Fault f, std::string why) {
   inner_.emergencyStop();
 }
 
-void SafetyDriver::injectFault(Fault f, std::string why) { latch(f, std::move(why)); }
+void SafetyDriver::injectFault(Fault f, std::string why) {
+  const std::lock_guard lock(mutex_);
+  latch(f, std::move(why));
+}
 
 Fault SafetyDriver::fault() const {
+  const std::lock_guard lock(mutex_);
+  return faultLocked();
+}
+
+Fault SafetyDriver::faultLocked() const {
   if (fault_ != Fault::None) return fault_;
   if (estopRequested_) return Fault::EmergencyStop;
   return inner_.fault();
 }
 
 void SafetyDriver::clearFaults() {
+  const std::lock_guard lock(mutex_);
   applyRequests();
   if (estopRequested_) return;  // only requestRelease() releases an emergency stop
   fault_ = Fault::None;
@@ -139,16 +139,19 @@ void SafetyDriver::stopInner() {
 }
 
 void SafetyDriver::stop() {
+  const std::lock_guard lock(mutex_);
   applyRequests();
   stopInner();
 }
 
 void SafetyDriver::emergencyStop() {
   requestEmergencyStop();
+  const std::lock_guard lock(mutex_);
   applyRequests();
 }
 
 void SafetyDriver::sendJointVelocities(std::span<const double> velocities) {
+  const std::lock_guard lock(mutex_);
   require("sendJointVelocities");
   const std::size_t n = static_cast<std::size_t>(dof());
   if (velocities.size() != n)
@@ -182,6 +185,7 @@ void SafetyDriver::sendJointVelocities(std::span<const double> velocities) {
 }
 
 void SafetyDriver::sendTwist(const Twist& twist, ReferenceFrame frame) {
+  const std::lock_guard lock(mutex_);
   require("sendTwist");
   std::vector<double> v{twist.linear[0],  twist.linear[1],  twist.linear[2],
                         twist.angular[0], twist.angular[1], twist.angular[2]};
@@ -286,6 +290,7 @@ void SafetyDriver::noteStopped(double now) {
 }
 
 void SafetyDriver::watch() {
+  const std::lock_guard lock(mutex_);
   applyRequests();
   const double now = clock_.now();
   if (estopApplied_) {
@@ -321,6 +326,7 @@ void SafetyDriver::watch() {
 }
 
 void SafetyDriver::moveToPose(const Pose& target, const MoveOptions& options) {
+  std::unique_lock lock(mutex_);
   require("moveToPose");
   if (!limits_.workspace.contains(target.position)) {
     ++stats_.rejectedMoves;
@@ -336,12 +342,14 @@ void SafetyDriver::moveToPose(const Pose& target, const MoveOptions& options) {
     o.maxAngularSpeed = o.maxAngularSpeed > 0 ? std::min(o.maxAngularSpeed, limits_.maxAngularSpeed)
                                               : limits_.maxAngularSpeed;
   active_ = Active::None;
-  const Blocking blocking(blocking_);
+  // The move steps the clock, whose steps watch() this layer: unlocked meanwhile.
+  lock.unlock();
   try {
     inner_.moveToPose(target, o);
   } catch (const DriverError&) {
     // A stop of the layer's own (joint-limit hit, emergency stop) says why better than the
     // wrapped driver's latch it used to end the move.
+    lock.lock();
     if (fault_ != Fault::None) throw DriverError(fault_, "moveToPose: " + faultWhy_);
     throw;
   }
@@ -349,12 +357,16 @@ void SafetyDriver::moveToPose(const Pose& target, const MoveOptions& options) {
 
 void SafetyDriver::moveRelative(const Pose& delta, ReferenceFrame frame,
                                 const MoveOptions& options) {
-  require("moveRelative");
+  {
+    const std::lock_guard lock(mutex_);
+    require("moveRelative");
+  }
   moveToPose(toPose(relativeTarget(toIsometry(inner_.toolPose()), toIsometry(delta), frame)),
              options);
 }
 
 void SafetyDriver::moveToJoints(std::span<const double> target, const MoveOptions& options) {
+  std::unique_lock lock(mutex_);
   require("moveToJoints");
   for (std::size_t i = 0; i < target.size() && i < limits_.joints.size(); ++i) {
     const JointRange& r = limits_.joints[i];
@@ -368,29 +380,34 @@ void SafetyDriver::moveToJoints(std::span<const double> target, const MoveOption
     }
   }
   active_ = Active::None;
-  const Blocking blocking(blocking_);
+  lock.unlock();
   try {
     inner_.moveToJoints(target, options);
   } catch (const DriverError&) {
+    lock.lock();
     if (fault_ != Fault::None) throw DriverError(fault_, "moveToJoints: " + faultWhy_);
     throw;
   }
 }
 
 void SafetyDriver::setGripper(double position) {
+  std::unique_lock lock(mutex_);
   require("setGripper");
+  lock.unlock();
   try {
     inner_.setGripper(position);
   } catch (const DriverError&) {
+    lock.lock();
     if (fault_ != Fault::None) throw DriverError(fault_, "setGripper: " + faultWhy_);
     throw;
   }
 }
 
 SafetyStatus SafetyDriver::status() const {
+  const std::lock_guard lock(mutex_);
   SafetyStatus s = stats_;
   s.estop = estopRequested_ || estopApplied_;
-  s.fault = fault();
+  s.fault = faultLocked();
   s.faultReason = fault_ != Fault::None ? faultWhy_ : std::string();
   s.moving = active_ != Active::None;
   return s;

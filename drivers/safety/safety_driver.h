@@ -72,8 +72,11 @@ struct SafetyStatus {
 /// Wraps `inner`; every command goes through the envelope, and `watch()` enforces what does not
 /// wait for a command (requested stops, the watchdog, ramps, joint-limit hits). The factory
 /// calls `watch()` on every step of a simulator's clock, or from a monitor thread for a real arm.
-/// Commands and `watch()` must come from one thread; `requestEmergencyStop`, `requestRelease`
-/// and `estopped` may come from any thread.
+/// Every method may be called from any thread: the layer's state is guarded by one mutex, held
+/// for a command or a watch() step but not while a blocking move of the wrapped driver runs
+/// (its clock steps call watch()); reads (jointState, toolPose, gripperPosition) go straight to
+/// the wrapped driver, which must allow them from any thread (the simulators and Kortex do).
+/// `requestEmergencyStop`, `requestRelease` and `estopped` take no lock at all.
 class SafetyDriver final : public RobotDriver {
  public:
   /// `stopImmediately`: a requested stop calls the wrapped driver at once, on the requesting
@@ -116,7 +119,9 @@ class SafetyDriver final : public RobotDriver {
 
  private:
   enum class Active { None, Joints, Twist };
+  // Every private function is called holding `mutex_`.
   void applyRequests();
+  Fault faultLocked() const;
   void require(const char* command);
   void latch(Fault f, std::string why);
   void ramp(double now);
@@ -132,6 +137,7 @@ class SafetyDriver final : public RobotDriver {
   std::atomic<bool> releaseRequested_{false};
   bool estopApplied_ = false;
   std::mutex immediateMutex_;  ///< serialises stops applied from other threads
+  mutable std::mutex mutex_;   ///< guards everything below
 
   Active active_ = Active::None;
   ReferenceFrame frame_ = ReferenceFrame::Tool;
@@ -139,7 +145,6 @@ class SafetyDriver final : public RobotDriver {
   double commandTime_ = 0;             ///< when the active command was last refreshed
   double rampTime_ = 0;                ///< when `sent_` was last updated
   bool expired_ = false;
-  bool blocking_ = false;  ///< a blocking move runs
 
   Fault fault_ = Fault::None;
   std::string faultWhy_;

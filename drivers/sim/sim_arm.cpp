@@ -33,9 +33,38 @@ SimArm::SimArm(SimClock& clock, Scene& scene, const ArmOptions& options)
 
 SimArm::~SimArm() { clock_.removeStepper(stepperId_); }
 
-Eigen::Isometry3d SimArm::toolIsometry() const { return kin_.forward(q_); }
+Eigen::Isometry3d SimArm::toolIsometry() const {
+  const std::lock_guard lock(mutex_);
+  return toolLocked();
+}
+
+Gen3Kinematics::Vector7 SimArm::joints() const {
+  const std::lock_guard lock(mutex_);
+  return q_;
+}
+
+double SimArm::gripperOpening() const {
+  const std::lock_guard lock(mutex_);
+  return openingLocked();
+}
+
+double SimArm::gripperPosition() {
+  const std::lock_guard lock(mutex_);
+  return gripper_;
+}
+
+std::string SimArm::heldObject() const {
+  const std::lock_guard lock(mutex_);
+  return held_;
+}
+
+Fault SimArm::fault() const {
+  const std::lock_guard lock(mutex_);
+  return fault_;
+}
 
 JointState SimArm::jointState() {
+  const std::lock_guard lock(mutex_);
   JointState s;
   s.position.assign(q_.data(), q_.data() + q_.size());
   s.velocity.assign(qdot_.data(), qdot_.data() + qdot_.size());
@@ -59,6 +88,7 @@ void SimArm::latch(Fault f, const std::string& why) {
 }
 
 void SimArm::sendJointVelocities(std::span<const double> v) {
+  const std::lock_guard lock(mutex_);
   requireNoFault("sendJointVelocities");
   if (static_cast<int>(v.size()) != dof())
     throw DriverError(Fault::InvalidCommand, "sendJointVelocities: expected 7 speeds");
@@ -71,6 +101,7 @@ void SimArm::sendJointVelocities(std::span<const double> v) {
 }
 
 void SimArm::sendTwist(const Twist& twist, ReferenceFrame frame) {
+  const std::lock_guard lock(mutex_);
   requireNoFault("sendTwist");
   Eigen::Matrix<double, 6, 1> v = toVector(twist);
   if (!v.allFinite()) throw DriverError(Fault::InvalidCommand, "non-finite twist");
@@ -79,13 +110,15 @@ void SimArm::sendTwist(const Twist& twist, ReferenceFrame frame) {
   mode_ = Mode::Twist;
 }
 
-void SimArm::runBlocking(double timeout, const char* what) {
+void SimArm::runBlocking(std::unique_lock<std::mutex>& lock, double timeout, const char* what) {
   const double limit = clock_.now() + (timeout > 0 ? timeout : options_.moveTimeout);
   targetReached_ = false;
   bestError_ = 1e9;
   bestErrorTime_ = clock_.now();
   while (true) {
+    lock.unlock();
     clock_.step();
+    lock.lock();
     requireNoFault(what);
     if (targetReached_ && qdot_.cwiseAbs().maxCoeff() < kSettledSpeed) break;
     if (clock_.now() > limit) {
@@ -101,6 +134,7 @@ void SimArm::runBlocking(double timeout, const char* what) {
 }
 
 void SimArm::moveToPose(const Pose& target, const MoveOptions& o) {
+  std::unique_lock lock(mutex_);
   requireNoFault("moveToPose");
   poseTarget_ = toIsometry(target);
   if (!poseTarget_.matrix().allFinite())
@@ -111,15 +145,21 @@ void SimArm::moveToPose(const Pose& target, const MoveOptions& o) {
                                       : options_.maxAngularSpeed;
   tolerance_ = o.positionTolerance > 0 ? o.positionTolerance : 3e-4;
   mode_ = Mode::PoseTarget;
-  runBlocking(o.timeout, "moveToPose");
+  runBlocking(lock, o.timeout, "moveToPose");
 }
 
 void SimArm::moveRelative(const Pose& delta, ReferenceFrame frame, const MoveOptions& o) {
-  requireNoFault("moveRelative");
-  moveToPose(toPose(relativeTarget(toolIsometry(), toIsometry(delta), frame)), o);
+  Eigen::Isometry3d tool;
+  {
+    const std::lock_guard lock(mutex_);
+    requireNoFault("moveRelative");
+    tool = toolLocked();
+  }
+  moveToPose(toPose(relativeTarget(tool, toIsometry(delta), frame)), o);
 }
 
 void SimArm::moveToJoints(std::span<const double> target, const MoveOptions& o) {
+  std::unique_lock lock(mutex_);
   requireNoFault("moveToJoints");
   if (static_cast<int>(target.size()) != dof())
     throw DriverError(Fault::InvalidCommand, "moveToJoints: expected 7 angles");
@@ -128,38 +168,47 @@ void SimArm::moveToJoints(std::span<const double> target, const MoveOptions& o) 
     throw DriverError(Fault::InvalidCommand, "moveToJoints: target outside the joint limits");
   tolerance_ = o.positionTolerance > 0 ? o.positionTolerance : 1e-3;
   mode_ = Mode::JointTarget;
-  runBlocking(o.timeout, "moveToJoints");
+  runBlocking(lock, o.timeout, "moveToJoints");
 }
 
 void SimArm::setGripper(double position) {
+  std::unique_lock lock(mutex_);
   requireNoFault("setGripper");
   if (!std::isfinite(position)) throw DriverError(Fault::InvalidCommand, "non-finite gripper");
   gripperTarget_ = std::clamp(position, 0.0, 1.0);
   gripperMoving_ = true;
-  closeStartOpening_ = gripperOpening();
+  closeStartOpening_ = openingLocked();
   const double limit = clock_.now() + 3.0;
   while (gripperMoving_) {
+    lock.unlock();
     clock_.step();
+    lock.lock();
     requireNoFault("setGripper");
     if (clock_.now() > limit) throw DriverError(Fault::Timeout, "setGripper: fingers stuck");
   }
 }
 
 void SimArm::stop() {
+  const std::lock_guard lock(mutex_);
   mode_ = Mode::Idle;
   jointCommand_.setZero();
   twistCommand_.setZero();
 }
 
-void SimArm::emergencyStop() { latch(Fault::EmergencyStop, "emergency stop"); }
+void SimArm::emergencyStop() {
+  const std::lock_guard lock(mutex_);
+  latch(Fault::EmergencyStop, "emergency stop");
+}
 
 void SimArm::clearFaults() {
+  const std::lock_guard lock(mutex_);
   fault_ = Fault::None;
   faultWhy_.clear();
   mode_ = Mode::Idle;
 }
 
 void SimArm::resetJoints(const Gen3Kinematics::Vector7& q) {
+  const std::lock_guard lock(mutex_);
   q_ = q;
   qdot_.setZero();
   mode_ = Mode::Idle;
@@ -167,6 +216,7 @@ void SimArm::resetJoints(const Gen3Kinematics::Vector7& q) {
 }
 
 void SimArm::step(double dt) {
+  const std::lock_guard lock(mutex_);
   if (fault_ != Fault::None) {
     qdot_.setZero();
     return;
@@ -181,7 +231,7 @@ void SimArm::step(double dt) {
     case Mode::Twist: {
       Eigen::Matrix<double, 6, 1> v = twistCommand_;
       if (twistFrame_ == ReferenceFrame::Tool) {
-        const Eigen::Matrix3d r = toolIsometry().linear();
+        const Eigen::Matrix3d r = toolLocked().linear();
         v.head<3>() = r * twistCommand_.head<3>();
         v.tail<3>() = r * twistCommand_.tail<3>();
       }
@@ -189,7 +239,7 @@ void SimArm::step(double dt) {
       break;
     }
     case Mode::PoseTarget: {
-      const Eigen::Matrix<double, 6, 1> e = poseError(toolIsometry(), poseTarget_);
+      const Eigen::Matrix<double, 6, 1> e = poseError(toolLocked(), poseTarget_);
       const double ep = e.head<3>().norm(), er = e.tail<3>().norm();
       const double score = ep + 0.1 * er;
       if (score < bestError_ - 1e-5) {
@@ -240,8 +290,8 @@ void SimArm::step(double dt) {
 }
 
 void SimArm::checkCollision() {
-  const Eigen::Isometry3d tool = toolIsometry();
-  const double half = gripperOpening() / 2 + gripperGeometry_.fingerThickness;
+  const Eigen::Isometry3d tool = toolLocked();
+  const double half = openingLocked() / 2 + gripperGeometry_.fingerThickness;
   for (double x : {-half, half})
     for (double y : {-gripperGeometry_.padHalfWidth, gripperGeometry_.padHalfWidth}) {
       const Eigen::Vector3d tip = tool * Eigen::Vector3d(x, y, gripperGeometry_.padHalfLength);
@@ -265,7 +315,7 @@ void SimArm::stepGripper(double dt) {
     next = gripperTarget_;
     arrived = true;
   }
-  const Eigen::Isometry3d tool = toolIsometry();
+  const Eigen::Isometry3d tool = toolLocked();
   if (dir > 0 && held_.empty()) {
     const double openingNow = closeStartOpening_;
     const double openingNext = gripperGeometry_.opening(next);
@@ -304,7 +354,7 @@ void SimArm::stepGripper(double dt) {
 void SimArm::carryHeld() {
   if (held_.empty()) return;
   SceneObject& o = scene_.at(held_);
-  const Eigen::Isometry3d tool = toolIsometry();
+  const Eigen::Isometry3d tool = toolLocked();
   if (o.joint) {
     const Eigen::Vector3d moved = tool.translation() - graspToolStart_;
     const double along = o.joint->axis.dot(moved);

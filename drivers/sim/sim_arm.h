@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "drivers/clock.h"
@@ -23,6 +24,11 @@ struct ArmOptions {
   double tableClearance = 0.0;   ///< a pad tip below this height (m) is a collision
 };
 
+/// Thread safety: one thread steps the clock; any thread may call any method. The arm's state
+/// and the scene it moves are guarded by `stateMutex()`, held for one step or command (never
+/// while a blocking move waits for the clock) and by the camera while it renders.
+class SimCamera;
+
 class SimArm final : public RobotDriver {
  public:
   /// Registers itself on `clock`; `scene` must outlive the arm.
@@ -41,26 +47,32 @@ class SimArm final : public RobotDriver {
                     const MoveOptions& options = {}) override;
   void moveToJoints(std::span<const double> target, const MoveOptions& options = {}) override;
   void setGripper(double position) override;
-  double gripperPosition() override { return gripper_; }
+  double gripperPosition() override;
   void stop() override;
   void emergencyStop() override;
-  Fault fault() const override { return fault_; }
+  Fault fault() const override;
   void clearFaults() override;
 
   /// Places the arm at `q` at rest (no integration), e.g. for a scenario's start.
   void resetJoints(const Gen3Kinematics::Vector7& q);
-  const Gen3Kinematics::Vector7& joints() const { return q_; }
+  Gen3Kinematics::Vector7 joints() const;
   const Gen3Kinematics& kinematics() const { return kin_; }
   const GripperGeometry& gripper() const { return gripperGeometry_; }
   Eigen::Isometry3d toolIsometry() const;
-  double gripperOpening() const { return gripperGeometry_.opening(gripper_); }
+  double gripperOpening() const;
   /// The object held by the fingers, or empty.
-  const std::string& heldObject() const { return held_; }
+  std::string heldObject() const;
+  /// Guards the arm's state and the scene's poses (the camera holds it while it renders).
+  std::mutex& stateMutex() const { return mutex_; }
   /// Virtual seconds spent moving so far.
   double now() const { return clock_.now(); }
 
  private:
+  friend class SimCamera;  // renders holding `mutex_`
   enum class Mode { Idle, JointVelocity, Twist, PoseTarget, JointTarget };
+  // Everything below is called holding `mutex_`.
+  Eigen::Isometry3d toolLocked() const { return kin_.forward(q_); }
+  double openingLocked() const { return gripperGeometry_.opening(gripper_); }
   void step(double dt);
   void stepGripper(double dt);
   void carryHeld();
@@ -68,8 +80,9 @@ class SimArm final : public RobotDriver {
   void requireNoFault(const char* command) const;
   void latch(Fault f, const std::string& why);
   /// Steps the clock until the current blocking target is reached; throws on fault/time-out.
-  void runBlocking(double timeout, const char* what);
+  void runBlocking(std::unique_lock<std::mutex>& lock, double timeout, const char* what);
 
+  mutable std::mutex mutex_;
   SimClock& clock_;
   Scene& scene_;
   ArmOptions options_;

@@ -25,18 +25,27 @@ Eigen::Isometry3d SimCamera::worldFromCamera() const {
 }
 
 Frame SimCamera::renderNow() {
-  const Mesh gripper = arm_.gripper().mesh(arm_.gripperOpening());
-  const std::vector<Renderer::Extra> extras{{&gripper, arm_.toolIsometry()}};
+  const std::lock_guard lock(mutex_);
+  return renderLocked();
+}
+
+Frame SimCamera::renderLocked() {
+  // The scene and the arm hold still while they are drawn.
+  const std::lock_guard state(arm_.stateMutex());
+  const Eigen::Isometry3d tool = arm_.toolLocked();
+  const Mesh gripper = arm_.gripper().mesh(arm_.openingLocked());
+  const std::vector<Renderer::Extra> extras{{&gripper, tool}};
   Frame f;
-  renderer_.render(scene_, extras, worldFromCamera(), ++sequence_, f);
+  renderer_.render(scene_, extras, tool * options_.mount, ++sequence_, f);
   f.timestamp = clock_.now();
   return f;
 }
 
 Frame SimCamera::grab() {
+  const std::lock_guard lock(mutex_);
   const long slot = static_cast<long>(std::floor(clock_.now() * options_.fps + 1e-9));
   if (slot != lastSlot_ || last_.color.empty()) {
-    last_ = renderNow();
+    last_ = renderLocked();
     last_.timestamp = slot / options_.fps;
     lastSlot_ = slot;
   }

@@ -2,6 +2,8 @@
 // The simulated eye-in-hand camera: a RealSense-D405-like pinhole on the Gen3 bracelet.
 #pragma once
 
+#include <mutex>
+
 #include "drivers/camera.h"
 #include "drivers/sim/renderer.h"
 #include "drivers/sim/sim_arm.h"
@@ -19,6 +21,7 @@ struct CameraOptions {
   static Eigen::Isometry3d defaultMount();
 };
 
+/// Any thread may grab (renders are serialised; each holds the arm's state mutex).
 class SimCamera final : public Camera {
  public:
   SimCamera(SimClock& clock, const Scene& scene, const SimArm& arm,
@@ -32,11 +35,14 @@ class SimCamera final : public Camera {
   const CameraOptions& options() const { return options_; }
 
  private:
+  Frame renderLocked();
+
   SimClock& clock_;
   const Scene& scene_;
   const SimArm& arm_;
   CameraOptions options_;
   Renderer renderer_;
+  std::mutex mutex_;  ///< one render at a time; guards what follows
   Frame last_;
   long lastSlot_ = -1;
   long sequence_ = 0;

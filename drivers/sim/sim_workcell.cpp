@@ -19,10 +19,12 @@ KinematicWorkcell::~KinematicWorkcell() { world_->clock().removeStepper(stepper_
 std::string KinematicWorkcell::heldObject() const { return world_->arm().heldObject(); }
 
 bool KinematicWorkcell::isInside(const std::string& object, const std::string& container) const {
+  const std::lock_guard lock(world_->arm().stateMutex());  // the arm moves the scene
   return world_->scene().isInside(object, container);
 }
 
 std::string KinematicWorkcell::containerOf(const std::string& object) const {
+  const std::lock_guard lock(world_->arm().stateMutex());
   return world_->scene().containerOf(object);
 }
 

@@ -2,6 +2,7 @@
 # Driver tests: kinematics against Kinova's figures, the simulator's arm, gripper, scene, camera.
 add_executable(rkg_drivers_tests
   clock_test.cpp
+  concurrency_test.cpp
   gen3_kinematics_test.cpp
   scene_test.cpp
   sim_arm_test.cpp

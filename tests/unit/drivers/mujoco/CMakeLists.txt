@@ -4,6 +4,7 @@
 add_executable(rkg_drivers_mujoco_tests
   arm_test.cpp
   camera_test.cpp
+  concurrency_test.cpp
   model_test.cpp
   workcell_test.cpp
 )
