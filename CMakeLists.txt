@@ -17,8 +17,9 @@ option(RKG_BUILD_TESTS "Build the test suite" ON)
 option(RKG_WITH_KORTEX "Build the real Kinova Kortex driver (needs the Kortex SDK)" OFF)
 set(RKG_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 option(RKG_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see tests/fuzz/README.md)" OFF)
-# For partial builds while a module is being written: e.g. -DRKG_ONLY="storage;server".
-set(RKG_ONLY "" CACHE STRING "Build only these module folders (empty: all)")
+# Partial builds: -DRKG_ONLY="server" builds a SPARQL-only rkgd and rkg (no executor, drivers
+# or robot routes); the modules a listed one needs are added (see the closure below).
+set(RKG_ONLY "" CACHE STRING "Build only these module folders and what they need (empty: all)")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -57,6 +58,22 @@ find_package(Threads REQUIRED)
 
 # Headers are included as "module/header.h" from the repository root.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+
+# What each module needs; the server's executor is optional (absent: no /tasks, /robot).
+set(RKG_NEEDS_query storage)
+set(RKG_NEEDS_executor storage query drivers)
+set(RKG_NEEDS_server storage query)
+if(RKG_ONLY)
+  set(_rkg_only ${RKG_ONLY})
+  foreach(_pass 1 2 3)
+    foreach(module IN LISTS _rkg_only)
+      list(APPEND _rkg_only ${RKG_NEEDS_${module}})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES _rkg_only)
+  set(RKG_ONLY ${_rkg_only})
+  message(STATUS "rkg: partial build of ${RKG_ONLY}")
+endif()
 
 # Modules in dependency order; a module folder joins the build once it has a CMakeLists.txt.
 foreach(module storage query drivers executor server)
