@@ -178,6 +178,12 @@ namespace {
 struct KbFacts {
   std::vector<std::string> labels;
   std::set<std::string> concepts;
+  /// Concepts of the object an experience grasps (its context's first mention): the only
+  /// ones a context's first mention is matched to (an experience that moved a pen into a
+  /// box does not say how to grasp a box).
+  std::set<std::string> grasped;
+  /// Concepts of the other objects (destinations): the ones a later mention is matched to.
+  std::set<std::string> placed;
   std::map<std::string, std::set<std::string>> cooccurring;
   std::map<std::string, int> experienceCount;
 };
@@ -264,9 +270,10 @@ Specification Specifier::specify(const storage::Snapshot& snapshot,
   KbFacts facts;
   {
     const auto t = select(snapshot, detail::prefixes(config_) +
-                                        "SELECT ?task ?olabel ?same WHERE { GRAPH ?g { ?task a "
-                                        "kgs:Task ; kgs:usesObject ?o . ?o rdfs:label ?olabel "
-                                        "OPTIONAL { ?o owl:sameAs ?same } } " +
+                                        "SELECT ?task ?olabel ?same ?cl WHERE { GRAPH ?g { "
+                                        "?task a kgs:Task ; kgs:usesObject ?o . ?o rdfs:label "
+                                        "?olabel OPTIONAL { ?o owl:sameAs ?same } OPTIONAL { "
+                                        "?task kgs:hasContext/rdfs:label ?cl } } " +
                                         detail::kbFilter(config_) + " }");
     std::map<std::string, std::set<std::string>> conceptsOf;
     std::set<std::string> labels;
@@ -275,6 +282,15 @@ Specification Specifier::specify(const storage::Snapshot& snapshot,
       if (const std::string* s = cell(t, r, "same")) conceptsOf[*cell(t, r, "task")].insert(*s);
     }
     facts.labels.assign(labels.begin(), labels.end());
+    for (const auto& r : t.rows) {
+      const std::string* s = cell(t, r, "same");
+      const std::string* cl = cell(t, r, "cl");
+      if (s == nullptr || cl == nullptr) continue;
+      const ParsedContext pc = parseContext(*cl, facts.labels);
+      const std::string label = lowerCase(*cell(t, r, "olabel"));
+      for (std::size_t k = 0; k < pc.mentions.size(); ++k)
+        if (pc.mentions[k] == label) (k == 0 ? facts.grasped : facts.placed).insert(*s);
+    }
     for (const auto& [task, cs] : conceptsOf)
       for (const std::string& c : cs) {
         facts.concepts.insert(c);
@@ -332,15 +348,18 @@ Specification Specifier::specify(const storage::Snapshot& snapshot,
 
   if (useTaxonomy) {
     std::vector<std::string> resolved;
-    for (const std::string& m : spec.parsed.mentions) {
-      // A label or synonym of a concept experiences use; else WordNet's hypernyms; else the
-      // DBpedia slice's categories.
+    for (std::size_t i = 0; i < spec.parsed.mentions.size(); ++i) {
+      const std::string& m = spec.parsed.mentions[i];
+      // A label or synonym of a concept experiences use in the same role (the first mention:
+      // one they grasp; a later one: one they place something in or on);
+      // else WordNet's hypernyms; else the DBpedia slice's categories.
+      const std::set<std::string>& role = i == 0 ? facts.grasped : facts.placed;
+      const std::set<std::string>& known = role.empty() ? facts.concepts : role;
       ConceptMatch c;
       const std::string heard = taxonomy.lookUp(m).first;
-      if (wordnet && (heard.empty() || facts.concepts.count(heard) == 0)) c = wordnet->climb(m);
+      if (wordnet && (heard.empty() || known.count(heard) == 0)) c = wordnet->climb(m, &known);
       if (c.matched.empty())
-        c = taxonomy.canonicalize(m, facts.concepts, facts.cooccurring, facts.experienceCount,
-                                  resolved);
+        c = taxonomy.canonicalize(m, known, facts.cooccurring, facts.experienceCount, resolved);
       if (!c.matched.empty()) resolved.push_back(c.matched);
       spec.concepts.push_back(std::move(c));
     }

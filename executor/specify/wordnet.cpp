@@ -3,6 +3,7 @@
 #include "executor/specify/wordnet.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -144,10 +145,63 @@ std::string convertWordNetNouns(const std::string& dataNounPath, WordNetStats* s
   return out;
 }
 
+std::string convertWordNetSenses(const std::string& indexNounPath, WordNetStats* stats) {
+  std::ifstream in(indexNounPath, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + indexNounPath);
+  std::string out;
+  const std::string rdf = "http://www.w3.org/1999/02/22-rdf-syntax-ns#";
+  std::string line;
+  std::size_t lineNo = 0, polysemous = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (line.empty() || line[0] == ' ') continue;
+    std::istringstream f(line);
+    std::string lemma, pos;
+    std::size_t senses = 0, pointers = 0;
+    f >> lemma >> pos >> senses >> pointers;
+    if (!f || pos != "n")
+      throw std::runtime_error(indexNounPath + ":" + std::to_string(lineNo) +
+                               ": not a WordNet index line");
+    if (senses < 2) continue;
+    std::string skip;
+    for (std::size_t k = 0; k < pointers + 2; ++k) f >> skip;  // pointer symbols, counts
+    std::string subject = "<" + std::string(kWordNetNamespace) + "w/";
+    static const char* hex = "0123456789ABCDEF";
+    for (unsigned char c : lemma) {
+      if (std::isalnum(c) || c == '_' || c == '-' || c == '.') {
+        subject += static_cast<char>(c);
+      } else {
+        subject += '%';
+        subject += hex[c >> 4];
+        subject += hex[c & 15];
+      }
+    }
+    subject += "> ";
+    out += subject + "<" + rdf + "type> <" + rdf + "Seq> .\n";
+    out += subject + "<http://www.w3.org/2000/01/rdf-schema#label> ";
+    appendLiteral(out, lemmaText(lemma));
+    out += " .\n";
+    for (std::size_t k = 1; k <= senses; ++k) {
+      std::string offset;
+      f >> offset;
+      if (!f) break;
+      out += subject + "<" + rdf + "_" + std::to_string(k) + "> <" + synsetIri(offset) + "> .\n";
+    }
+    ++polysemous;
+  }
+  if (stats != nullptr) stats->polysemous = polysemous;
+  return out;
+}
+
 WordNetStats loadWordNet(storage::QuadStore& store, const std::string& dir,
                          const std::string& graph) {
   WordNetStats s;
   const std::string text = convertWordNetNouns(dir + "/data.noun", &s);
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::string senses = std::filesystem::exists(dir + "/index.noun")
+                                 ? convertWordNetSenses(dir + "/index.noun", &s)
+                                 : std::string();
+  s.parseMs += msSince(t1);
   const auto t0 = std::chrono::steady_clock::now();
   auto txn = store.write();
   const storage::TermId g = txn.intern(storage::Term::iri(graph));
@@ -157,6 +211,7 @@ WordNetStats loadWordNet(storage::QuadStore& store, const std::string& dir,
   o.syntax = storage::RdfSyntax::NTriples;
   o.graph = storage::Term::iri(graph);
   loader.loadString(text, o);
+  if (!senses.empty()) loader.loadString(senses, o);
   loader.loadString(
       "<" + graph + "> <http://purl.org/dc/terms/source> \"WordNet 3.0 data.noun\" .\n", o);
   s.quads = loader.finish().statements;
@@ -206,14 +261,32 @@ WordNetClimber::WordNetClimber(Select select, std::string graph,
   for (const auto& entry : mapped_) mappedAncestors_[entry.first] = ancestors({entry.first}, 20);
 }
 
-std::vector<std::string> WordNetClimber::synsetsOf(const std::vector<std::string>& forms) const {
+std::vector<std::pair<std::string, int>> WordNetClimber::synsetsOf(
+    const std::vector<std::string>& forms) const {
   std::string values;
   for (const std::string& f : forms) values += " " + detail::stringLiteral(f) + "@en";
-  const auto t = select_("SELECT DISTINCT ?s WHERE { VALUES ?l {" + values + " } GRAPH " +
-                         detail::iriRef(graph_) + " { ?s " + skos("prefLabel") + "|" +
-                         skos("altLabel") + " ?l } } ORDER BY ?s");
-  std::vector<std::string> out;
-  for (const auto& r : t.rows) out.push_back(cellOf(t, r, "s"));
+  const std::string g = detail::iriRef(graph_);
+  const auto t =
+      select_("SELECT DISTINCT ?s WHERE { VALUES ?l {" + values + " } GRAPH " + g + " { ?s " +
+              skos("prefLabel") + "|" + skos("altLabel") + " ?l } } ORDER BY ?s");
+  // The sense order of a lemma with several senses (index.noun): rdf:_1 is the most frequent.
+  const auto ranks = select_(
+      "SELECT ?p ?s WHERE { VALUES ?l {" + values + " } GRAPH " + g +
+      " { ?w <http://www.w3.org/2000/01/rdf-schema#label> ?l ; ?p ?s FILTER(STRSTARTS(STR(?p), "
+      "\"http://www.w3.org/1999/02/22-rdf-syntax-ns#_\")) } }");
+  std::map<std::string, int> rank;
+  for (const auto& r : ranks.rows) {
+    const std::string& p = cellOf(ranks, r, "p");
+    const int k = std::atoi(p.c_str() + p.rfind('_') + 1);
+    auto [it, fresh] = rank.emplace(cellOf(ranks, r, "s"), k);
+    if (!fresh) it->second = std::min(it->second, k);
+  }
+  std::vector<std::pair<std::string, int>> out;
+  for (const auto& r : t.rows) {
+    const std::string& s = cellOf(t, r, "s");
+    const auto it = rank.find(s);
+    out.emplace_back(s, it == rank.end() ? 1 : it->second);
+  }
   return out;
 }
 
@@ -261,7 +334,8 @@ std::string WordNetClimber::label(const std::string& synset) const {
   return l;
 }
 
-ConceptMatch WordNetClimber::climb(std::string_view mention, int maxDepth) const {
+ConceptMatch WordNetClimber::climb(std::string_view mention, const std::set<std::string>* allowed,
+                                   int maxDepth) const {
   ConceptMatch out;
   out.mention = std::string(mention);
   out.via = "none";
@@ -271,7 +345,7 @@ ConceptMatch WordNetClimber::climb(std::string_view mention, int maxDepth) const
     std::istringstream in{lowerCase(mention)};
     for (std::string w; in >> w;) words.push_back(w);
   }
-  std::vector<std::string> senses;
+  std::vector<std::pair<std::string, int>> senses;  // synset, sense rank
   for (std::size_t from = 0; from < words.size() && senses.empty(); ++from) {
     std::string prefix;
     for (std::size_t k = from; k + 1 < words.size(); ++k) prefix += words[k] + " ";
@@ -281,23 +355,42 @@ ConceptMatch WordNetClimber::climb(std::string_view mention, int maxDepth) const
   }
   if (senses.empty()) return out;
 
+  // The cost of a sense: links up to the common ancestor, links down from it, and its rank
+  // among the lemma's senses less one (the hammer that strikes is the hand tool, sense 2,
+  // rather than a gunlock's, sense 1, when that needs two links more); ties: the more
+  // frequent sense, then fewer links up.
   struct Best {
-    int up = 1 << 20, down = 1 << 20;
+    int cost = 1 << 20, rank = 1 << 20, up = 1 << 20, down = 1 << 20;
     std::string sense, common, mapped;
   } best;
-  for (const std::string& sense : senses) {
+  for (const auto& [sense, rank] : senses) {
     const auto mine = ancestors({sense}, maxDepth);
     for (const auto& [synset, theirs] : mappedAncestors_) {
+      if (allowed != nullptr && allowed->count(mapped_.at(synset)) == 0) continue;
       for (const auto& [node, reach] : mine) {
         const auto t = theirs.find(node);
         if (t == theirs.end()) continue;
-        const int up = reach.depth, down = t->second.depth;
-        if (up < best.up || (up == best.up && down < best.down))
-          best = {up, down, sense, node, synset};
+        const int up = reach.depth, down = t->second.depth, cost = up + down + rank - 1;
+        if (std::tie(cost, rank, up, down) < std::tie(best.cost, best.rank, best.up, best.down))
+          best = {cost, rank, up, down, sense, node, synset};
       }
     }
   }
   if (best.mapped.empty()) return out;
+  // How similar the two are (Wu-Palmer): a common ancestor near the root is no match.
+  const std::string entity = std::string(kWordNetNamespace) + "n00001740";
+  auto depth = [&](const std::string& synset) {
+    const auto a = ancestors({synset}, 40);
+    const auto it = a.find(entity);
+    return it == a.end() ? 1 : it->second.depth + 1;
+  };
+  const double similarity = 2.0 * depth(best.common) / (depth(best.sense) + depth(best.mapped));
+  if (similarity < minSimilarity_) {
+    out.route = "nearest: " + label(best.sense) + " > ... " + label(best.common) + " ... < " +
+                label(best.mapped) + ", similarity " + std::to_string(similarity).substr(0, 4) +
+                " below " + std::to_string(minSimilarity_).substr(0, 4);
+    return out;
+  }
   out.heard = best.sense;
   out.matched = mapped_.at(best.mapped);
   out.via = "wordnet";
@@ -325,7 +418,8 @@ ConceptMatch WordNetClimber::climb(std::string_view mention, int maxDepth) const
     out.route += (k == 0 ? "" : " > ") + label(upChain[k]);
   for (const std::string& n : downChain) out.route += " < " + label(n);
   const std::size_t cut = out.matched.find_last_of("#/");
-  out.route += " (" + out.matched.substr(cut == std::string::npos ? 0 : cut + 1) + ")";
+  out.route += " (" + out.matched.substr(cut == std::string::npos ? 0 : cut + 1) + "; similarity " +
+               std::to_string(similarity).substr(0, 4) + ")";
   return out;
 }
 

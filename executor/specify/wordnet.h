@@ -9,6 +9,8 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "executor/specify/taxonomy.h"
@@ -26,13 +28,14 @@ std::string defaultWordNetDir();
 
 /// What a conversion read and wrote.
 struct WordNetStats {
-  std::size_t synsets = 0;    ///< noun synsets (skos:Concept)
-  std::size_t lemmas = 0;     ///< skos:prefLabel + skos:altLabel
-  std::size_t hypernyms = 0;  ///< skos:broader (hypernym and instance hypernym pointers)
-  std::size_t hyponyms = 0;   ///< skos:narrower (hyponym and instance hyponym pointers)
-  std::size_t quads = 0;      ///< statements loaded
-  double parseMs = 0;         ///< reading data.noun and writing N-Triples
-  double loadMs = 0;          ///< the bulk load and commit
+  std::size_t synsets = 0;     ///< noun synsets (skos:Concept)
+  std::size_t lemmas = 0;      ///< skos:prefLabel + skos:altLabel
+  std::size_t hypernyms = 0;   ///< skos:broader (hypernym and instance hypernym pointers)
+  std::size_t hyponyms = 0;    ///< skos:narrower (hyponym and instance hyponym pointers)
+  std::size_t polysemous = 0;  ///< lemmas with more than one noun sense (index.noun)
+  std::size_t quads = 0;       ///< statements loaded
+  double parseMs = 0;          ///< reading data.noun and writing N-Triples
+  double loadMs = 0;           ///< the bulk load and commit
 };
 
 /// Converts WordNet's data.noun (the database file, read directly) to N-Triples: per synset
@@ -41,6 +44,11 @@ struct WordNetStats {
 /// pointers (instance ones included), all literals `@en`, lemmas with spaces for underscores.
 /// Throws std::runtime_error when the file cannot be read or a line is malformed.
 std::string convertWordNetNouns(const std::string& dataNounPath, WordNetStats* stats = nullptr);
+
+/// Converts index.noun's sense order of each lemma with more than one noun sense to
+/// N-Triples: `<kWordNetNamespace>w/<lemma> a rdf:Seq ; rdfs:label "lemma"@en ; rdf:_1 <most
+/// frequent sense> ; rdf:_2 ...` (a lemma with one sense has none: its sense is its synset).
+std::string convertWordNetSenses(const std::string& indexNounPath, WordNetStats* stats = nullptr);
 
 /// Loads the converted nouns of `dir` into `graph` in one write transaction (the graph is
 /// replaced). Also writes `<graph> dct:source "WordNet 3.0 data.noun"`.
@@ -69,12 +77,20 @@ class WordNetClimber {
   bool isNoun(std::string_view phrase) const;
 
   /// Maps `mention` to a knowledge-base concept: the synsets of its longest suffix that is a
-  /// noun (all senses), each climbed by hypernyms to the common ancestor with a mapped synset
-  /// that is fewest links up, then fewest links down to the mapped synset. `via` is "wordnet",
+  /// noun (all senses), each climbed by hypernyms to a common ancestor with a mapped synset;
+  /// the least cost wins: links up + links down + the sense's rank - 1. `via` is "wordnet",
   /// `heard` the sense used, `path` the skos:broader triples from `heard` up and down to the
   /// mapped synset, `route` the same as labels ("tangerine > mandarin > ... < apple").
-  /// `via` is "none" when no sense reaches a mapped synset within `maxDepth` links up.
-  ConceptMatch climb(std::string_view mention, int maxDepth = 20) const;
+  /// `via` is "none" when no sense reaches a mapped synset within `maxDepth` links up, or when
+  /// the best one is less similar than `minSimilarity` (Wu-Palmer: 2 depth(common) /
+  /// (depth(heard) + depth(mapped)), depths counted from `entity` as 1): "flamingo" and
+  /// "apple" meet only at "whole, unit" and are no match.
+  /// `allowed`: when set, only mapped synsets of these concepts are targets (the grasped
+  /// object of a context climbs only to concepts some experience grasped).
+  ConceptMatch climb(std::string_view mention, const std::set<std::string>* allowed = nullptr,
+                     int maxDepth = 20) const;
+  /// The Wu-Palmer similarity threshold of climb() (default 0.5).
+  void setMinSimilarity(double s) { minSimilarity_ = s; }
 
  private:
   /// synset -> links up from the start, and the hypernym it was reached from.
@@ -83,10 +99,12 @@ class WordNetClimber {
     std::string from;
   };
   std::map<std::string, Reach> ancestors(const std::vector<std::string>& start, int maxDepth) const;
-  std::vector<std::string> synsetsOf(const std::vector<std::string>& forms) const;
+  /// The synsets with one of `forms` as a lemma, each with its sense rank for that lemma.
+  std::vector<std::pair<std::string, int>> synsetsOf(const std::vector<std::string>& forms) const;
   std::string label(const std::string& synset) const;
 
   Select select_;
+  double minSimilarity_ = 0.5;
   std::string graph_;
   std::map<std::string, std::string> mapped_;
   std::map<std::string, std::map<std::string, Reach>> mappedAncestors_;  // per mapped synset

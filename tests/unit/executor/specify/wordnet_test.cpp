@@ -123,7 +123,8 @@ TEST(WordNetConvert, ClimbOnMiniLexicon) {
   EXPECT_EQ(m.path[0], (TaxonomyStep{kWn + "n00000005", broader, kWn + "n00000004"}));
   EXPECT_EQ(m.path[1], (TaxonomyStep{kWn + "n00000004", broader, kWn + "n00000002"}));
   EXPECT_EQ(m.path[2], (TaxonomyStep{kWn + "n00000003", broader, kWn + "n00000002"}));
-  EXPECT_EQ(m.route, "tangerine > citrus > edible fruit < apple (Apple)");
+  // (The fixture has no WordNet "entity" synset: every depth counts as 1.)
+  EXPECT_EQ(m.route, "tangerine > citrus > edible fruit < apple (Apple; similarity 1.00)");
 
   // A mapped synset itself: no links. A synonym of it: the same.
   EXPECT_EQ(climber.climb("tin box").matched, kDbr + "Box");
@@ -215,6 +216,18 @@ TEST_F(WordNetKbTest, NounPhrasesPluralsAndOtherCategories) {
   const Specification crayon = run("grasp the crayon");
   ASSERT_TRUE(crayon.found) << crayon.concepts.at(0).route;
   EXPECT_EQ(crayon.concepts.at(0).matched, kDbr + "Marker_pen") << crayon.concepts.at(0).route;
+  // Senses are weighed by their rank: the hammer is the hand tool (sense 2), not a gunlock's.
+  const Specification hammer = run("grasp the hammer");
+  ASSERT_TRUE(hammer.found);
+  EXPECT_EQ(hammer.concepts.at(0).heard, kWn + "n03481172") << hammer.concepts.at(0).route;
+  EXPECT_EQ(hammer.signature, "Parallel:par,p2p");
+  // Roles: a box is only ever a destination in the experiences, so grasping one climbs to a
+  // grasped concept (box > container < can) instead of taking the pen-into-box experience.
+  const Specification box = run("grasp the box");
+  ASSERT_TRUE(box.found);
+  EXPECT_EQ(box.concepts.at(0).matched, kDbr + "Drink_can") << box.concepts.at(0).route;
+  // Too far apart: flamingo and every KB concept meet near the root (similarity < 0.5).
+  EXPECT_FALSE(run("grasp the flamingo").found);
   // Known labels are not climbed.
   EXPECT_EQ(run("grasp the apple").concepts.at(0).via, "label");
   // Destinations climb too: a crate is a box.
