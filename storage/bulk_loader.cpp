@@ -136,6 +136,7 @@ struct BulkLoader::Impl {
     });
     auto& st = conn->insertQuad;
     sqlite3* db = conn->db.get();
+    conn->changedAll = true;  // for the hot cache: too many predicates to list
     const Quad* prev = nullptr;
     for (const Quad& q : batch) {
       if (prev && *prev == q) continue;

@@ -69,8 +69,8 @@ struct StoreOptions {
   /// Memory for the hot-range cache, bytes (0: off). Read transactions copy the quads of a
   /// predicate that scans keep reading into sorted in-memory arrays, which every read
   /// transaction of the same data version then scans instead of SQLite's B-trees (a quad
-  /// costs a few instructions instead of ~1,000). Arrays are built on demand and dropped when
-  /// the data version moves on; builds that would exceed the cap are refused.
+  /// costs a few instructions instead of ~1,000). Arrays are built on demand and kept across
+  /// commits that do not change their predicate; builds that would exceed the cap are refused.
   std::size_t hotCacheBytes = std::size_t{256} << 20;
   /// A predicate's array is built once SQLite scans of it (3 units per index probe plus one
   /// per quad read, summed over transactions of one data version) reach half its size from
@@ -85,7 +85,11 @@ struct HotCacheStats {
   std::uint64_t bytes = 0;    ///< their memory
   std::uint64_t builds = 0;   ///< arrays built so far
   std::uint64_t refused = 0;  ///< builds refused by the memory cap
-  std::uint64_t resets = 0;   ///< times the arrays were dropped for a newer data version
+  std::uint64_t resets = 0;   ///< times all arrays were dropped for a newer data version
+  /// Arrays kept for a newer data version (their predicate did not change), summed.
+  std::uint64_t carried = 0;
+  /// Arrays dropped for a newer data version that changed their predicate, summed.
+  std::uint64_t dropped = 0;
 };
 
 /// The page sizes SQLite accepts: a power of two from 512 to 65536 bytes (it ignores others).

@@ -280,6 +280,8 @@ WriteTxn::WriteTxn(std::shared_ptr<detail::ConnectionPool> pool)
     conn_->maxTermId.reset();
     conn_->recorder.clear();
     conn_->delta = pool_->observers.empty() ? nullptr : &conn_->recorder;
+    conn_->changedPredicates.clear();
+    conn_->changedAll = false;
   } catch (...) {
     if (open_) conn_->rollback.run();
     pool_->releaseWriter();
@@ -323,6 +325,7 @@ bool WriteTxn::insert(const Quad& q) {
     conn_->insertGraph.run();
     conn_->knownGraphs.insert(q.g);
   }
+  conn_->noteChanged(q.p);
   if (conn_->delta) noteInserted(q);
   return true;
 }
@@ -336,6 +339,7 @@ bool WriteTxn::erase(const Quad& q) {
   detail::Connection::bindQuad(conn_->deleteQuad, q);
   conn_->deleteQuad.run();
   if (sqlite3_changes(conn_->db.get()) == 0) return false;
+  conn_->noteChanged(q.p);
   if (conn_->delta) {
     conn_->delta->erased(q);
     if (conn_->delta->size() >= detail::DeltaRecorder::kPartQuads) notifyObservers(false);
@@ -355,6 +359,7 @@ std::uint64_t WriteTxn::clearGraph(TermId g, bool drop) {
   st.bind(1, toSql(g));
   st.run();
   std::uint64_t removed = static_cast<std::uint64_t>(sqlite3_changes(conn_->db.get()));
+  if (removed > 0) conn_->changedAll = true;
   bool forgotten = false;
   if (drop && g != kDefaultGraph) {
     conn_->deleteGraph.bind(1, toSql(g));
@@ -426,8 +431,22 @@ void WriteTxn::commit() {
   }
   if (conn_->hasUserStatements()) conn_->resetUserStatements();
   // Inside the transaction, so that a snapshot's version names exactly the data it sees.
-  if (sqlite3_total_changes64(conn_->db.get()) != conn_->changesAtBegin) conn_->bumpVersion.run();
-  conn_->commit.run();
+  if (sqlite3_total_changes64(conn_->db.get()) != conn_->changesAtBegin) {
+    const std::uint64_t version =
+        conn_->bumpVersion.step() ? static_cast<std::uint64_t>(conn_->bumpVersion.int64(0)) : 0;
+    conn_->bumpVersion.reset();
+    // Before COMMIT: no snapshot of the new version may find the cache unaware of it.
+    if (conn_->hotCache && version)
+      conn_->hotCache->noteCommit(version, conn_->changedPredicates, conn_->changedAll);
+    try {
+      conn_->commit.run();
+    } catch (...) {
+      if (conn_->hotCache) conn_->hotCache->noteFailure();
+      throw;
+    }
+  } else {
+    conn_->commit.run();
+  }
   open_ = false;
   conn_->delta = nullptr;
 }

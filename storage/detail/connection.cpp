@@ -87,7 +87,7 @@ Connection::Connection(const std::string& path, const StoreOptions& options, boo
   namedGraphs = Stmt(h, "SELECT g FROM graphs ORDER BY g");
   if (writer) {
     beginImmediate = Stmt(h, "BEGIN IMMEDIATE");
-    bumpVersion = Stmt(h, "UPDATE meta SET value=value+1 WHERE key='data_version'");
+    bumpVersion = Stmt(h, "UPDATE meta SET value=value+1 WHERE key='data_version' RETURNING value");
     insertTerm = Stmt(h, "INSERT INTO terms(id, hash, lex, dt, lang) VALUES(?1, ?2, ?3, ?4, ?5)");
     maxTermId = Stmt(h, "SELECT coalesce(max(id), 0) FROM terms");
     insertGraph = Stmt(h, "INSERT OR IGNORE INTO graphs(g) VALUES(?1)");

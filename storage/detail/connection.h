@@ -81,6 +81,20 @@ class Connection {
   /// The transaction's delta while someone observes commits; null (nothing recorded) else.
   DeltaRecorder* delta = nullptr;
   DeltaRecorder recorder;
+  /// Predicates whose quads this write transaction changed (for the hot cache), or all.
+  std::vector<TermId> changedPredicates;
+  bool changedAll = false;
+  void noteChanged(TermId p) {
+    if (changedAll) return;
+    for (TermId x : changedPredicates)
+      if (x == p) return;
+    if (changedPredicates.size() >= 64) {
+      changedAll = true;
+      changedPredicates.clear();
+    } else {
+      changedPredicates.push_back(p);
+    }
+  }
   /// Other modules' SQL on this connection (Snapshot::statement), prepared once.
   SqlStatement& userStatement(std::string_view sql);
   /// Resets them at the end of a transaction (none may keep it open).
@@ -116,6 +130,9 @@ class Connection {
   };
   std::unordered_map<std::uint64_t, LocalDemand> demand_;
   std::shared_ptr<const HotView> hot_;
+  std::vector<std::shared_ptr<const HotView>> heldViews_;  // replaced ones, until endRead
+  /// hot_'s array for `key` if it holds this snapshot's data.
+  const HotRun* usable(std::uint64_t key) const;
   std::uint64_t hotEpoch_ = 0;
   std::unordered_map<unsigned, std::vector<std::unique_ptr<StatementSlot>>> scans_;
   std::unordered_map<TermId, Term> decodeCache_;

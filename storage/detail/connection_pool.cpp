@@ -12,6 +12,7 @@ ConnectionPool::ConnectionPool(std::string path, StoreOptions options)
     hot_ = std::make_unique<HotCache>(options_.hotCacheBytes, options_.hotCacheMinDemand);
   if (!options_.readOnly) {
     writer_ = std::make_unique<Connection>(path_, options_, true);
+    writer_->hotCache = hot_.get();  // told what each commit changed (never reads from it)
     if (options_.backgroundCheckpointBytes > 0) {
       Stmt size(writer_->db.get(), "PRAGMA page_size");
       const int pageSize = size.step() ? static_cast<int>(size.int64(0)) : 4096;

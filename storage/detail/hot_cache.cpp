@@ -69,16 +69,67 @@ void HotCache::resetTo(std::uint64_t version) {
   epoch_.fetch_add(1, std::memory_order_acq_rel);
 }
 
+void HotCache::advanceTo(std::uint64_t version) {
+  if (!view_ || version > lastNoted_) {
+    // A version this process's writer did not announce: anything may have changed.
+    allChanged_ = std::max(allChanged_, version);
+    resetTo(version);
+    return;
+  }
+  const std::uint64_t old = view_->version;
+  auto v = std::make_shared<HotView>();
+  v->version = version;
+  for (const auto& [key, e] : view_->runs) {
+    if (changedAt(e.run->p) <= old) {
+      v->runs.emplace(key, e);
+      v->bytes += e.run->bytes();
+      ++stats_.carried;
+    } else {
+      ++stats_.dropped;
+    }
+  }
+  // The scan costs of unchanged predicates go on counting; builds in flight are void.
+  for (auto it = demand_.begin(); it != demand_.end();) {
+    if (changedAt(static_cast<TermId>(it->first >> 1)) > old) {
+      it = demand_.erase(it);
+    } else {
+      it->second.claimed = false;
+      ++it;
+    }
+  }
+  view_ = std::move(v);
+  epoch_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+void HotCache::noteCommit(std::uint64_t version, const std::vector<TermId>& predicates, bool all) {
+  std::lock_guard lock(mu_);
+  // Versions between the last announced one and this one were another process's commits.
+  if (version > lastNoted_ + 1) allChanged_ = std::max(allChanged_, version - 1);
+  if (all) allChanged_ = std::max(allChanged_, version);
+  for (TermId p : predicates) {
+    std::uint64_t& c = lastChange_[p];
+    c = std::max(c, version);
+  }
+  lastNoted_ = std::max(lastNoted_, version);
+}
+
+void HotCache::noteFailure() {
+  std::lock_guard lock(mu_);
+  allChanged_ = std::max(allChanged_, lastNoted_);
+}
+
 std::shared_ptr<const HotView> HotCache::view(std::uint64_t version) {
   std::lock_guard lock(mu_);
-  if (!view_ || view_->version < version) resetTo(version);
-  return view_->version == version ? view_ : nullptr;
+  if (!view_ || view_->version < version) advanceTo(version);
+  // An older snapshot gets the newer view too: HotView::find gives it only the arrays of
+  // predicates unchanged since its version.
+  return view_;
 }
 
 HotCache::Want HotCache::demand(std::uint64_t version, std::uint64_t key, std::uint64_t units,
                                 bool claim) {
   std::lock_guard lock(mu_);
-  if (!view_ || view_->version < version) resetTo(version);
+  if (!view_ || view_->version < version) advanceTo(version);
   if (view_->version != version || view_->runs.count(key)) return Want::No;
   Demand& d = demand_[key];
   d.units += units;
@@ -120,6 +171,9 @@ std::shared_ptr<const HotView> HotCache::publish(std::uint64_t version, std::uin
   if (!view_ || view_->version != version) return nullptr;
   Demand& d = demand_[key];
   d.claimed = false;
+  // A commit announced meanwhile changed the predicate: the array is of the past already.
+  const std::uint64_t from = run ? changedAt(run->p) : 0;
+  if (run && from > version) return nullptr;
   if (!run || view_->bytes + run->bytes() > cap_) {
     d.refused = true;
     ++stats_.refused;
@@ -127,7 +181,7 @@ std::shared_ptr<const HotView> HotCache::publish(std::uint64_t version, std::uin
   }
   auto v = std::make_shared<HotView>(*view_);
   v->bytes += run->bytes();
-  v->runs[key] = std::move(run);
+  v->runs[key] = HotEntry{std::move(run), from};
   view_ = v;
   ++stats_.builds;
   epoch_.fetch_add(1, std::memory_order_acq_rel);
@@ -159,6 +213,10 @@ void Connection::beginRead() {
   }
 }
 
+const HotRun* Connection::usable(std::uint64_t key) const {
+  return hot_ ? hot_->find(key, *version) : nullptr;
+}
+
 void Connection::endRead() {
   if (hotCache && version) {
     for (auto& [key, d] : demand_) {
@@ -171,6 +229,7 @@ void Connection::endRead() {
   }
   demand_.clear();
   hot_.reset();
+  heldViews_.clear();
   version.reset();
 }
 
@@ -185,9 +244,13 @@ std::uint64_t Connection::predicateSize(std::uint64_t key) {
 
 void Connection::refreshHot() {
   hotEpoch_ = hotCache->epoch();
-  // Views of one version only grow, so arrays seen once stay (cursors point into them); a
-  // cache that moved on to newer data keeps the arrays this snapshot has.
-  if (auto v = hotCache->view(*version)) hot_ = std::move(v);
+  // Cursors may point into the arrays of the view held so far: it stays until the
+  // transaction ends. (A newer view lacks the arrays of predicates changed since; one of the
+  // same version only grows.)
+  if (auto v = hotCache->view(*version); v && v != hot_) {
+    if (hot_) heldViews_.push_back(std::move(hot_));
+    hot_ = std::move(v);
+  }
 }
 
 bool Connection::hasHot(TermId p, bool bySubject, std::optional<TermId> onlyGraph) {
@@ -197,22 +260,19 @@ bool Connection::hasHot(TermId p, bool bySubject, std::optional<TermId> onlyGrap
   if (!hot_) return false;
   // The other order holds the same quads, so it answers for the graph's share too.
   auto serves = [&](const HotRun& run) { return !onlyGraph || run.servesGraph(*onlyGraph); };
-  if (auto it = hot_->runs.find(key); it != hot_->runs.end()) return serves(*it->second);
-  auto twin = hot_->runs.find(key ^ 1);
-  return twin != hot_->runs.end() && serves(*twin->second) && hotCache->derivable(*version, key);
+  if (const HotRun* run = usable(key)) return serves(*run);
+  const HotRun* twin = usable(key ^ 1);
+  return twin && serves(*twin) && hotCache->derivable(*version, key);
 }
 
 const HotRun* Connection::hotRun(TermId p, bool bySubject) {
   if (!hotCache || !version) return nullptr;
   if (hotCache->epoch() != hotEpoch_) refreshHot();
   const std::uint64_t key = HotCache::key(p, bySubject);
-  if (hot_) {
-    auto it = hot_->runs.find(key);
-    if (it != hot_->runs.end()) return it->second.get();
-  }
+  if (const HotRun* run = usable(key)) return run;
   LocalDemand& d = demand_[key];
   // With the other order in memory the cache builds this one on the first ask.
-  const bool derive = !d.noDerive && hot_ && hot_->runs.count(key ^ 1);
+  const bool derive = !d.noDerive && usable(key ^ 1);
   if (!derive && d.checked && d.pending < kFlushUnits) return nullptr;
   d.checked = true;
   HotCache::Want w = hotCache->demand(*version, key, d.pending, true);
@@ -232,6 +292,7 @@ const HotRun* Connection::hotRun(TermId p, bool bySubject) {
   }
   std::shared_ptr<const HotView> v = hotCache->publish(*version, key, run);
   if (!v) return nullptr;  // refused, or the cache moved on to newer data
+  if (hot_) heldViews_.push_back(std::move(hot_));
   hot_ = std::move(v);
   return run.get();
 }
@@ -241,11 +302,7 @@ std::shared_ptr<const HotRun> Connection::buildHot(TermId p, bool bySubject, std
   run->p = p;
   run->bySubject = bySubject;
   auto& rows = run->rows;
-  const HotRun* other = nullptr;
-  if (hot_) {
-    auto it = hot_->runs.find(HotCache::key(p, !bySubject));
-    if (it != hot_->runs.end()) other = it->second.get();
-  }
+  const HotRun* other = usable(HotCache::key(p, !bySubject));
   if (other) {
     if (other->rows.size() * sizeof(HotRow) > budget) return nullptr;
     rows.reserve(other->rows.size());

@@ -40,15 +40,31 @@ struct HotRun {
   }
 };
 
+/// One array of a view and the oldest data version it holds the predicate's quads for: the
+/// predicate is the same in every version from `from` to the view's.
+struct HotEntry {
+  std::shared_ptr<const HotRun> run;
+  std::uint64_t from = 0;
+};
+
 /// The arrays of one data version (immutable once published; a build publishes a copy).
 struct HotView {
   std::uint64_t version = 0;
-  std::unordered_map<std::uint64_t, std::shared_ptr<const HotRun>> runs;
+  std::unordered_map<std::uint64_t, HotEntry> runs;
   std::size_t bytes = 0;
+  /// The array for `key` if it holds a snapshot of data version `v` (v <= version).
+  const HotRun* find(std::uint64_t key, std::uint64_t v) const {
+    auto it = runs.find(key);
+    return it != runs.end() && it->second.from <= v ? it->second.run.get() : nullptr;
+  }
 };
 
 /// The cross-transaction cache of hot arrays, shared by the pool's read connections. Holds
-/// arrays of the newest data version it has seen only; older snapshots fall back to SQLite.
+/// arrays of the newest data version it has seen. A newer version keeps the arrays of the
+/// predicates that no commit since changed (the store's writer tells the cache, before each
+/// COMMIT, which predicates it changed: noteCommit) and drops the others; a version the
+/// writer did not announce (another process wrote the file) drops them all. Snapshots of an
+/// older version use the arrays whose predicate has not changed since.
 class HotCache {
  public:
   HotCache(std::size_t capBytes, std::uint64_t minDemand) : cap_(capBytes), min_(minDemand) {}
@@ -74,9 +90,24 @@ class HotCache {
   std::shared_ptr<const HotView> publish(std::uint64_t version, std::uint64_t key,
                                          std::shared_ptr<const HotRun> run);
   HotCacheStats stats() const;
+  /// The writer, inside the transaction that commits `version`, before COMMIT: it changed
+  /// the quads of `predicates` (or of any predicate: `all`).
+  void noteCommit(std::uint64_t version, const std::vector<TermId>& predicates, bool all);
+  /// The writer: a COMMIT failed after noteCommit (its version may be another's now).
+  void noteFailure();
 
  private:
   void resetTo(std::uint64_t version);  // mutex held
+  /// Moves the view on to `version`, keeping what did not change (mutex held).
+  void advanceTo(std::uint64_t version);
+  /// The last version at which `p` may have changed (mutex held).
+  std::uint64_t changedAt(TermId p) const {
+    auto it = lastChange_.find(p);
+    return std::max(allChanged_, it == lastChange_.end() ? 0 : it->second);
+  }
+  std::unordered_map<TermId, std::uint64_t> lastChange_;
+  std::uint64_t allChanged_ = 0;  // every predicate may have changed at this version
+  std::uint64_t lastNoted_ = 0;   // the newest version the writer announced
   struct Demand {
     std::uint64_t units = 0;          // scan cost so far at this version
     std::uint64_t size = UINT64_MAX;  // the cost of building (about its quads), once known

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "storage/bulk_loader.h"
+#include "storage/commit_observer.h"
 #include "storage/quad_store.h"
 #include "test_util.h"
 
@@ -317,13 +318,155 @@ TEST(HotCache, WritesMoveSnapshotsOffTheOldArraysButOldSnapshotsKeepTheirData) {
     HotCacheStats st = store.hotCacheStats();
     EXPECT_NE(st.version, oldVersion);
     EXPECT_EQ(st.runs, 1u);
-    EXPECT_EQ(st.resets, 1u);
+    EXPECT_EQ(st.dropped, 1u);  // its predicate changed: that array went, not all of them
+    EXPECT_EQ(st.resets, 0u);
   }
   // The snapshot opened before the write still sees one quad, from memory or from SQLite.
   EXPECT_EQ(scanAll(before, pat).size(), 1u);
   EXPECT_EQ(before.count(pat), 1u);
   pat.s = s2;
   EXPECT_TRUE(scanAll(before, pat).empty());
+}
+
+namespace {
+
+struct TwoPredicates {
+  TermId p, q, s1, s2, o;
+};
+
+TwoPredicates twoPredicates(QuadStore& store) {
+  TwoPredicates t;
+  WriteTxn w = store.write();
+  t.p = w.intern(ex("p"));
+  t.q = w.intern(ex("q"));
+  t.s1 = w.intern(ex("s1"));
+  t.s2 = w.intern(ex("s2"));
+  t.o = w.intern(ex("o"));
+  for (int i = 0; i < 20; ++i) {
+    TermId s = w.intern(ex("s" + std::to_string(i)));
+    w.insert({s, t.p, t.o, kDefaultGraph});
+    w.insert({s, t.q, t.o, kDefaultGraph});
+  }
+  w.commit();
+  return t;
+}
+
+QuadPattern byPredicate(TermId p) {
+  QuadPattern pat;
+  pat.p = p;
+  return pat;
+}
+
+void buildArray(QuadStore& store, TermId p) {
+  {
+    ReadTxn r = store.read();
+    scanAll(r, byPredicate(p));  // demand
+  }
+  ReadTxn r = store.read();
+  scanAll(r, byPredicate(p));  // built
+  ASSERT_TRUE(r.inMemory(byPredicate(p)));
+}
+
+}  // namespace
+
+TEST(HotCache, ArraysOfUnchangedPredicatesSurviveCommits) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TwoPredicates t = twoPredicates(store);
+  buildArray(store, t.p);
+  const std::uint64_t builds = store.hotCacheStats().builds;
+  for (int i = 0; i < 5; ++i) {  // commits that change q only
+    WriteTxn w = store.write();
+    w.insert({w.intern(ex("n" + std::to_string(i))), t.q, t.o, kDefaultGraph});
+    w.commit();
+  }
+  {
+    ReadTxn r = store.read();
+    EXPECT_TRUE(r.inMemory(byPredicate(t.p)));  // before any scan: kept, not rebuilt
+    EXPECT_EQ(scanAll(r, byPredicate(t.p)).size(), 20u);
+    EXPECT_EQ(scanAll(r, byPredicate(t.q)).size(), 25u);
+    HotCacheStats st = store.hotCacheStats();
+    EXPECT_EQ(st.version, *r.dataVersion());
+    EXPECT_GE(st.carried, 1u);
+    EXPECT_EQ(st.resets, 0u);
+    EXPECT_GE(st.builds, builds);
+  }
+  // A commit that changes p: new snapshots do not get the old array, and see the new quad.
+  {
+    WriteTxn w = store.write();
+    EXPECT_TRUE(w.erase({t.s1, t.p, t.o, kDefaultGraph}));
+    w.commit();
+  }
+  ReadTxn r = store.read();
+  EXPECT_FALSE(r.inMemory(byPredicate(t.p)));
+  EXPECT_EQ(scanAll(r, byPredicate(t.p)).size(), 19u);
+  EXPECT_EQ(r.count(byPredicate(t.p)), 19u);
+}
+
+TEST(HotCache, OlderSnapshotsUseArraysOfPredicatesUnchangedSinceTheirVersion) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TwoPredicates t = twoPredicates(store);
+  ReadTxn old = store.read();  // version V1, no arrays yet
+  {
+    WriteTxn w = store.write();
+    w.insert({t.s2, t.q, w.intern(ex("o2")), kDefaultGraph});  // changes q only
+    w.commit();
+  }
+  buildArray(store, t.p);  // at V2
+  buildArray(store, t.q);
+  // p did not change since V1: the array built at V2 holds V1's quads of p too.
+  EXPECT_TRUE(old.inMemory(byPredicate(t.p)));
+  EXPECT_EQ(scanAll(old, byPredicate(t.p)).size(), 20u);
+  // q did: the old snapshot reads it from SQLite, as it was.
+  EXPECT_FALSE(old.inMemory(byPredicate(t.q)));
+  EXPECT_EQ(scanAll(old, byPredicate(t.q)).size(), 20u);
+  EXPECT_EQ(old.count(byPredicate(t.q)), 20u);
+}
+
+TEST(HotCache, ClearsAndBulkLoadsAndOtherProcessesDropEveryArray) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TwoPredicates t = twoPredicates(store);
+  TermId g = 0;
+  {
+    WriteTxn w = store.write();
+    g = w.intern(ex("g"));
+    w.insert({t.s1, w.intern(ex("r")), t.o, g});
+    w.commit();
+  }
+  buildArray(store, t.p);
+  {
+    WriteTxn w = store.write();
+    w.clearGraph(g, true);
+    w.commit();
+  }
+  EXPECT_FALSE(store.read().inMemory(byPredicate(t.p)));
+  EXPECT_EQ(store.hotCacheStats().dropped, 1u);
+
+  buildArray(store, t.p);
+  {
+    // Another QuadStore on the file (another process): its commits are not announced.
+    QuadStore other(db.path(), eager());
+    WriteTxn w = other.write();
+    w.insert({w.intern(ex("new")), t.p, t.o, kDefaultGraph});
+    w.commit();
+  }
+  {
+    ReadTxn r = store.read();
+    EXPECT_FALSE(r.inMemory(byPredicate(t.p)));
+    EXPECT_EQ(scanAll(r, byPredicate(t.p)).size(), 21u);
+    EXPECT_EQ(r.count(byPredicate(t.p)), 21u);
+  }
+  EXPECT_EQ(store.hotCacheStats().resets, 1u);
+  // And after it, this store's own commits keep arrays again only from a version it saw.
+  buildArray(store, t.p);
+  {
+    WriteTxn w = store.write();
+    w.insert({t.s2, t.q, w.intern(ex("o9")), kDefaultGraph});
+    w.commit();
+  }
+  EXPECT_TRUE(store.read().inMemory(byPredicate(t.p)));
 }
 
 TEST(HotCache, RefusesArraysBeyondItsMemoryCap) {
@@ -479,4 +622,44 @@ TEST(HotCache, ConcurrentReadersAndAWriterSeeConsistentSnapshots) {
   all.p = p;
   EXPECT_EQ(scanAll(r, all).size(), 90u);
   EXPECT_GE(store.hotCacheStats().builds, 1u);
+}
+
+TEST(HotCache, ArraysKeptAcrossConcurrentCommitsAgreeWithSqlite) {
+  TempDb db;
+  QuadStore store(db.path(), eager());
+  TwoPredicates t = twoPredicates(store);
+  std::atomic<bool> stop{false};
+  std::atomic<int> bad{0}, scans{0}, fromMemory{0};
+  std::vector<std::thread> readers;
+  for (int k = 0; k < 3; ++k)
+    readers.emplace_back([&] {
+      while (!stop) {
+        ReadTxn r = store.read();
+        for (TermId p : {t.p, t.q}) {
+          const bool mem = r.inMemory(byPredicate(p));
+          const std::size_t n = scanAll(r, byPredicate(p)).size();
+          auto& st = r.statement("SELECT count(*) FROM quads WHERE p=?1");
+          st.bind(1, static_cast<std::int64_t>(p));
+          const std::int64_t sql = st.step() ? st.int64(0) : -1;
+          st.reset();
+          if (static_cast<std::int64_t>(n) != sql) ++bad;
+          if (mem) ++fromMemory;
+        }
+        ++scans;
+      }
+    });
+  for (int i = 0; i < 60; ++i) {  // q changes every commit, p every fourth
+    WriteTxn w = store.write();
+    TermId s = w.intern(ex("c" + std::to_string(i)));
+    w.insert({s, t.q, t.o, kDefaultGraph});
+    if (i % 4 == 0) w.insert({s, t.p, t.o, kDefaultGraph});
+    w.commit();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  stop = true;
+  for (auto& r : readers) r.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_GT(scans.load(), 20);
+  EXPECT_GT(fromMemory.load(), 0);
+  EXPECT_GT(store.hotCacheStats().carried, 0u);
 }
