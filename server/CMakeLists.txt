@@ -26,6 +26,7 @@ add_library(rkg_server
   upstream/update_text.cpp
   upstream/shipper.cpp
   upstream/replication.cpp
+  service_client.cpp
 )
 target_link_libraries(rkg_server
   PUBLIC rkg_storage rkg_query_parse rkg_query_update rkg_query_results rkg_query

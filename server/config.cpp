@@ -352,7 +352,8 @@ Fleet (replication and federation):
   --upstream-outbox-max-bytes N
                              the outbox's cap (default 268435456); once full, changed graphs are
                              replaced whole upstream instead; /health and /metrics warn at 80%
-  --upstream-batch-quads N   quads in one update request at most (default 10000)
+  --upstream-batch-quads N   quads in one update request at most (default 500; a 413 or 400
+                             answer halves it: Virtuoso 7.2 refuses ~1,500 and more)
   --service-allow PREFIX     SERVICE may call endpoints whose URL starts with PREFIX
                              (repeatable; default: SERVICE is refused with 403)
 )";

@@ -74,8 +74,8 @@ struct ServerConfig {
   std::string upstreamTokenFile;    ///< upstream-token-file: its bearer token (first line)
   std::string upstreamGraphPrefix;  ///< upstream-graph-prefix: prepended to graph IRIs
   std::uint64_t upstreamOutboxMaxBytes = std::uint64_t{256} << 20;  ///< upstream-outbox-max-bytes
-  std::size_t upstreamBatchQuads = 10000;  ///< upstream-batch-quads: quads a request at most
-  std::vector<std::string> serviceAllow;   ///< service-allow: SERVICE URL prefixes (repeatable)
+  std::size_t upstreamBatchQuads = 500;   ///< upstream-batch-quads: quads a request at most
+  std::vector<std::string> serviceAllow;  ///< service-allow: SERVICE URL prefixes (repeatable)
 };
 
 /// Applies `key = value` lines to `config`. Blank lines and lines starting with '#' are

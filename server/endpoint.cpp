@@ -123,6 +123,7 @@ Reply Endpoint::query(const QueryRequest& request, Clock::time_point received) {
   if (config_.queryTimeoutMs > 0)
     run.limits.deadline = received + std::chrono::milliseconds(config_.queryTimeoutMs);
   run.limits.maxRows = config_.maxResultRows;
+  run.limits.services = &services_;
   return scheduler_->run(std::move(run));
 }
 

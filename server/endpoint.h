@@ -13,6 +13,7 @@
 #include "server/protocol.h"
 #include "server/query_service.h"
 #include "server/reply.h"
+#include "server/service_client.h"
 #include "server/thread_policy.h"
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
@@ -80,6 +81,7 @@ class Endpoint {
   Metrics& metrics_;
   std::unique_ptr<detail::QueryScheduler> scheduler_;
   std::vector<std::pair<std::string, std::function<std::string()>>> healthParts_;
+  HttpServiceClient services_{config_.serviceAllow};  ///< SERVICE, within --service-allow
 };
 
 }  // namespace rkg::server

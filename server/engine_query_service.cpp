@@ -25,6 +25,7 @@ class EnginePreparedQuery final : public PreparedQuery {
     o.deadline = limits.deadline;
     o.rowLimit = limits.maxRows;
     o.cancel = limits.cancel;
+    o.services = limits.services;
     query::results::TableBuilder unused;
     query::WriterSink sink(rows ? *rows : unused, triples ? *triples : TripleSink{});
     engine_.execute(snapshot, text_, o, sink);

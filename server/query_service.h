@@ -15,6 +15,10 @@
 #include "storage/quad_store.h"
 #include "storage/term.h"
 
+namespace rkg::query::eval {
+class ServiceClient;  // query/eval/service.h
+}
+
 namespace rkg::server {
 
 /// The shape of an answer, known once the query is parsed (it decides content negotiation).
@@ -30,6 +34,8 @@ struct QueryLimits {
   std::uint64_t maxRows = 0;  ///< 0: no limit
   /// Turns true when the client has gone; the query should stop.
   const std::atomic<bool>* cancel = nullptr;
+  /// How SERVICE reaches other endpoints (null: SERVICE fails).
+  const query::eval::ServiceClient* services = nullptr;
 };
 
 /// A parsed query ready to run on a snapshot.

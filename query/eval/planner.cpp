@@ -7,6 +7,7 @@
 
 #include "query/eval/detail/operators.h"
 #include "query/eval/eval.h"
+#include "query/eval/service.h"
 #include "query/expr/value.h"
 
 namespace rkg::query::eval {
@@ -669,6 +670,13 @@ class Planner : public std::enable_shared_from_this<Planner> {
 
   OperatorPtr planNode(const Join& j, const Op& op, const GraphSpec& g,
                        const std::set<std::string>& bound) {
+    if (j.right->is<Service>() && !j.left->is<Service>()) {
+      auto spec = serviceSpec(j.right->as<Service>());
+      OperatorPtr left = plan(*j.left, g, bound);
+      auto o = makeServiceJoinOp(std::move(left), std::move(spec));
+      annotate(*o, op, 100);
+      return o;
+    }
     OperatorPtr l0 = plan(*j.left, g, bound);
     OperatorPtr r0 = plan(*j.right, g, bound);
     const double el = l0->estimate, er = r0->estimate;
@@ -839,12 +847,23 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return o;
   }
 
+  // SERVICE (query/eval/service.h): alone, or as the right side of a join fed the left
+  // side's rows in batches (planNode(Join)).
+  ServiceSpec serviceSpec(const Service& s) {
+    if (s.endpoint.isVar())
+      throw NotImplemented("SERVICE with a variable endpoint (SERVICE ?" + s.endpoint.value + ")");
+    // Refused before any answer is sent; SILENT refusals come at the call, as an empty solution.
+    if (ctx_.services && !s.silent) ctx_.services->check(s.endpoint.value);
+    ServiceSpec spec{s.endpoint.value, s.text, s.silent, {}};
+    for (const auto& v : algebra::inScopeVariables(*s.input))
+      spec.vars.emplace_back(v, vars_.slot(v));
+    return spec;
+  }
+
   OperatorPtr planNode(const Service& s, const Op& op, const GraphSpec&,
                        const std::set<std::string>&) {
-    if (!s.silent)
-      throw EvaluationError("SERVICE is not supported (federated queries are disabled)");
-    auto o = std::make_unique<detail::SingletonOp>();
-    annotate(*o, op, 1);
+    auto o = makeServiceOp(serviceSpec(s));
+    annotate(*o, op, 100);
     return o;
   }
 

@@ -37,6 +37,7 @@ struct Args {
   int readers = 0;
   int gatherUs = 0;
   int realtimePriority = 5;
+  int staticQuads = 0;  // readers scan a predicate of this many quads that ticks never write
   std::string path = "/tmp/rkg-commit-bench.db";
 };
 
@@ -92,11 +93,17 @@ int main(int argc, char** argv) {
       a.gatherUs = std::stoi(next());
     else if (k == "--db")
       a.path = next();
+    else if (k == "--realtime-priority")
+      a.realtimePriority = std::stoi(next());
+    else if (k == "--static-reads")
+      a.staticQuads = std::stoi(next());
     else {
       std::printf(
           "usage: rkg_commit_bench [--seconds S] [--hz N (0: unpaced)] [--quads N] "
           "[--observers 0|1] [--readers N (SCHED_IDLE)] [--gather-us N] [--realtime-priority N "
-          "(writer, default 5)] [--db PATH]\n");
+          "(writer, default 5)] [--static-reads N (readers scan an unwritten predicate of N "
+          "quads)] "
+          "[--db PATH]\n");
       return k == "--help" ? 0 : 2;
     }
   }
@@ -116,6 +123,9 @@ int main(int argc, char** argv) {
     WriteTxn w = store.write();
     for (int i = 0; i < 16; ++i)
       preds[i] = w.intern(Term::iri("http://example.org/p" + std::to_string(i)));
+    for (int i = 0; i < a.staticQuads; ++i)
+      w.insert({w.intern(Term::iri("http://example.org/static" + std::to_string(i))), preds[15],
+                integerIdRange(i, i).first, kDefaultGraph});
     w.commit();
   }
   WriterQueue::Options qo;
@@ -139,11 +149,12 @@ int main(int argc, char** argv) {
         {
           ReadTxn t = store.read();
           QuadPattern pat;
-          pat.p = preds[r % 7];
+          pat.p = a.staticQuads ? preds[15] : preds[r % 7];
+          const std::uint64_t cap = a.staticQuads ? UINT64_MAX : 2000;
           std::uint64_t n = 0;
           QuadCursor c = t.scan(pat);
           Quad q;
-          while (n < 2000 && c.next(q)) ++n;
+          while (n < cap && c.next(q)) ++n;
         }
         mine.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       }
@@ -202,5 +213,8 @@ int main(int argc, char** argv) {
   if (!readMs.empty())
     std::printf("reads %zu: ms p50 %.3f p99 %.3f\n", readMs.size(), pct(readMs, 0.5),
                 pct(readMs, 0.99));
+  HotCacheStats h = store.hotCacheStats();
+  std::printf("hot cache: %llu arrays built, %llu resets\n",
+              static_cast<unsigned long long>(h.builds), static_cast<unsigned long long>(h.resets));
   return 0;
 }
