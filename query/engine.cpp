@@ -271,6 +271,7 @@ QueryStats QueryEngine::execute(const storage::Snapshot& snapshot, std::string_v
   // 2. The dataset and the per-query context (deadline, cancellation, term cache).
   eval::ExecContext ctx(snapshot, makeDataset(snapshot, q, options), q.baseIri, options.deadline,
                         options.cancel);
+  ctx.services = options.services;
   std::shared_ptr<const storage::StoreStats> cached;
   const storage::StoreStats* stats = options.statistics;
   if (!stats) stats = (cached = impl_->statistics(snapshot)).get();
@@ -389,6 +390,7 @@ std::string QueryEngine::explain(const storage::Snapshot& snapshot, std::string_
   algebra::Query q = algebra::translate(parse::parseQuery(sparql, po));
   eval::ExecContext ctx(snapshot, makeDataset(snapshot, q, options), q.baseIri, options.deadline,
                         options.cancel);
+  ctx.services = options.services;
   std::shared_ptr<const storage::StoreStats> cached;
   const storage::StoreStats* stats = options.statistics;
   if (!stats) stats = (cached = impl_->statistics(snapshot)).get();

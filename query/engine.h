@@ -22,6 +22,10 @@
 
 namespace rkg::query {
 
+namespace eval {
+class ServiceClient;  // query/eval/service.h
+}
+
 /// Options of one query execution.
 struct QueryOptions {
   /// Base IRI for relative IRIs in the query text.
@@ -47,6 +51,8 @@ struct QueryOptions {
   /// Store statistics for join ordering; when null the engine uses its own cached copy
   /// (refreshed after 5 minutes, or at once after invalidateStatistics()).
   const storage::StoreStats* statistics = nullptr;
+  /// How SERVICE reaches other endpoints (query/eval/service.h); null: SERVICE fails.
+  const eval::ServiceClient* services = nullptr;
 };
 
 /// Receives a query's answer: begin/row*/end for SELECT, boolean for ASK, beginGraph/

@@ -68,6 +68,7 @@ struct Service {
   Node endpoint;  // IRI or variable
   bool silent = false;
   Box<Op> input;
+  std::string text;  // the query sent to the endpoint (ast::ServiceElement::text)
 };
 /// Extend(input, var, expr) (BIND and SELECT expressions).
 struct Extend {

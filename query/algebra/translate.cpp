@@ -162,7 +162,8 @@ class Translator {
             } else if constexpr (std::is_same_v<T, ast::GraphElement>) {
               result = join(std::move(result), Op{Graph{x.name, group(x.group)}});
             } else if constexpr (std::is_same_v<T, ast::ServiceElement>) {
-              result = join(std::move(result), Op{Service{x.endpoint, x.silent, group(x.group)}});
+              result = join(std::move(result),
+                            Op{Service{x.endpoint, x.silent, group(x.group), x.text}});
             } else if constexpr (std::is_same_v<T, ast::FilterElement>) {
               filters.push_back(expr(x.expr, nullptr));
             } else if constexpr (std::is_same_v<T, ast::BindElement>) {

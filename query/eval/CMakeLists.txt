@@ -8,6 +8,7 @@ add_library(rkg_query_eval
   modifiers.cpp
   path.cpp
   planner.cpp
+  service.cpp
 )
 target_link_libraries(rkg_query_eval PUBLIC rkg_query_opt rkg_query_expr rkg_query_algebra rkg_storage)
 

@@ -31,6 +31,8 @@ struct Dataset {
   std::optional<std::vector<TermId>> namedGraphs;
 };
 
+class ServiceClient;  // query/eval/service.h
+
 /// Ids with this tag are terms computed by the query and absent from the store.
 inline constexpr unsigned kLocalTag = 7;
 inline bool isLocalId(TermId id) { return (id & 7u) == kLocalTag; }
@@ -74,6 +76,9 @@ class ExecContext {
     if (++ticks_ % 256 == 0) checkNow();
   }
   void checkNow();
+  std::optional<Clock::time_point> deadline() const { return deadline_; }
+  /// How SERVICE reaches other endpoints (query/eval/service.h); null: SERVICE fails.
+  const ServiceClient* services = nullptr;
 
  private:
   // The key of `t` in ids_, built in keyBuf_ (no allocation per look-up).

@@ -233,6 +233,9 @@ struct ServiceElement {
   bool silent = false;
   Node endpoint;  // IRI or variable
   GroupGraphPattern group;
+  /// What is sent to the endpoint: the prologue in force (BASE, PREFIXes) and
+  /// "SELECT * WHERE" with the group's text as written (query/eval/service.h).
+  std::string text;
 };
 struct FilterElement {
   Expr expr;

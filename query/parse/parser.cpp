@@ -203,6 +203,14 @@ class Parser {
       throw DeadlineExceeded();
   }
 
+  /// The BASE and PREFIX declarations in force, for the text a SERVICE sends.
+  std::string servicePrologue() const {
+    std::string out;
+    if (!base_.empty()) out += "BASE <" + base_ + ">\n";
+    for (const auto& [p, ns] : prefixes_) out += "PREFIX " + p + ": <" + ns + ">\n";
+    return out;
+  }
+
   [[noreturn]] void errorAt(const Token& t, const std::string& msg) const {
     throw ParseError(msg, t.line, columnOf(lex_.source(), t.lineStart, t.offset));
   }
@@ -925,7 +933,10 @@ class Parser {
       ServiceElement e;
       e.silent = acceptKw("SILENT");
       e.endpoint = varOrIri();
+      const std::size_t start = tok_.offset;
       e.group = groupGraphPattern();
+      e.text = servicePrologue() + "SELECT * WHERE " +
+               std::string(lex_.source().substr(start, tok_.offset - start)) + "\n";
       g.elements.push_back(Element{std::move(e)});
     } else if (isKw("FILTER")) {
       // [68] Filter ::= 'FILTER' Constraint

@@ -190,7 +190,9 @@ bool Shipper::send(const std::string& text, std::size_t quads, bool* tooLarge) {
                               std::string(r.status ? "HTTP " + std::to_string(r.status)
                                                    : std::string("no answer")) +
                               " (" + r.message.substr(0, 200) + "), retrying");
-    if (r.status == 413 && quads > 1) {
+    // 413, or a 400 from an upstream that says so in its own way (Virtuoso: "The length of
+    // generated SQL text has exceeded 10000 lines", "memory exhausted" above ~1,500 quads).
+    if ((r.status == 413 || r.status == 400) && quads > 1) {
       *tooLarge = true;
       return false;
     }
@@ -319,8 +321,8 @@ void Shipper::loop() {
     if (!ok) {
       if (tooLarge) {
         maxQuads_ = std::max<std::size_t>(1, maxQuads_ / 2);
-        log(LogLevel::Warn,
-            "upstream: 413, requests now hold at most " + std::to_string(maxQuads_) + " quads");
+        log(LogLevel::Warn, "upstream: request too large (413 or 400), requests now hold at most " +
+                                std::to_string(maxQuads_) + " quads");
         continue;
       }
       return;  // stopping

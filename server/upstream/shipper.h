@@ -40,8 +40,9 @@ Post httpPost(const std::string& url, const std::string& token, std::chrono::mil
 struct ShipperOptions {
   TermMapping map;
   /// A request holds at most this many quads and about this many bytes of update text (the
-  /// upstream's limits). A 413 halves the quads for the rest of the run.
-  std::size_t maxRequestQuads = 10000;
+  /// upstream's limits). A 413 (or a 400) halves the quads for the rest of the run. Virtuoso
+  /// 7.2 refuses INSERT DATA of more than ~1,500 quads and is fastest at a few hundred.
+  std::size_t maxRequestQuads = 500;
   std::size_t maxRequestBytes = std::size_t{4} << 20;
   /// How often an idle shipper looks for new rows.
   std::chrono::milliseconds poll{20};
