@@ -68,15 +68,26 @@ void ExtendOp::open(ExecContext& ctx, const TermId* seed) {
 }
 
 bool ExtendOp::next(Batch& out) {
-  if (!input_->next(out)) return false;
-  for (std::size_t i = 0; i < out.rows(); ++i) {
-    TermId* r = out.row(i);
-    ctx_->functions().beginSolution();
-    for (const auto& a : assignments_) {
-      auto v = evalId(a.expr, r, *ctx_);
-      if (r[a.slot] == 0) r[a.slot] = v ? *v : 0;
+  do {
+    if (!input_->next(out)) return false;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < out.rows(); ++i) {
+      TermId* r = out.row(i);
+      ctx_->functions().beginSolution();
+      bool compatible = true;
+      for (const auto& a : assignments_) {
+        auto v = evalId(a.expr, r, *ctx_);
+        if (r[a.slot] == 0)
+          r[a.slot] = v ? *v : 0;
+        else if (seedSafe && v && *v != r[a.slot])
+          compatible = false;  // probed by a bind join: the seed's binding differs
+      }
+      if (!compatible) continue;
+      if (kept != i) std::copy(r, r + out.width(), out.row(kept));
+      ++kept;
     }
-  }
+    while (out.rows() > kept) out.popRow();
+  } while (out.empty());
   return true;
 }
 

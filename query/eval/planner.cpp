@@ -4,6 +4,7 @@
 // by the bindings that flow in, and turns ORDER BY + LIMIT into a top-k sort.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "query/eval/detail/operators.h"
 #include "query/eval/eval.h"
@@ -339,6 +340,26 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return s;
   }
 
+  // Whether every expression reads only variables in `known` and holds no EXISTS (whose
+  // pattern would see a seed's other bindings): then a seed changes none of their values.
+  static bool closedOver(const std::vector<Expr>& exprs, const std::set<std::string>& known) {
+    std::function<bool(const Expr&)> noExists = [&](const Expr& e) {
+      if (e.kind == ExprKind::Exists || e.kind == ExprKind::NotExists) return false;
+      for (const auto& a : e.args)
+        if (!noExists(a)) return false;
+      return true;
+    };
+    for (const auto& e : exprs) {
+      if (!noExists(e)) return false;
+      for (const auto& v : opt::expressionVariables(e))
+        if (!known.count(v)) return false;
+    }
+    return true;
+  }
+  static bool closedOver(const std::vector<Expr>& exprs, const Op& input) {
+    return closedOver(exprs, opt::certainVariables(input));
+  }
+
   void annotate(Operator& o, const Op& op, double estimate) {
     o.estimate = estimate;
     o.certain = slotsOf(opt::certainVariables(op));
@@ -361,7 +382,9 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return t;
   }
 
-  CompiledExpr compile(const Expr& e, const GraphSpec& g) {
+  // `bound`: the variables every row the expression sees binds; an EXISTS pattern is opened
+  // with such a row as its seed, so it is planned (its triples ordered) with them bound.
+  CompiledExpr compile(const Expr& e, const GraphSpec& g, const std::set<std::string>& bound = {}) {
     CompiledExpr c;
     c.kind = e.kind;
     c.name = e.name;
@@ -373,9 +396,9 @@ class Planner : public std::enable_shared_from_this<Planner> {
     }
     if (e.kind == ExprKind::Builtin) c.builtin = expr::lookupBuiltin(e.name);
     if (e.kind == ExprKind::Function) c.function = expr::FunctionRegistry::global().find(e.name);
-    for (const auto& a : e.args) c.args.push_back(compile(a, g));
+    for (const auto& a : e.args) c.args.push_back(compile(a, g, bound));
     if ((e.kind == ExprKind::Exists || e.kind == ExprKind::NotExists) && e.pattern)
-      c.exists = std::shared_ptr<Operator>(plan(*e.pattern, g, {}).release());
+      c.exists = std::shared_ptr<Operator>(plan(*e.pattern, g, bound).release());
     return c;
   }
 
@@ -650,12 +673,65 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return true;
   }
 
+  double allQuads() {
+    return est_.triple(Triple{Node::var("s"), Node::var("p"), Node::var("o")}, {});
+  }
+
+  // Quads of the predicates `path` follows (capped counts; a negated set counts everything).
+  double pathQuads(const query::Path& path) {
+    if (path.kind == query::Path::Kind::NegatedSet) return allQuads();
+    if (path.kind == query::Path::Kind::Link) {
+      auto id = ctx_.find(storage::Term::iri(path.iri));
+      if (!id) return 0;
+      storage::QuadPattern pat;
+      pat.p = *id;
+      return static_cast<double>(est_.count(pat, 1000000));
+    }
+    double n = 0;
+    for (const auto& c : path.children) n += pathQuads(c);
+    return n;
+  }
+
+  static bool zeroLength(const query::Path& path) {
+    using K = query::Path::Kind;
+    switch (path.kind) {
+      case K::ZeroOrMore:
+      case K::ZeroOrOne:
+        return true;
+      case K::Inverse:
+        return zeroLength(path.children[0]);
+      case K::Sequence:
+        for (const auto& c : path.children)
+          if (!zeroLength(c)) return false;
+        return true;
+      case K::Alternative:
+        for (const auto& c : path.children)
+          if (zeroLength(c)) return true;
+        return false;
+      default:
+        return false;
+    }
+  }
+
+  // Rows of one open of a path pattern: both ends fixed, about one; one end fixed, a few;
+  // both free, every link of its predicates, and every node of the graph when the path
+  // matches zero steps (`?x :p? ?y` pairs each node with itself).
+  double pathEstimate(const PathPattern& p, const std::set<std::string>& bound) {
+    const bool sBound = !p.s.isVar() || bound.count(p.s.value);
+    const bool oBound = !p.o.isVar() || bound.count(p.o.value);
+    if (sBound && oBound) return 1;
+    if (sBound || oBound) return 100;
+    double n = std::max(100.0, pathQuads(p.path));
+    if (zeroLength(p.path)) n = std::max(n, allQuads());
+    return n;
+  }
+
   OperatorPtr planNode(const PathPattern& p, const Op& op, const GraphSpec& g,
                        const std::set<std::string>& bound) {
     if (g.kind == GraphSpec::Kind::Var) return graphIter(op, g);
     auto o = std::make_unique<detail::PathOp>(scanTerm(p.s, true), p.path, scanTerm(p.o, true), g,
                                               toSse(op));
-    annotate(*o, op, 100);
+    annotate(*o, op, pathEstimate(p, bound));
     // From one constant over small predicates (a class or part-of hierarchy): evaluate it
     // now for an exact estimate, which decides whether its rows probe or hash what follows.
     const bool sBound = !p.s.isVar() || bound.count(p.s.value);
@@ -717,7 +793,9 @@ class Planner : public std::enable_shared_from_this<Planner> {
     OperatorPtr rBound = plan(*j.right, g, more);
     OperatorPtr rFree = plan(*j.right, g, bound);
     std::vector<CompiledExpr> filter;
-    for (const auto& e : j.filter) filter.push_back(compile(e, g));
+    std::set<std::string> both = more;
+    for (auto& v : opt::certainVariables(*j.right)) both.insert(v);
+    for (const auto& e : j.filter) filter.push_back(compile(e, g, both));
     auto lv = opt::certainVariables(*j.left), rv = opt::certainVariables(*j.right);
     std::set<std::string> keys;
     for (auto& v : lv)
@@ -751,11 +829,15 @@ class Planner : public std::enable_shared_from_this<Planner> {
     } else {
       in = plan(*f.input, g, bound);
     }
+    std::set<std::string> rowVars = bound;
+    for (auto& v : opt::certainVariables(*f.input)) rowVars.insert(v);
     std::vector<CompiledExpr> exprs;
-    for (const auto& e : f.exprs) exprs.push_back(compile(e, g));
+    for (const auto& e : f.exprs) exprs.push_back(compile(e, g, rowVars));
     double est = in->estimate * 0.3;
+    const bool safe = in->seedSafe && closedOver(f.exprs, *f.input);
     auto o = std::make_unique<detail::FilterOp>(std::move(in), std::move(exprs), sseList(f.exprs));
     annotate(*o, op, est);
+    o->seedSafe = safe;
     return o;
   }
 
@@ -871,13 +953,31 @@ class Planner : public std::enable_shared_from_this<Planner> {
                        const std::set<std::string>& bound) {
     std::vector<const Extend*> chain{&x};
     while (chain.back()->input->is<Extend>()) chain.push_back(&chain.back()->input->as<Extend>());
-    OperatorPtr in = plan(*chain.back()->input, g, bound);
+    const Op& input = *chain.back()->input;
+    OperatorPtr in = plan(input, g, bound);
+    std::set<std::string> rowVars = bound;
+    for (auto& v : opt::certainVariables(input)) rowVars.insert(v);
     std::vector<detail::Assignment> assignments;
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
-      assignments.push_back({vars_.slot((*it)->var), compile((*it)->expr, g), toSse((*it)->expr)});
+    std::vector<Expr> exprs;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      assignments.push_back(
+          {vars_.slot((*it)->var), compile((*it)->expr, g, rowVars), toSse((*it)->expr)});
+      exprs.push_back((*it)->expr);
+      rowVars.insert((*it)->var);
+    }
     double est = in->estimate;
+    // Each assignment only reads variables its input always binds (or earlier assignments),
+    // so a seed cannot change what it computes; a seed that binds the assigned variable to
+    // another value drops the row (ExtendOp checks), as the join would.
+    bool safe = in->seedSafe;
+    std::set<std::string> known = opt::certainVariables(input);
+    for (auto it = chain.rbegin(); it != chain.rend() && safe; ++it) {
+      safe = closedOver({(*it)->expr}, known);
+      known.insert((*it)->var);
+    }
     auto o = std::make_unique<detail::ExtendOp>(std::move(in), std::move(assignments));
     annotate(*o, op, est);
+    o->seedSafe = safe;
     return o;
   }
 

@@ -341,13 +341,14 @@ TEST_F(MergeJoinTest, ObjectOrderedScanMergesWithSubjectOrderedScan) {
       "?n\n8000\n");
 }
 
-TEST_F(MergeJoinTest, SeededMergeJoinProbesInstead) {
-  // EXISTS opens its pattern with the outer row as seed: ?x is then bound on both sides.
+TEST_F(MergeJoinTest, SeededExistsProbesPerRowInsteadOfMerging) {
+  // EXISTS opens its pattern with the outer row as seed, and is planned knowing ?x is bound:
+  // two probes per row, not two full scans merged.
   const std::string query =
       "PREFIX : <http://ex/>\nSELECT (COUNT(*) AS ?n) WHERE { ?x :flag :Yes "
       "FILTER EXISTS { ?x :kind :A . ?x :flag :Yes } }";
   expectRows(query, "?n\n4000\n");
-  EXPECT_NE(explain(query).find("MergeJoin"), std::string::npos) << explain(query);
+  EXPECT_EQ(explain(query).find("MergeJoin"), std::string::npos) << explain(query);
 }
 
 }  // namespace
