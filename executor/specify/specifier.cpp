@@ -197,7 +197,8 @@ struct Specifier::Candidate {
 
 std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot,
                                                const ParsedContext& parsed,
-                                               const std::vector<ConceptMatch>* concepts) const {
+                                               const std::vector<ConceptMatch>* concepts,
+                                               const std::vector<std::string>& labels) const {
   // One VALUES row per mention: its index and what it is matched by.
   std::string values, match, filter;
   if (concepts == nullptr) {
@@ -215,8 +216,8 @@ std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot
     match = "?obj owl:sameAs ?term .";
   }
   const auto table = select(
-      snapshot, detail::prefixes(config_) + "SELECT ?g ?task ?ctxLabel ?action ?i ?term WHERE { " +
-                    values +
+      snapshot, detail::prefixes(config_) +
+                    "SELECT ?g ?task ?ctxLabel ?action ?i ?term ?olabel WHERE { " + values +
                     " GRAPH ?g { ?task a kgs:Task ; kgs:hasContext ?ctx ; kgs:usesObject ?obj . "
                     "?ctx rdfs:label ?ctxLabel . ?obj rdfs:label ?olabel . " +
                     match +
@@ -225,6 +226,13 @@ std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot
                     detail::kbFilter(config_) + " " + filter + " } ORDER BY ?task");
   std::map<std::string, Candidate> byTask;
   for (const auto& r : table.rows) {
+    const std::size_t i = std::stoul(*cell(table, r, "i"));
+    // The object's role in the experience must be the mention's: the grasped object (the
+    // experience context's first mention) for the first, a destination for the others.
+    const ParsedContext theirs = parseContext(*cell(table, r, "ctxLabel"), labels);
+    const auto role = std::find(theirs.mentions.begin(), theirs.mentions.end(),
+                                lowerCase(*cell(table, r, "olabel")));
+    if (role != theirs.mentions.end() && (role == theirs.mentions.begin()) != (i == 0)) continue;
     Candidate& c = byTask[*cell(table, r, "task")];
     c.match.task = *cell(table, r, "task");
     c.match.graph = *cell(table, r, "g");
@@ -233,11 +241,15 @@ std::vector<ExperienceMatch> Specifier::lookUp(const storage::Snapshot& snapshot
     if (const std::string* a = cell(table, r, "action")) action = localName(*a);
     if (action.empty()) action = parseContext(c.match.context, {}).action;
     c.match.actionMatched = !parsed.action.empty() && action == parsed.action;
-    const std::size_t i = std::stoul(*cell(table, r, "i"));
     if (c.mentions.insert(i).second) c.match.matchedConcepts.push_back(*cell(table, r, "term"));
   }
+  // The constraints are about the grasped object: when some experience matches the first
+  // mention, those that do not (a destination and the action only) are no candidates.
+  const bool mainMatched = std::any_of(byTask.begin(), byTask.end(),
+                                       [](const auto& e) { return e.second.mentions.count(0); });
   std::vector<ExperienceMatch> out;
   for (auto& [task, c] : byTask) {
+    if (mainMatched && c.mentions.count(0) == 0) continue;
     double score = c.match.actionMatched ? kActionWeight : 0;
     for (std::size_t i : c.mentions) score += i == 0 ? kMainWeight : kOtherWeight;
     // An experience about more objects than the context names fits it less well.
@@ -376,7 +388,8 @@ Specification Specifier::specify(const storage::Snapshot& snapshot,
     imageRank = imageIndex(snapshot).rank(request.image);
 
   if (request.method != Method::Image && !spec.parsed.mentions.empty()) {
-    spec.ranking = lookUp(snapshot, spec.parsed, symbolicOnly ? nullptr : &spec.concepts);
+    spec.ranking =
+        lookUp(snapshot, spec.parsed, symbolicOnly ? nullptr : &spec.concepts, facts.labels);
   }
 
   if (!spec.ranking.empty()) {

@@ -136,7 +136,8 @@ class Specifier {
   struct Candidate;
   std::vector<ExperienceMatch> lookUp(const storage::Snapshot& snapshot,
                                       const ParsedContext& parsed,
-                                      const std::vector<ConceptMatch>* concepts) const;
+                                      const std::vector<ConceptMatch>* concepts,
+                                      const std::vector<std::string>& labels) const;
   void finish(const storage::Snapshot& snapshot, Specification& spec) const;
 
   SpecifierConfig config_;
