@@ -23,6 +23,10 @@ struct Quad {
   bool operator==(const Quad&) const = default;
 };
 
+/// The on-disk format of a store file (meta 'schema_version'). Opening a file of any other
+/// format is a StorageError that names both formats and leaves the file untouched.
+inline constexpr int kStoreFormat = 1;
+
 /// The four covering indexes. The graph is always last except in GSPO, so a scan with the
 /// graph unbound yields the copies of one triple in different graphs next to each other.
 enum class IndexOrder : std::uint8_t { SPOG, POSG, OSPG, GSPO };

@@ -24,9 +24,30 @@ CREATE INDEX IF NOT EXISTS q_ospg ON quads(o, s, p, g);
 CREATE INDEX IF NOT EXISTS q_gspo ON quads(g, s, p, o);
 CREATE TABLE IF NOT EXISTS pstats(p INTEGER PRIMARY KEY, quads INTEGER, subjects INTEGER,
   objects INTEGER);
-INSERT OR IGNORE INTO meta VALUES('schema_version', 1);
+INSERT OR IGNORE INTO meta VALUES('schema_version', 1);  -- kStoreFormat
 INSERT OR IGNORE INTO meta VALUES('data_version', 0);
 )sql";
+
+/// Refuses a file written in a format this build does not know, before anything touches it.
+void checkFormat(sqlite3* h, const std::string& path) {
+  sqlite3_stmt* st = nullptr;
+  // No meta table: a new file (the schema is created next), or a reader racing its writer.
+  if (sqlite3_prepare_v2(h, "SELECT value FROM meta WHERE key='schema_version'", -1, &st,
+                         nullptr) != SQLITE_OK) {
+    sqlite3_finalize(st);
+    return;
+  }
+  const int rc = sqlite3_step(st);
+  const std::int64_t format = rc == SQLITE_ROW ? sqlite3_column_int64(st, 0) : kStoreFormat;
+  sqlite3_finalize(st);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) check(h, rc, "reading the store format of " + path);
+  if (format != kStoreFormat)
+    throw StorageError(path + ": store format " + std::to_string(format) +
+                       (format > kStoreFormat ? " is newer than" : " is not") +
+                       " the one this rkg reads (format " + std::to_string(kStoreFormat) +
+                       "); the file was left as it is: open it with the rkg that wrote it (rkg "
+                       "backup there, or a dump to N-Quads loaded here)");
+}
 
 }  // namespace
 
@@ -56,6 +77,7 @@ std::int64_t termHash(std::string_view key) {
 Connection::Connection(const std::string& path, const StoreOptions& options, bool writer)
     : db(path, options.readOnly, writer && !options.readOnly ? walBufferVfsName() : nullptr),
       writer_(writer) {
+  checkFormat(db.get(), path);
   db.exec("PRAGMA cache_size=-" + std::to_string(options.cacheMiB * 1024));
   // Before the first table is written (and so the log mode): a file that exists keeps its own.
   if (writer && !options.readOnly) db.exec("PRAGMA page_size=" + std::to_string(options.pageSize));

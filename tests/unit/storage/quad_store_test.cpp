@@ -4,6 +4,7 @@
 #include "storage/quad_store.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <random>
@@ -244,4 +245,43 @@ TEST(QuadStore, DataSurvivesReopen) {
   EXPECT_EQ(r.namedGraphs().size(), 1u);
   EXPECT_TRUE(r.lookup(Term::literal("v")));
   EXPECT_THROW(store.write(), StorageError);
+}
+
+TEST(QuadStore, AFileOfAnotherFormatIsRefusedAndLeftAsItIs) {
+  TempDb db;
+  {
+    QuadStore store(db.path());
+    WriteTxn w = store.write();
+    w.insert({w.intern(ex("s")), w.intern(ex("p")), w.intern(ex("o")), kDefaultGraph});
+    w.commit();
+  }
+  auto setFormat = [&](int format) {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.path().c_str(), &h), SQLITE_OK);
+    const std::string sql =
+        "UPDATE meta SET value=" + std::to_string(format) + " WHERE key='schema_version'";
+    EXPECT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(h);
+  };
+  setFormat(kStoreFormat + 1);
+  for (bool readOnly : {false, true}) {
+    StoreOptions o;
+    o.readOnly = readOnly;
+    try {
+      QuadStore store(db.path(), o);
+      if (readOnly) store.read();
+      FAIL() << "opened a format-" << kStoreFormat + 1 << " file";
+    } catch (const StorageError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("store format " + std::to_string(kStoreFormat + 1) + " is newer"),
+                std::string::npos)
+          << m;
+      EXPECT_NE(m.find("left as it is"), std::string::npos) << m;
+    }
+  }
+  setFormat(kStoreFormat);  // the file was not changed: it opens as before
+  QuadStore store(db.path());
+  ReadTxn r = store.read();
+  EXPECT_EQ(r.count(QuadPattern{}), 1u);
+  EXPECT_EQ(r.integrityCheck(), "ok");
 }
