@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
+#include "drivers/pose_eigen.h"
+
 namespace rkg::executor::control {
 
 std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Point2& tip) {
@@ -26,13 +30,6 @@ std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Poi
 namespace {
 drivers::Pose translation(double x, double y, double z) { return {{x, y, z}, {1, 0, 0, 0}}; }
 
-void stopQuietly(drivers::RobotDriver& robot) {
-  try {
-    robot.stop();
-  } catch (const drivers::DriverError&) {
-    // A faulted arm is already stopped.
-  }
-}
 }  // namespace
 
 bool holdingSomething(drivers::RobotDriver& robot) {
@@ -147,63 +144,162 @@ StepStatus ReleaseAction::step() {
 
 void ReleaseAction::halt() { stopQuietly(ctx_.robot); }
 
-StepStatus ApproachAction::step() {
-  try {
-    drivers::Frame f = ctx_.camera.grab();
-    ctx_.perception.update(f);
-    if (f.depth.empty()) {
-      reason_ = "camera has no depth";
-      return StepStatus::Failure;
-    }
-    const auto grasp = ctx_.perception.point({perception::kGripper, "grasp_point"});
-    const auto left = ctx_.perception.point({perception::kGripper, "left_tip"});
-    const auto right = ctx_.perception.point({perception::kGripper, "right_tip"});
-    if (!grasp || !left || !right) {
-      reason_ = "gripper not seen";
-      return StepStatus::Failure;
-    }
-    const auto top = ctx_.perception.depth(options_.object, 0.1);
-    if (!top) {
-      reason_ = options_.object + " not seen";
-      return StepStatus::Failure;
-    }
+void ApproachAction::start() {
+  reason_.clear();
+  started_ = true;
+  haveGoal_ = blind_ = false;
+  velocity_ = {0, 0, 0};
+  tipDepth_.reset();
+  history_.clear();
+  startTime_ = lastCommand_ = ctx_.clock.now();
+  lastSequence_ = -1;
+  measurements_ = skipped_ = lost_ = rejected_ = tipFrames_ = 0;
+}
+
+std::optional<std::array<double, 3>> ApproachAction::measure(const drivers::Frame& f) {
+  const auto grasp = ctx_.perception.point({perception::kGripper, "grasp_point"});
+  const auto left = ctx_.perception.point({perception::kGripper, "left_tip"});
+  const auto right = ctx_.perception.point({perception::kGripper, "right_tip"});
+  if (!grasp || !left || !right) {
+    reason_ = "gripper not seen";
+    return std::nullopt;
+  }
+  const auto top = ctx_.perception.depth(options_.object, 0.1);
+  if (!top) {
+    reason_ = options_.object + " not seen";
+    return std::nullopt;
+  }
+  // The finger tips do not move in the camera frame: their depth is averaged over the first
+  // frames that show it and then kept (close up, the scene behind the tips comes nearer than
+  // fingerTipDepth's cut and would pass for a finger).
+  if (tipFrames_ < options_.lateralFrames) {
     const auto zl = fingerTipDepth(f.depth, *left), zr = fingerTipDepth(f.depth, *right);
-    if (!zl || !zr) {
-      reason_ = "finger tips have no depth";
-      return StepStatus::Failure;
+    if (zl && zr) {
+      const double z = (*zl + *zr) / 2;
+      tipDepth_ = tipDepth_ ? *tipDepth_ + (z - *tipDepth_) / (tipFrames_ + 1) : z;
+      ++tipFrames_;
     }
-    const drivers::Intrinsics k = ctx_.camera.intrinsics();
-    // The point between the finger tips, in the camera frame.
-    const double tip = (*zl + *zr) / 2;
-    const double tx = (grasp->u - k.cx) / k.fx * tip, ty = (grasp->v - k.cy) / k.fy * tip;
-    double dx = 0, dy = 0, t = *top + options_.reach - tip;
-    if (options_.path == ApproachOptions::Path::Grasp) {
-      const auto surface = ctx_.perception.nearestSurfacePoint(options_.object, k);
-      if (!surface) {
-        reason_ = options_.object + " has no depth";
-        return StepStatus::Failure;
+  }
+  if (!tipDepth_) {
+    reason_ = "finger tips have no depth";
+    return std::nullopt;
+  }
+  const drivers::Intrinsics k = ctx_.camera.intrinsics();
+  // The point between the finger tips, in the camera frame.
+  const double tip = *tipDepth_;
+  const double tx = (grasp->u - k.cx) / k.fx * tip, ty = (grasp->v - k.cy) / k.fy * tip;
+  double dx = 0, dy = 0, t = *top + options_.reach - tip;
+  if (options_.path == ApproachOptions::Path::Grasp) {
+    const auto surface = ctx_.perception.nearestSurfacePoint(options_.object, k);
+    if (!surface) {
+      reason_ = options_.object + " has no depth";
+      return std::nullopt;
+    }
+    dx = (*surface)[0] - tx;
+    dy = (*surface)[1] - ty;
+    t = (*surface)[2] + options_.reach - tip;
+  }
+  // The floor around the object (its far surroundings), not the rims of walls next to it.
+  if (const auto around = ctx_.perception.surroundDepth(options_.object, 0.8))
+    t = std::min(t, *around - tip - options_.clearance);
+  return std::array<double, 3>{dx, dy, std::max(t, 0.0)};  // never back along the tool axis
+}
+
+StepStatus ApproachAction::fail(std::string why) {
+  reason_ = std::move(why);
+  stopQuietly(ctx_.robot);
+  return StepStatus::Failure;
+}
+
+StepStatus ApproachAction::step() {
+  if (!started_) start();
+  try {
+    const double now = ctx_.clock.now();
+    if (now - startTime_ > options_.timeout) return fail("timed out");
+    const Eigen::Isometry3d tool = drivers::toIsometry(ctx_.robot.toolPose());
+    history_.emplace_back(now, drivers::toPose(tool));
+    if (history_.size() > 64) history_.pop_front();
+    const drivers::Frame f = ctx_.camera.grab();
+    if (!blind_ && f.sequence != lastSequence_) {
+      lastSequence_ = f.sequence;
+      ctx_.perception.update(f);
+      if (f.depth.empty()) return fail("camera has no depth");
+      if (const auto m = measure(f)) {
+        // The offset is from where the tool was when the frame was taken (frames lag).
+        drivers::Pose seenAt = history_.front().second;
+        for (const auto& [t, pose] : history_)
+          if (t <= f.timestamp + 1e-9) seenAt = pose;
+        const Eigen::Isometry3d seen = drivers::toIsometry(seenAt);
+        const Eigen::Vector3d goal(goal_[0], goal_[1], goal_[2]);
+        Eigen::Vector3d g = seen * Eigen::Vector3d((*m)[0], (*m)[1], (*m)[2]);
+        if (measurements_ >= options_.lateralFrames) {
+          // Close up, the object's outline (and so its surface point) slides as it fills the
+          // view and the fingers cover it: from now on only the depth is measured.
+          const Eigen::Vector3d axis = seen.linear().col(2);
+          g = goal + (g - goal).dot(axis) * axis;
+        }
+        const Eigen::Vector3d cand(candidate_[0], candidate_[1], candidate_[2]);
+        Eigen::Vector3d next = goal;
+        if (!haveGoal_) {
+          next = g;
+          haveGoal_ = true;
+          ++measurements_;
+        } else if ((g - goal).norm() > options_.outlierDistance) {
+          // A hole or a flipped segmentation, unless the next frames say the same.
+          rejected_ =
+              rejected_ > 0 && (g - cand).norm() < options_.outlierDistance ? rejected_ + 1 : 1;
+          candidate_ = {g.x(), g.y(), g.z()};
+          ++skipped_;
+          if (rejected_ >= 3) {
+            next = g;
+            rejected_ = 0;
+          }
+        } else {
+          // The first frames are averaged; later ones filtered.
+          const double w = measurements_ < options_.lateralFrames ? 1.0 / (measurements_ + 1)
+                                                                  : options_.smoothing;
+          next = goal + w * (g - goal);
+          rejected_ = 0;
+          ++measurements_;
+        }
+        goal_ = {next.x(), next.y(), next.z()};
+        lost_ = 0;
+      } else {
+        ++skipped_;
+        if (!haveGoal_ && ++lost_ > options_.lostFrames) return fail(reason_);
       }
-      dx = (*surface)[0] - tx;
-      dy = (*surface)[1] - ty;
-      t = (*surface)[2] + options_.reach - tip;
     }
-    // The floor around the object (its far surroundings), not the rims of walls next to it.
-    if (const auto around = ctx_.perception.surroundDepth(options_.object, 0.8))
-      t = std::min(t, *around - tip - options_.clearance);
-    if (t <= 0 && std::hypot(dx, dy) < 1e-3) {
-      reason_ = "already there";
+    if (!haveGoal_) {
+      ctx_.robot.stop();
+      return StepStatus::Running;
+    }
+    // What is left, in the tool frame; the twist brakes so it can stop at the goal.
+    const Eigen::Vector3d r = tool.inverse() * Eigen::Vector3d(goal_[0], goal_[1], goal_[2]);
+    const double dist = r.norm();
+    if (dist < options_.blindDistance) blind_ = true;
+    if (dist < options_.tolerance) {
+      ctx_.robot.stop();
+      velocity_ = {0, 0, 0};
+      reason_ = measurements_ <= 1 && history_.size() <= 1 ? "already there" : "reached";
       return StepStatus::Success;
     }
-    drivers::MoveOptions mo;
-    mo.maxLinearSpeed = options_.speed;
-    ctx_.robot.moveRelative(translation(dx, dy, std::max(t, 0.0)), drivers::ReferenceFrame::Tool,
-                            mo);
+    const double dt = std::clamp(now - lastCommand_, 1e-3, 0.2);
+    lastCommand_ = now;
+    const double speed = std::min(
+        {options_.speed, options_.gain * dist, std::sqrt(2 * options_.acceleration * dist)});
+    Eigen::Vector3d v(velocity_[0], velocity_[1], velocity_[2]);
+    Eigen::Vector3d dv = r / dist * speed - v;
+    const double maxDv = options_.acceleration * dt;
+    if (dv.norm() > maxDv) dv *= maxDv / dv.norm();
+    v += dv;
+    velocity_ = {v.x(), v.y(), v.z()};
+    drivers::Twist twist;
+    twist.linear = velocity_;
+    ctx_.robot.sendTwist(twist, drivers::ReferenceFrame::Tool);
   } catch (const drivers::DriverError& e) {
-    reason_ = e.what();
-    return StepStatus::Failure;
+    return fail(e.what());
   }
-  reason_ = "reached";
-  return StepStatus::Success;
+  return StepStatus::Running;
 }
 
 void ApproachAction::halt() { stopQuietly(ctx_.robot); }

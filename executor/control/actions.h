@@ -4,10 +4,12 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "executor/control/uibvs_controller.h"
@@ -105,13 +107,6 @@ class ReleaseAction final : public Action {
   ActionContext ctx_;
 };
 
-/// Move towards a perceived object using the depth image. `Grasp`: the finger tips (seen in
-/// the image, located by depth) go to the middle of the object's top surface, `reach` metres
-/// further along the tool axis; servoing beforehand has aligned the object with the fingers, so
-/// this last move is short. `Down`: straight along the tool axis until the finger tips are
-/// `reach` metres past the object's nearest surface (negative: above it; for placing over a
-/// container aligned by servoing). The tips never go closer than `clearance` to the surface
-/// around the object. Assumes the camera's axes are parallel to the tool's (eye-in-hand mount).
 /// Depth (m) of a finger tip in a depth image: the farthest finger pixel just below its top
 /// edge in the image (the tip end); none when fewer than three finger pixels are seen there.
 std::optional<double> fingerTipDepth(const cv::Mat& depth, const perception::Point2& tip);
@@ -121,21 +116,65 @@ struct ApproachOptions {
   enum class Path { Grasp, Down } path = Path::Grasp;
   double reach = 0.01;
   double clearance = 0.006;
-  double speed = 0.08;  ///< m/s
+  double speed = 0.08;        ///< m/s, the cap of the commanded tool speed
+  double acceleration = 0.4;  ///< m/s^2, the cap of its change (and of the braking)
+  double gain = 4.0;          ///< 1/s: fraction of the remaining distance commanded per second
+  double tolerance = 0.001;   ///< m from the goal for Success
+  /// Under this remaining distance (m) the goal is no longer corrected from the image: the
+  /// object fills the view and the fingers hide its top; the tool finishes on odometry.
+  double blindDistance = 0.01;
+  /// A measurement this far (m) from the filtered goal is an outlier (a depth hole, a flipped
+  /// segmentation), unless three in a row agree.
+  double outlierDistance = 0.02;
+  double smoothing = 0.35;  ///< weight of a new measurement in the filtered goal
+  /// The goal across the tool axis is taken from the first frames (averaged over this many);
+  /// after them a frame measures only the depth along the axis.
+  int lateralFrames = 4;
+  double timeout = 20;  ///< s on the clock
+  int lostFrames = 8;   ///< frames without a measurement before the goal is known: Failure
 };
 
+/// Move towards a perceived object, closed-loop on the depth image. `Grasp`: the finger tips
+/// (seen in the image, located by depth) go to the middle of the object's top surface, `reach`
+/// metres further along the tool axis; servoing beforehand has aligned the object with the
+/// fingers, so this last move is short. `Down`: straight along the tool axis until the finger
+/// tips are `reach` metres past the object's nearest surface (negative: above it; for placing
+/// over a container aligned by servoing). The tips never go closer than `clearance` to the
+/// surface around the object. Every new frame measures the goal again (depth is noisy and has
+/// holes: a missing or outlying measurement is skipped and the goal, kept in the base frame,
+/// carries over on the arm's odometry); each step commands a tool twist towards the filtered
+/// goal within the speed and acceleration caps, braking so it stops there. Assumes the
+/// camera's axes are parallel to the tool's (eye-in-hand mount).
 class ApproachAction final : public Action {
  public:
   ApproachAction(ActionContext ctx, ApproachOptions options)
       : ctx_(ctx), options_(std::move(options)) {}
-  void start() override {}
+  void start() override;
   StepStatus step() override;
   void halt() override;
   std::string name() const override { return "approach(" + options_.object + ")"; }
+  /// Frames that measured the goal, and those skipped (no depth there, or an outlier).
+  int measurements() const { return measurements_; }
+  int skippedFrames() const { return skipped_; }
 
  private:
+  /// The goal's offset from the tool in the tool frame, from the current frame; empty (with
+  /// `reason_` saying why) when this frame cannot tell.
+  std::optional<std::array<double, 3>> measure(const drivers::Frame& f);
+  StepStatus fail(std::string why);
+
   ActionContext ctx_;
   ApproachOptions options_;
+  bool started_ = false, haveGoal_ = false, blind_ = false;
+  std::array<double, 3> goal_{0, 0, 0};       ///< base frame
+  std::array<double, 3> candidate_{0, 0, 0};  ///< base frame, of rejected measurements
+  std::array<double, 3> velocity_{0, 0, 0};   ///< last commanded, tool frame
+  std::optional<double> tipDepth_;            ///< finger tips' depth (fixed in the camera frame)
+  /// Recent tool poses (base frame) by clock time, to place a lagging frame's measurement.
+  std::deque<std::pair<double, drivers::Pose>> history_;
+  double startTime_ = 0, lastCommand_ = 0;
+  long lastSequence_ = -1;
+  int measurements_ = 0, skipped_ = 0, lost_ = 0, rejected_ = 0, tipFrames_ = 0;
 };
 
 /// Move back along the tool axis by `distance` metres; or, with a direction, move `distance`

@@ -176,6 +176,8 @@ class ScriptRunner {
         const StepStatus s = drive(a, [&] { return a.report().error; });
         result_.steps.back().singularValues = a.report().singularValues;
         result_.steps.back().prunedRows = a.report().prunedRows;
+        result_.steps.back().rank = a.report().rank;
+        result_.steps.back().axes = static_cast<int>(o.axes.size());
         return s;
       }
       case TaskNode::Kind::Approach: {
@@ -418,6 +420,8 @@ std::string ScenarioResult::toJson() const {
     if (!this->steps[i].singularValues.empty()) {
       steps[i]["singular_values"] = this->steps[i].singularValues;
       steps[i]["pruned_rows"] = this->steps[i].prunedRows;
+      steps[i]["rank"] = this->steps[i].rank;
+      steps[i]["axes"] = this->steps[i].axes;
     }
   j["steps"] = steps;
   return j.dump();

@@ -73,9 +73,12 @@ struct StepRecord {
   std::string reason;
   double seconds = 0;  ///< virtual
   std::vector<double> finalError;
-  /// Servo steps: the explored Jacobian's singular values and the rows pruned as duplicates.
+  /// Servo steps: the explored Jacobian's singular values and the rows pruned as duplicates,
+  /// the rank of the kept rows and the number of motor axes.
   std::vector<double> singularValues;
   std::vector<int> prunedRows;
+  int rank = 0;
+  int axes = 0;
 };
 
 struct ScenarioResult {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -12,6 +13,14 @@
 #include "executor/control/broyden_jacobian.h"
 
 namespace rkg::executor::control {
+
+void stopQuietly(drivers::RobotDriver& robot) {
+  try {
+    robot.stop();
+  } catch (const std::exception&) {
+    // A faulted arm is already stopped; a halt path has nobody to report to.
+  }
+}
 
 const char* stepStatusName(StepStatus s) {
   switch (s) {
@@ -113,7 +122,10 @@ struct UibvsController::Impl {
   Eigen::VectorXd accepted;  ///< the last error taken as real, and the pose it was seen at
   Eigen::Isometry3d acceptedPose = Eigen::Isometry3d::Identity();
   bool haveAccepted = false;
-  int outliers = 0;           ///< consecutive frames rejected as outliers
+  int outliers = 0;  ///< consecutive frames rejected as outliers
+  /// Velocity mode: the last commanded twist (tool frame) and when; zero after a stop.
+  Eigen::Matrix<double, 6, 1> lastTwist = Eigen::Matrix<double, 6, 1>::Zero();
+  double lastTwistTime = 0;
   std::vector<int> keptRows;  ///< rows the step uses (all but the pruned duplicates)
   /// Operand pixels of each constraint in the last evaluated frame (for snapshots).
   std::vector<std::pair<std::vector<Point2>, std::vector<Point2>>> operands;
@@ -245,12 +257,29 @@ struct UibvsController::Impl {
     return s;
   }
 
+  /// The twist `want` within the acceleration caps from the last commanded one: the change is
+  /// scaled as a whole so that neither its linear nor its angular part exceeds cap * dt.
+  Eigen::Matrix<double, 6, 1> accelerationLimited(const Eigen::Matrix<double, 6, 1>& want) {
+    const double now = clock.now();
+    // From rest (after exploring, a stop or a skipped frame's stop) the ramp starts now.
+    const double dt = lastTwist.isZero()
+                          ? 1.0 / options.rate
+                          : std::clamp(now - lastTwistTime, 1e-3, 2.0 / options.rate);
+    lastTwistTime = now;
+    const Eigen::Matrix<double, 6, 1> dv = want - lastTwist;
+    double s = 1.0;
+    const double lin = dv.head<3>().norm(), ang = dv.tail<3>().norm();
+    if (lin > options.maxLinearAcceleration * dt)
+      s = std::min(s, options.maxLinearAcceleration * dt / lin);
+    if (ang > options.maxAngularAcceleration * dt)
+      s = std::min(s, options.maxAngularAcceleration * dt / ang);
+    lastTwist += s * dv;
+    return lastTwist;
+  }
+
   StepStatus finish(StepStatus s, std::string why) {
-    try {
-      robot.stop();
-    } catch (const drivers::DriverError&) {
-      // Already faulted: the arm is not moving.
-    }
+    stopQuietly(robot);
+    lastTwist.setZero();
     phase = Phase::Done;
     report.status = s;
     report.reason = std::move(why);
@@ -260,7 +289,10 @@ struct UibvsController::Impl {
 
   StepStatus onMissing(bool stopArm) {
     ++missing;
-    if (stopArm) robot.stop();
+    if (stopArm) {
+      robot.stop();
+      lastTwist.setZero();
+    }
     if (missing > options.lostFrames)
       return finish(StepStatus::Failure, "lost feature " + missingWhat);
     return StepStatus::Running;
@@ -439,6 +471,7 @@ StepStatus UibvsController::Impl::servo() {
                                      options.maxLinearSpeed, options.maxAngularSpeed);
     Eigen::Matrix<double, 6, 1> six = Eigen::Matrix<double, 6, 1>::Zero();
     for (size_t i = 0; i < options.axes.size(); ++i) six[component(options.axes[i])] = v[i];
+    six = accelerationLimited(six);
     robot.sendTwist(drivers::toTwist(six), drivers::ReferenceFrame::Tool);
     nextStepTime = std::max(nextStepTime + 1.0 / options.rate, clock.now());
   } else {
@@ -492,6 +525,8 @@ void UibvsController::start(std::vector<ConstraintSpec> constraints) {
   m.exploreAxis = 0;
   m.converged = m.diverging = m.missing = m.blocked = m.outliers = 0;
   m.haveAccepted = false;
+  m.lastTwist.setZero();
+  m.lastTwistTime = m.startTime;
   m.bestNorm = 1e18;
   m.keptRows.clear();
   for (int r = 0; r < rows; ++r) m.keptRows.push_back(r);

@@ -16,6 +16,10 @@
 
 namespace rkg::executor::control {
 
+/// Stops the arm, ignoring a driver that cannot (a faulted arm is already stopped): for halt
+/// and clean-up paths, which have nobody to report a failure to.
+void stopQuietly(drivers::RobotDriver& robot);
+
 /// The result of one step, as a behaviour-tree action node reports it.
 enum class StepStatus { Running, Success, Failure };
 const char* stepStatusName(StepStatus s);
@@ -46,10 +50,14 @@ struct ControllerOptions {
   int lostFrames = 8;             ///< steps without every feature before Failure
   double maxLinearSpeed = 0.05;   ///< m/s
   double maxAngularSpeed = 0.5;   ///< rad/s
-  double maxLinearStep = 0.02;    ///< m per waypoint
-  double maxAngularStep = 0.15;   ///< rad per waypoint
-  double exploreLinear = 0.008;   ///< m per exploratory motion
-  double exploreAngular = 0.08;   ///< rad per exploratory motion
+  /// Velocity mode: the commanded twist changes by at most these per second (scaled as a
+  /// whole, so its direction is kept), from rest at the start and after every stop.
+  double maxLinearAcceleration = 0.5;   ///< m/s^2
+  double maxAngularAcceleration = 4.0;  ///< rad/s^2
+  double maxLinearStep = 0.02;          ///< m per waypoint
+  double maxAngularStep = 0.15;         ///< rad per waypoint
+  double exploreLinear = 0.008;         ///< m per exploratory motion
+  double exploreAngular = 0.08;         ///< rad per exploratory motion
   double broydenAlpha = 0.5;
   /// Re-acquisition: when an object of the constraints is not in view before servoing begins
   /// (not segmented, or mostly outside the image: e.g. the container left the view while the

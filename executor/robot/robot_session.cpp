@@ -24,16 +24,9 @@ namespace rkg::executor::robot {
 
 namespace fs = std::filesystem;
 using control::StepStatus;
+using control::stopQuietly;
 
 namespace {
-
-void stopQuietly(drivers::RobotDriver& robot) {
-  try {
-    robot.stop();
-  } catch (const std::exception&) {
-    // A faulted arm is already stopped.
-  }
-}
 
 std::vector<std::string> words(const std::string& s) {
   std::istringstream in(s);

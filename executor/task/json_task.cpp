@@ -6,15 +6,13 @@
 #include <cctype>
 #include <nlohmann/json.hpp>
 
+#include "storage/iri.h"
+
 namespace rkg::executor::task {
 
 using nlohmann::json;
 
 namespace {
-
-bool isAbsoluteIri(std::string_view s) {
-  return s.starts_with("http://") || s.starts_with("https://") || s.starts_with("urn:");
-}
 
 bool isNodeName(std::string_view s) {
   if (s.empty() || s.size() > 200) return false;
@@ -40,7 +38,7 @@ class Reader {
     if (!j.is_string() || j.get<std::string>().empty())
       throw TaskGraphError(path, "must be a non-empty string");
     const std::string s = j.get<std::string>();
-    if (isAbsoluteIri(s)) return s;
+    if (storage::isAbsoluteIri(s)) return s;
     if (s.find_first_of(" <>\"{}|^`\\") != std::string::npos ||
         std::any_of(s.begin(), s.end(),
                     [](char c) { return static_cast<unsigned char>(c) < 0x21; }))
@@ -240,7 +238,7 @@ TaskDescription parseJsonTask(std::string_view text, const Vocabulary& vocab,
           if (!d.is_string() || d.get<std::string>().empty())
             throw TaskGraphError(p + ".dbpedia", "must be a DBpedia resource name or IRI");
           const std::string s = d.get<std::string>();
-          obj.sameAs.push_back(isAbsoluteIri(s) ? s : std::string(kDbr) + s);
+          obj.sameAs.push_back(storage::isAbsoluteIri(s) ? s : std::string(kDbr) + s);
         }
       } else {
         throw TaskGraphError(p, "an object is a name or {\"name\", \"dbpedia\", \"label\"}");

@@ -4,6 +4,7 @@ add_executable(rkg_control_tests
   constraints_test.cpp
   broyden_jacobian_test.cpp
   uibvs_controller_test.cpp
+  approach_test.cpp
   scenario_test.cpp
 )
 target_link_libraries(rkg_control_tests PRIVATE rkg_control GTest::gtest_main)

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +17,31 @@ Scenario scenario(const std::string& name) {
   return Scenario::load(std::string(RKG_SCENARIOS_DIR) + "/" + name + ".json");
 }
 
+/// Every servo step's stack, as the controller explored it: the rows it kept are independent
+/// (their rank is their number, or the number of motor axes when there are fewer), and rows are
+/// pruned only where a scenario's constraints duplicate one another (the parallel-can task's
+/// p2l row and the p2p's v row: `duplicates` names such steps).
+void expectIndependentStacks(const std::string& name, const ScenarioResult& r,
+                             const std::vector<std::string>& duplicates) {
+  for (const StepRecord& s : r.steps) {
+    if (s.singularValues.empty()) continue;  // not a servo step, or it never explored
+    SCOPED_TRACE(name + ": " + s.name);
+    const int rows = static_cast<int>(s.finalError.size());
+    const int kept = rows - static_cast<int>(s.prunedRows.size());
+    EXPECT_EQ(s.rank, std::min(kept, s.axes));
+    EXPECT_EQ(static_cast<int>(s.singularValues.size()), std::min(kept, s.axes));
+    const bool duplicate =
+        std::find(duplicates.begin(), duplicates.end(), s.name) != duplicates.end();
+    if (duplicate)
+      EXPECT_FALSE(s.prunedRows.empty());
+    else
+      EXPECT_TRUE(s.prunedRows.empty());
+  }
+}
+
+const std::vector<std::string> kDuplicateStacks = {
+    "p2l(can.centroid, gripper.finger_line) || p2p(gripper.grasp_point, can.centroid)"};
+
 ScenarioResult run(const std::string& name, std::optional<ControlMode> mode = std::nullopt,
                    unsigned seed = 0) {
   RunOptions o;
@@ -23,6 +50,7 @@ ScenarioResult run(const std::string& name, std::optional<ControlMode> mode = st
   const ScenarioResult r = runScenario(scenario(name), o);
   std::cout << name << (mode ? std::string(" ") + controlModeName(*mode) : "") << ": " << r.toJson()
             << "\n";
+  expectIndependentStacks(name, r, kDuplicateStacks);
   return r;
 }
 }  // namespace
@@ -72,6 +100,31 @@ TEST(Scenario, GraspCanParallel) {
   const auto r = run("grasp_can_parallel");
   EXPECT_TRUE(r.success) << r.reason;
   EXPECT_EQ(r.held, "can");
+  // The stack is rank-deficient as written (p2l on the finger line = the p2p's v row): the
+  // controller keeps the p2l row and drops the p2p's v row, leaving two independent rows.
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_EQ(r.steps[0].name, kDuplicateStacks[0]);
+  EXPECT_EQ(r.steps[0].prunedRows, std::vector<int>{2});
+  EXPECT_EQ(r.steps[0].rank, 2);
+}
+
+TEST(Scenario, PickAndPlacePenIntoBoxLineToLine) {
+  // l2l: both of the held pen's slot points onto the box's long axis (axes vx vy wz).
+  for (const auto mode : {ControlMode::Velocity, ControlMode::Waypoint}) {
+    const auto r = run("pen_to_box_l2l", mode);
+    EXPECT_TRUE(r.success) << controlModeName(mode) << ": " << r.reason;
+    EXPECT_EQ(r.containerOfExpected, "box");
+    int l2l = 0;
+    for (const StepRecord& s : r.steps)
+      if (s.name.starts_with("l2l(")) {
+        ++l2l;
+        EXPECT_EQ(s.status, StepStatus::Success) << s.reason;
+        EXPECT_EQ(s.finalError.size(), 2u);
+        EXPECT_EQ(s.rank, 2);
+        for (double e : s.finalError) EXPECT_LT(std::abs(e), 3.0);
+      }
+    EXPECT_EQ(l2l, 1);
+  }
 }
 
 TEST(Scenario, GraspCanSequence) {

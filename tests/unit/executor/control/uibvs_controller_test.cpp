@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "drivers/sim/sim_world.h"
 
@@ -140,6 +141,116 @@ TEST(UibvsController, IndependentRowsAreAllKept) {
   ASSERT_EQ(c.run(), StepStatus::Success) << c.report().reason;
   EXPECT_TRUE(c.report().prunedRows.empty());
   EXPECT_EQ(c.report().rank, 3);
+}
+
+TEST(UibvsController, SixAxisJacobianIsExploredAndServoes) {
+  // Every tool axis: one exploratory motion each initialises the 3x6 Jacobian, Broyden refines
+  // it, and damped least squares takes the smallest twist that zeroes the three rows.
+  Rig rig("marker_pen.json", {"pen"});
+  ControllerOptions o;
+  o.axes = {MotorAxis::Vx, MotorAxis::Vy, MotorAxis::Vz,
+            MotorAxis::Wx, MotorAxis::Wy, MotorAxis::Wz};
+  UibvsController c = rig.controller(o);
+  c.start(
+      {ConstraintSpec::make(ConstraintType::Parallel, Operand::line("gripper", "slot"),
+                            Operand::line("pen", "axis")),
+       ConstraintSpec::make(ConstraintType::PointToPoint, Operand::point("gripper", "grasp_point"),
+                            Operand::point("pen", "centroid"))});
+  ASSERT_EQ(c.run(), StepStatus::Success) << c.report().reason;
+  const ControlReport& r = c.report();
+  EXPECT_EQ(r.explorationMoves, 6);
+  EXPECT_GT(r.broydenUpdates, 0);
+  EXPECT_EQ(c.jacobian().size(), 18u);
+  EXPECT_EQ(r.rank, 3);  // three independent rows, six axes
+  for (double e : r.error) EXPECT_LT(std::abs(e), 3.0);
+  // The explored columns are real: vz (depth) moves the pen's centroid in the image far less
+  // than vx, and the rotations about the optical axis turn the pen line (par row).
+  const std::vector<double> j = c.jacobian();  // rows: par, p2p u, p2p v; px per m or rad
+  EXPECT_GT(std::abs(j[0 * 6 + 5]), 10.0);     // d par / d wz
+}
+
+namespace {
+/// The arm, with every twist it is sent recorded (clock time, linear and angular speed); a
+/// stop records a zero twist.
+class RecordingArm final : public drivers::RobotDriver {
+ public:
+  RecordingArm(drivers::RobotDriver& arm, drivers::Clock& clock) : arm_(arm), clock_(clock) {}
+  struct Command {
+    double t, linear, angular;
+  };
+  std::vector<Command> commands;
+
+  int dof() const override { return arm_.dof(); }
+  drivers::JointState jointState() override { return arm_.jointState(); }
+  drivers::Pose toolPose() override { return arm_.toolPose(); }
+  void sendJointVelocities(std::span<const double> v) override { arm_.sendJointVelocities(v); }
+  void sendTwist(const drivers::Twist& t, drivers::ReferenceFrame f) override {
+    commands.push_back({clock_.now(), std::hypot(t.linear[0], t.linear[1], t.linear[2]),
+                        std::hypot(t.angular[0], t.angular[1], t.angular[2])});
+    arm_.sendTwist(t, f);
+  }
+  void moveToPose(const drivers::Pose& p, const drivers::MoveOptions& o) override {
+    arm_.moveToPose(p, o);
+  }
+  void moveRelative(const drivers::Pose& d, drivers::ReferenceFrame f,
+                    const drivers::MoveOptions& o) override {
+    arm_.moveRelative(d, f, o);
+  }
+  void moveToJoints(std::span<const double> q, const drivers::MoveOptions& o) override {
+    arm_.moveToJoints(q, o);
+  }
+  void setGripper(double p) override { arm_.setGripper(p); }
+  double gripperPosition() override { return arm_.gripperPosition(); }
+  void stop() override {
+    commands.push_back({clock_.now(), 0, 0});
+    arm_.stop();
+  }
+  void emergencyStop() override { arm_.emergencyStop(); }
+  drivers::Fault fault() const override { return arm_.fault(); }
+  void clearFaults() override { arm_.clearFaults(); }
+
+ private:
+  drivers::RobotDriver& arm_;
+  drivers::Clock& clock_;
+};
+}  // namespace
+
+TEST(UibvsController, VelocityCommandsKeepTheAccelerationCaps) {
+  // From rest, each commanded twist differs from the one before by at most the caps times the
+  // time between them (a stop, the controller's verdict, is the driver's own deceleration).
+  Rig rig("marker_pen.json", {"pen"});
+  RecordingArm arm(rig.world->arm(), rig.world->clock());
+  ControllerOptions o;             // vx, vy, wz
+  o.maxLinearAcceleration = 0.06;  // m/s^2: 4 mm/s per 15 Hz period
+  o.maxAngularAcceleration = 0.6;  // rad/s^2
+  UibvsController c(arm, rig.world->camera(), rig.world->clock(), rig.perception, o);
+  c.start(
+      {ConstraintSpec::make(ConstraintType::Parallel, Operand::line("gripper", "slot"),
+                            Operand::line("pen", "axis")),
+       ConstraintSpec::make(ConstraintType::PointToPoint, Operand::point("gripper", "grasp_point"),
+                            Operand::point("pen", "centroid"))});
+  ASSERT_EQ(c.run(), StepStatus::Success) << c.report().reason;
+  ASSERT_GT(arm.commands.size(), 10u);
+  double peakLinear = 0, peakAngular = 0, last = 0, lastW = 0, lastT = 0;
+  bool first = true;
+  for (const auto& k : arm.commands) {
+    if (k.linear == 0 && k.angular == 0) {  // a stop: the next command starts from rest
+      last = lastW = 0;
+      first = true;
+      continue;
+    }
+    const double dt = first ? 1.0 / o.rate : std::min(k.t - lastT, 2.0 / o.rate);
+    EXPECT_LE(std::abs(k.linear - last), 0.06 * dt + 1e-9) << "at " << k.t;
+    EXPECT_LE(std::abs(k.angular - lastW), 0.6 * dt + 1e-9) << "at " << k.t;
+    peakLinear = std::max(peakLinear, k.linear);
+    peakAngular = std::max(peakAngular, k.angular);
+    last = k.linear;
+    lastW = k.angular;
+    lastT = k.t;
+    first = false;
+  }
+  EXPECT_GT(peakLinear, 0.01);  // it did get going, over several periods
+  EXPECT_GT(peakAngular, 0.02);
 }
 
 TEST(UibvsController, LostFeatureEndsInFailure) {
