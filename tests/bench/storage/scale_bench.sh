@@ -1,8 +1,9 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
 # Scale benchmark (issue 17 step 5): the kit's robot history at TASKS tasks (10,000: 10.9M quads)
-# bulk-loaded through rkg_query_bench (BulkLoader, one transaction) under /usr/bin/time -v: load
-# wall and CPU seconds, quads/s, peak RSS, bytes per quad of the store file; then the kit's
+# bulk-loaded into a new store as `rkg load` does (rkg_storage_load_bench: unjournaled, then
+# durable), and through the WAL by rkg_query_bench (BulkLoader, one transaction) under
+# /usr/bin/time -v: load wall and CPU seconds, quads/s, peak RSS, bytes per quad; then the kit's
 # selective queries (q01, q04, q05, q08, q10) at TASKS and at BASE tasks (1,000), medians of
 # REPEAT runs in process, union default graph. Virtuoso's load of the same file: PEERS=virtuoso
 # runs the kit's runner (run_all.sh, one trivial query) and prints its triples/s.
@@ -20,9 +21,10 @@ DATA="${DATA:-/tmp/bench-data}"
 WORK="${WORK:-/tmp/rkg-scale-bench}"
 PEERS="${PEERS:-}"
 bench="$BUILD/query/eval/rkg_query_bench"
-if [ ! -x "$bench" ]; then
+loader="$BUILD/tests/bench/storage/rkg_storage_load_bench"
+if [ ! -x "$bench" ] || [ ! -x "$loader" ]; then
   cmake -S "$root" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD" --target rkg_query_bench -j2 >/dev/null
+  cmake --build "$BUILD" --target rkg_query_bench rkg_storage_load_bench -j2 >/dev/null
 fi
 [ -x /usr/bin/time ] || { echo "needs /usr/bin/time (Debian package time)" >&2; exit 1; }
 mkdir -p "$WORK"
@@ -34,7 +36,11 @@ for tasks in "$BASE" "$TASKS"; do
   nq="$DATA/tasks-$tasks/history.nq"
   [ -f "$nq" ] || python3 "$kit/gen_history.py" --tasks "$tasks" --out "$DATA/tasks-$tasks" >&2
   db="$WORK/tasks-$tasks.db"
+  # What `rkg load` does to a new store: unjournaled, one transaction, then durable.
+  "$loader" "$WORK/unjournaled-$tasks.db" "$nq"
+  rm -f "$WORK/unjournaled-$tasks.db"*
   if [ ! -f "$db" ]; then
+    # Through the WAL, as a load into a live store goes (and the store the queries run on).
     rm -f "$db.part"*
     /usr/bin/time -v -o "$WORK/load-$tasks.time" "$bench" --db "$db.part" --load "$nq" --repeat 1 \
       "$q/q10_selective_lookup.rq" > /dev/null 2> "$WORK/load-$tasks.log"
