@@ -28,14 +28,7 @@ eval::Dataset makeDataset(const storage::Snapshot& snap, const algebra::Query& q
   const bool protocol = !options.defaultGraphUris.empty() || !options.namedGraphUris.empty();
   const auto& from = protocol ? options.defaultGraphUris : q.from;
   const auto& named = protocol ? options.namedGraphUris : q.fromNamed;
-  auto ids = [&](const std::vector<std::string>& iris) {
-    std::vector<TermId> out;
-    for (const auto& iri : iris)
-      if (auto id = snap.lookup(Term::iri(iri))) out.push_back(*id);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  };
+  auto ids = [&](const std::vector<std::string>& iris) { return eval::graphIds(snap, iris); };
   if (!from.empty() || (!named.empty() && !protocol)) ds.defaultGraphs = ids(from);
   if (!named.empty() || (!from.empty() && !protocol)) ds.namedGraphs = ids(named);
   if (protocol && from.empty() && !named.empty()) ds.defaultGraphs = std::vector<TermId>{};

@@ -76,35 +76,38 @@ void appendIri(std::string& out, std::string_view iri) {
 
 }  // namespace
 
+void appendEscapedByte(std::string& out, unsigned char c) {
+  switch (c) {
+    case '"':
+      out += "\\\"";
+      break;
+    case '\\':
+      out += "\\\\";
+      break;
+    case '\n':
+      out += "\\n";
+      break;
+    case '\r':
+      out += "\\r";
+      break;
+    case '\t':
+      out += "\\t";
+      break;
+    case '\b':
+      out += "\\b";
+      break;
+    case '\f':
+      out += "\\f";
+      break;
+    default:
+      appendHexEscape(out, c);
+  }
+}
+
 void appendEscapedString(std::string& out, std::string_view s) {
   for (size_t i = copyRun(out, s, 0, kStringSpecial); i < s.size();
-       i = copyRun(out, s, i + 1, kStringSpecial)) {
-    switch (s[i]) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      default:
-        appendHexEscape(out, static_cast<unsigned char>(s[i]));
-    }
-  }
+       i = copyRun(out, s, i + 1, kStringSpecial))
+    appendEscapedByte(out, static_cast<unsigned char>(s[i]));
 }
 
 void appendNTriples(std::string& out, TermView t) {

@@ -76,5 +76,9 @@ inline std::string toNTriples(const Term& t) { return toNTriples(t.view()); }
 
 /// Escapes a literal's lexical form for N-Triples/Turtle double-quoted strings.
 void appendEscapedString(std::string& out, std::string_view s);
+/// Appends the escape of one ASCII byte that a double-quoted N-Triples, Turtle or JSON string
+/// cannot hold as it is: \" \\ \n \r \t \b \f, any other as \u00XX. The one escaping
+/// routine of strings: appendEscapedString and the JSON results writer use it.
+void appendEscapedByte(std::string& out, unsigned char c);
 
 }  // namespace rkg::storage

@@ -2,9 +2,20 @@
 // The execution context: decoding with a cache, query-local terms, deadline checks.
 #include "query/eval/context.h"
 
+#include <algorithm>
+
 #include "query/expr/order.h"
 
 namespace rkg::query::eval {
+
+std::vector<TermId> graphIds(const storage::Snapshot& snap, const std::vector<std::string>& iris) {
+  std::vector<TermId> out;
+  for (const auto& iri : iris)
+    if (auto id = snap.lookup(storage::Term::iri(iri))) out.push_back(*id);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 ExecContext::ExecContext(const storage::Snapshot& snapshot, Dataset dataset, std::string baseIri,
                          std::optional<Clock::time_point> deadline, const std::atomic<bool>* cancel)

@@ -31,6 +31,10 @@ struct Dataset {
   std::optional<std::vector<TermId>> namedGraphs;
 };
 
+/// The ids of the graphs named `iris` that the store holds, sorted and distinct (FROM, FROM
+/// NAMED and their protocol and update equivalents).
+std::vector<TermId> graphIds(const storage::Snapshot& snap, const std::vector<std::string>& iris);
+
 class ServiceClient;  // query/eval/service.h
 
 /// Ids with this tag are terms computed by the query and absent from the store.

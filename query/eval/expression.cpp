@@ -92,6 +92,21 @@ std::optional<bool> evalExists(const CompiledExpr& e, const TermId* row, ExecCon
 
 std::optional<Term> evalTerm(const CompiledExpr& e, const TermId* row, ExecContext& ctx);
 
+// The arguments' values, and views of them for the function tables (false: an argument is
+// an expression error).
+bool argumentViews(const std::vector<CompiledExpr>& args, const TermId* row, ExecContext& ctx,
+                   std::vector<Term>& vals, std::vector<storage::TermView>& views) {
+  vals.reserve(args.size());
+  for (const auto& a : args) {
+    auto v = evalTerm(a, row, ctx);
+    if (!v) return false;
+    vals.push_back(std::move(*v));
+  }
+  views.reserve(vals.size());
+  for (const auto& v : vals) views.push_back(v.view());
+  return true;
+}
+
 std::optional<Term> boolTerm(Tri t) {
   if (t == Tri::Error) return std::nullopt;
   return expr::booleanTerm(t == Tri::True);
@@ -126,15 +141,8 @@ std::optional<Term> evalBuiltin(const CompiledExpr& e, const TermId* row, ExecCo
       break;
   }
   std::vector<Term> vals;
-  vals.reserve(e.args.size());
-  for (const auto& a : e.args) {
-    auto v = evalTerm(a, row, ctx);
-    if (!v) return std::nullopt;
-    vals.push_back(std::move(*v));
-  }
   std::vector<storage::TermView> views;
-  views.reserve(vals.size());
-  for (const auto& v : vals) views.push_back(v.view());
+  if (!argumentViews(e.args, row, ctx, vals, views)) return std::nullopt;
   return expr::callBuiltin(b, views, ctx.functions());
 }
 
@@ -177,15 +185,8 @@ std::optional<Term> evalFunction(const CompiledExpr& e, const TermId* row, ExecC
     return ctx.term(*id);
   }
   std::vector<Term> vals;
-  vals.reserve(e.args.size());
-  for (const auto& a : e.args) {
-    auto v = evalTerm(a, row, ctx);
-    if (!v) return std::nullopt;
-    vals.push_back(std::move(*v));
-  }
   std::vector<storage::TermView> views;
-  views.reserve(vals.size());
-  for (const auto& v : vals) views.push_back(v.view());
+  if (!argumentViews(e.args, row, ctx, vals, views)) return std::nullopt;
   return e.function->onValues(views, ctx.functions());
 }
 

@@ -18,12 +18,7 @@ class EngineEvaluator final : public PatternEvaluator {
                 const UpdateDataset& dataset,
                 const std::function<void(const Solution&)>& onSolution) override {
     auto ids = [&](const std::vector<std::string>& iris) {
-      std::vector<TermId> out;
-      for (const auto& iri : iris)
-        if (auto id = snap.lookup(Term::iri(iri))) out.push_back(*id);
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-      return out;
+      return query::eval::graphIds(snap, iris);
     };
     query::eval::Dataset ds;
     if (dataset.defaultGraphs) ds.defaultGraphs = ids(*dataset.defaultGraphs);

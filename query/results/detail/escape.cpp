@@ -5,12 +5,13 @@
 #include <array>
 #include <cstdint>
 
+#include "storage/term.h"
+
 namespace rkg::query::results::escape {
 
 namespace {
 
 constexpr std::string_view kReplacement = "\xEF\xBF\xBD";  // U+FFFD
-constexpr char kHex[] = "0123456789abcdef";
 
 // Byte classes: 0 plain ASCII, copied; 1 needs attention in the format at hand; 2 non-ASCII.
 enum : std::uint8_t { kPlain = 0, kSpecial = 1, kHigh = 2 };
@@ -213,33 +214,7 @@ void appendJsonString(std::string& out, std::string_view s) {
       i += n;
       continue;
     }
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      default: {
-        char buf[6] = {'\\', 'u', '0', '0', kHex[c >> 4], kHex[c & 0xF]};
-        out.append(buf, 6);
-      }
-    }
+    storage::appendEscapedByte(out, c);
     ++i;
   }
 }

@@ -134,7 +134,7 @@ def main():
             if ours is not None:
                 a = canon(bc, ours, seps)
                 n = bc.result_count(ours)
-                for e in peers + REFERENCE:
+                for e in peers + [r for r in REFERENCE if (r, scale) in runs]:
                     d = runs[(e, scale)]["_dumps"].get(q)
                     if d is None:
                         continue

@@ -73,7 +73,7 @@ TEST(JsonWriter, EmptyResultAndNoVariables) {
 TEST(JsonEscaping, ControlCharactersQuotesAndUnicode) {
   std::string out;
   escape::appendJsonString(out, "a\"b\\c/\b\f\n\r\t\x01\x1f\x7f");
-  EXPECT_EQ(out, "a\\\"b\\\\c/\\b\\f\\n\\r\\t\\u0001\\u001f\x7f");
+  EXPECT_EQ(out, "a\\\"b\\\\c/\\b\\f\\n\\r\\t\\u0001\\u001F\x7f");
   out.clear();
   escape::appendJsonString(out, std::string_view("\0x", 2));
   EXPECT_EQ(out, "\\u0000x");
