@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: MIT
 // Reproduces the paper's Table I: recall of the constraint set per task context for the
-// symbolic, canonicalizing, image-based and combined methods on ontology/kb/evaluation.trig.
+// symbolic, canonicalizing, image-based and combined methods, on ontology/kb/evaluation.trig
+// (12 demonstrations with camera frames) and on tests/bench/specify/contexts.tsv (68 contexts
+// in six categories whose ground truth is the geometry of the object, none used to build the
+// knowledge base). WordNet's nouns are loaded when /usr/share/wordnet has them.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +19,7 @@
 #include <unistd.h>
 
 #include "executor/specify/specifier.h"
+#include "executor/specify/wordnet.h"
 #include "storage/bulk_loader.h"
 
 namespace {
@@ -34,14 +40,122 @@ struct Item {
   unsigned seed = 0;
 };
 
+/// The contexts of contexts.tsv: recall of the constraint types the geometry calls for, per
+/// category and method. Returns 1 when a canonicalizing or combined recall is below 95%.
+int evaluateContexts(const rkg::executor::specify::Specifier& specifier,
+                     const rkg::storage::Snapshot& snap, const std::string& file, bool verbose,
+                     std::map<std::string, std::string>& geometry) {
+  std::ifstream in(file);
+  if (!in) {
+    std::cerr << "cannot read " << file << "\n";
+    return 1;
+  }
+  struct Context {
+    std::string category, geometry, context;
+  };
+  std::vector<Context> contexts;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, '\t');) f.push_back(x);
+    if (f.size() >= 3 && f[0] == "geometry") {
+      geometry[f[1]] = f[2];
+    } else if (f.size() == 3) {
+      contexts.push_back({f[0], f[1], f[2]});
+    } else {
+      std::cerr << file << ": bad line: " << line << "\n";
+      return 1;
+    }
+  }
+  // The objects the knowledge base's experiences use, to count the contexts about others.
+  std::set<std::string> kbLabels;
+  {
+    const auto t = specifier.select(
+        snap,
+        "PREFIX kgs: <https://w3id.org/rkg/kgs#> PREFIX rdfs: "
+        "<http://www.w3.org/2000/01/rdf-schema#> SELECT DISTINCT ?l WHERE { GRAPH ?g { ?t a "
+        "kgs:Task ; kgs:usesObject ?o . ?o rdfs:label ?l } FILTER(STRSTARTS(STR(?g), "
+        "\"https://w3id.org/rkg/graph/kb/\")) }");
+    for (const auto& r : t.rows) kbLabels.insert(rkg::executor::specify::lowerCase(r[0]->value));
+  }
+  const std::vector<std::pair<Method, std::string>> methods{{Method::Symbolic, "Symbolic"},
+                                                            {Method::Canonical, "Symb.+canon."},
+                                                            {Method::Combined, "Combined"}};
+  std::map<std::string, std::map<std::string, std::pair<int, int>>> recall;
+  std::map<std::string, int> absent;
+  std::vector<std::string> order;
+  for (const Context& c : contexts) {
+    if (std::find(order.begin(), order.end(), c.category) == order.end())
+      order.push_back(c.category);
+    const bool move =
+        rkg::executor::specify::parseContext(c.context, {}).action == std::string("Move");
+    const std::string truth = geometry.at(c.geometry) + (move ? "," + geometry.at("place") : "");
+    for (const auto& [m, name] : methods) {
+      rkg::executor::specify::SpecifyRequest req;
+      req.context = c.context;
+      req.method = m;
+      const auto spec = specifier.specify(snap, req);
+      const std::string types =
+          spec.found ? spec.signature.substr(spec.signature.find(':') + 1) : std::string();
+      const bool hit = spec.found && types == truth;
+      auto& cell = recall[c.category][name];
+      cell.first += hit ? 1 : 0;
+      cell.second += 1;
+      if (m == Method::Canonical && !spec.parsed.mentions.empty() &&
+          kbLabels.count(spec.parsed.mentions.front()) == 0)
+        ++absent[c.category];
+      if (verbose || (!hit && m != Method::Symbolic)) {
+        std::string route;
+        if (!spec.concepts.empty())
+          route = spec.concepts.front().via +
+                  (spec.concepts.front().route.empty() ? "" : ": " + spec.concepts.front().route);
+        std::cout << "  " << (hit ? "ok  " : "MISS") << " " << name << " \"" << c.context << "\" ("
+                  << c.geometry << "): truth " << truth << ", got "
+                  << (spec.found ? types : "nothing") << (route.empty() ? "" : " via " + route)
+                  << "\n";
+      }
+    }
+  }
+  // The paper's categories are coarser: food, marker pens, utility objects (cans, mugs, ...).
+  const std::map<std::string, std::pair<std::string, std::string>> paper{
+      {"food", {"77.8%", "100%"}}, {"pens and markers", {"100%", "100%"}}};
+  std::cout << "\nTable I on " << std::filesystem::path(file).filename().string() << " ("
+            << contexts.size()
+            << " contexts; ground truth from the object's geometry; no camera frames, the "
+               "simulator has no models of most of these objects: no image column)\n";
+  std::printf("%-18s %4s %7s", "Category", "n", "not in KB");
+  for (const auto& [m, name] : methods) std::printf(" %13s", name.c_str());
+  std::printf(" %12s %10s\n", "paper Symb.", "paper CLIP");
+  int status = 0;
+  for (const std::string& cat : order) {
+    const auto& row = recall[cat];
+    std::printf("%-18s %4d %9d", cat.c_str(), row.begin()->second.second, absent[cat]);
+    for (const auto& [m, name] : methods) {
+      const auto [hits, total] = row.at(name);
+      std::printf(" %12.1f%%", 100.0 * hits / total);
+      if (m != Method::Symbolic && hits < 0.95 * total) status = 1;
+    }
+    const auto p = paper.find(cat);
+    const std::pair<std::string, std::string> utility{"100% (utility)", "100%"};
+    const auto& pv = p == paper.end() ? utility : p->second;
+    std::printf(" %12s %10s\n", pv.first.c_str(), pv.second.c_str());
+  }
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string kbDir = RKG_SPECIFY_KB_DIR;
+  std::string contextsFile = std::string(RKG_SPECIFY_BENCH_DIR) + "/contexts.tsv";
+  std::string newUserFile = std::string(RKG_SPECIFY_BENCH_DIR) + "/new_user.tsv";
   bool verbose = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--kb" && i + 1 < argc) kbDir = argv[++i];
+    if (a == "--contexts" && i + 1 < argc) contextsFile = argv[++i];
+    if (a == "--new-user" && i + 1 < argc) newUserFile = argv[++i];
     if (a == "-v" || a == "--verbose") verbose = true;
   }
   const auto dir =
@@ -53,6 +167,11 @@ int main(int argc, char** argv) {
     rkg::executor::specify::SpecifierConfig config;
     config.scenesDir = RKG_SPECIFY_SCENES_DIR;
     rkg::executor::specify::loadKnowledgeBase(store, kbDir, config);
+    const auto wn = rkg::executor::specify::ensureWordNet(
+        store, rkg::executor::specify::defaultWordNetDir(), "https://w3id.org/rkg/graph/wordnet");
+    std::cout << "WordNet: " << wn.synsets << " noun synsets ("
+              << (wn.quads > 0 ? "loaded" : "absent: canonicalization uses the DBpedia slice only")
+              << ")\n";
     {
       auto txn = store.write();
       rkg::storage::BulkLoader loader(txn);
@@ -149,6 +268,11 @@ int main(int argc, char** argv) {
     std::cout
         << "(the paper has no canonicalizing or combined column; its CLIP column is the image "
            "baseline)\n";
+    std::map<std::string, std::string> geometry;  // class -> constraint types
+    if (evaluateContexts(specifier, snap, contextsFile, verbose, geometry) != 0) status = 1;
+    std::cout << "\nContexts tried as a new user would (" << newUserFile
+              << ": objects in neither the knowledge base nor the evaluation set):\n";
+    evaluateContexts(specifier, snap, newUserFile, true, geometry);
   }
   std::filesystem::remove_all(dir);
   return status;
