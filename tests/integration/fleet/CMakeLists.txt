@@ -16,3 +16,13 @@ if(TARGET rkg_executor)
     ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>"
     SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The W3C sparql11 federation manifests (service, syntax-fed) against local rkgd endpoints
+# loaded with the manifests' data. Skipped (77) without RKG_W3C_DIR.
+if(TARGET rkgd)
+  add_test(NAME conformance.sparql11.federation
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/w3c_federation_test.py)
+  set_tests_properties(conformance.sparql11.federation PROPERTIES
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG=$<TARGET_FILE:rkg>;RKG_W3C_DIR=${RKG_W3C_DIR}"
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -5,7 +5,8 @@ the kinematic simulator; Virtuoso is killed (SIGKILL) mid-run and started again 
 RKG_FLEET_OUTAGE seconds (default 10; the benchmark variant uses 30), one robot is SIGKILLed
 during the outage and restarted on its store. At the end every robot's graphs in Virtuoso must
 equal the robot's own as sets of quads, with the same number of quads (none lost, none
-duplicated), and a federated query from one robot over SERVICE reaches every robot's tasks.
+duplicated), and a federated query from one robot over SERVICE to Virtuoso returns every robot's
+task graphs (an endpoint outside --service-allow gets 403).
 
 Quads are compared after the mapping the shipper applies (graph = prefix + local graph IRI) and
 with literals compared by value where Virtuoso keeps the value, not the lexical form (integers,
@@ -183,7 +184,8 @@ def main():
             os.makedirs(d)
             robots.append([Rkgd("--sim", "kinematic", "--sim-speed", "2", "--no-kb",
                                 "--upstream", virt.url, "--upstream-graph-prefix", prefixes[i],
-                                "--realtime-priority", "0", workdir=d)])
+                                "--realtime-priority", "0", "--service-allow", virt.url,
+                                workdir=d)])
         for i in range(3):
             s = Submitter("robot%d" % i, robots[i], task)
             s.start()
@@ -241,6 +243,26 @@ def main():
                     i, local[2], len(submitters[i].submitted), sum(local[1].values()), sent,
                     metric(robot, "rkg_upstream_failed_requests_total")))
             total += local[2]
+        # Federation: robot0 asks Virtuoso, over SERVICE, for every robot's task graphs.
+        want = set()
+        for i, ref in enumerate(robots):
+            r = ref[0].query("SELECT DISTINCT ?g WHERE { GRAPH ?g { ?s ?p ?o } "
+                             "FILTER(CONTAINS(STR(?g), \"/graph/task/\")) }",
+                             accept="application/sparql-results+json", method="POST")
+            want |= {prefixes[i] + b["g"]["value"]
+                     for b in json.loads(r.body)["results"]["bindings"]}
+        fed = ("SELECT DISTINCT ?g WHERE { SERVICE <%s> { GRAPH ?g { ?s ?p ?o } "
+               "FILTER(STRSTARTS(STR(?g), \"http://fleet.test/robot\") && "
+               "CONTAINS(STR(?g), \"/graph/task/\")) } }" % virt.url)
+        r = robots[0][0].query(fed, accept="application/sparql-results+json", method="POST")
+        assert r.status == 200, r.text
+        got = {b["g"]["value"] for b in json.loads(r.body)["results"]["bindings"]}
+        assert got == want and len(want) >= 6, (sorted(got), sorted(want))
+        log("federated query from robot0 over SERVICE: the %d task graphs of 3 robots" % len(got))
+        # Any endpoint outside --service-allow: 403, nothing sent.
+        r = robots[0][0].query("SELECT * WHERE { SERVICE <http://127.0.0.1:9/sparql> { ?s ?p ?o } }",
+                               method="POST")
+        assert r.status == 403, (r.status, r.text)
         assert all(len(s.submitted) >= 2 for s in submitters), [len(s.submitted) for s in submitters]
         assert metric(robots[0][0], "rkg_upstream_failed_requests_total") > 0, \
             "the outage was not seen"
