@@ -164,11 +164,14 @@ class Writer {
   void header(const sim::Scene& scene) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     // The key light: from above, its direction and strength drawn from the seed.
-    double azimuth = 0.6, elevation = 62 * kDeg, intensity = 0.75;
+    // Ambient, headlight and key light add up to at most ~1 on a surface facing up, so that a
+    // lit colour does not clip in a channel (a clipped tan teabag turned yellow), and to 0.42
+    // in the key light's shadow.
+    double azimuth = 0.6, elevation = 62 * kDeg, intensity = 0.5;
     if (options_.seed != 0) {
       azimuth = u(rng_) * 2 * kPi;
       elevation = (45 + 35 * u(rng_)) * kDeg;
-      intensity = 0.55 + 0.4 * u(rng_);
+      intensity = 0.35 + 0.25 * u(rng_);
     }
     const Eigen::Vector3d dir(-std::cos(elevation) * std::cos(azimuth),
                               -std::cos(elevation) * std::sin(azimuth), -std::sin(elevation));
@@ -186,7 +189,7 @@ class Writer {
          << options_.renderHeight << "\"/>\n"
          << "    <quality shadowsize=\"" << options_.shadowSize << "\" offsamples=\"0\"/>\n"
          << "    <map znear=\"0.005\" zfar=\"3\" shadowclip=\"0.6\"/>\n"
-         << "    <headlight ambient=\"0.32 0.32 0.32\" diffuse=\"0.25 0.25 0.25\" "
+         << "    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.12 0.12 0.12\" "
             "specular=\"0 0 0\"/>\n"
          << "  </visual>\n"
          << "  <asset>\n"

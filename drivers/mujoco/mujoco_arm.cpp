@@ -18,6 +18,11 @@ using Vector7 = sim::Gen3Kinematics::Vector7;
 constexpr double kPoseGain = 4.0;   // 1/s, blocking pose moves
 constexpr double kJointGain = 5.0;  // 1/s, blocking joint moves
 constexpr double kSettledSpeed = 0.01;
+/// rad: twist commands stop a joint this far before its position limit (the safety layer
+/// latches a joint-limit hit at 1e-3 rad from it).
+constexpr double kTwistLimitMargin = 0.02;
+/// rad: the joint reference never comes closer to a position limit than this.
+constexpr double kReferenceLimitMargin = 0.005;
 
 Eigen::Matrix<double, 6, 1> clampTwist(Eigen::Matrix<double, 6, 1> v, double lin, double ang) {
   const double nl = v.head<3>().norm(), na = v.tail<3>().norm();
@@ -341,6 +346,15 @@ void MujocoArm::resetJoints(const Vector7& q) {
   publish();
 }
 
+Vector7 MujocoArm::limitMargins() const {
+  // A joint is frozen where it can still brake (at the reference's acceleration) before the
+  // safety layer's hit zone; the other six joints carry the motion on.
+  Vector7 margins;
+  for (int i = 0; i < 7; ++i)
+    margins[i] = kTwistLimitMargin + qdRef_[i] * qdRef_[i] / (2 * options_.maxAcceleration);
+  return margins;
+}
+
 Vector7 MujocoArm::command(const Vector7& q) {
   Vector7 cmd = Vector7::Zero();
   switch (mode_) {
@@ -356,7 +370,8 @@ Vector7 MujocoArm::command(const Vector7& q) {
         v.head<3>() = r * twistCommand_.head<3>();
         v.tail<3>() = r * twistCommand_.tail<3>();
       }
-      cmd = kin_.twistToJointVelocities(q, v, options_.damping);
+      const Vector7 margins = limitMargins();
+      cmd = kin_.twistToJointVelocities(q, v, options_.damping, &margins);
       break;
     }
     case Mode::PoseTarget: {
@@ -373,8 +388,11 @@ Vector7 MujocoArm::command(const Vector7& q) {
         break;
       }
       targetReached_ = false;
+      // Blocking moves keep off the limits too: a move that left a joint at its limit made the
+      // next velocity command a joint-limit hit (composition_1, joint 6 after a retreat).
+      const Vector7 margins = limitMargins();
       cmd = kin_.twistToJointVelocities(q, clampTwist(kPoseGain * e, linearCap_, angularCap_),
-                                        options_.damping);
+                                        options_.damping, &margins);
       break;
     }
     case Mode::JointTarget: {
@@ -416,8 +434,10 @@ void MujocoArm::control(double dt) {
     qdRef_[j] += std::clamp(cmd[j] - qdRef_[j], -a * dt, a * dt);
     qRef_[j] += qdRef_[j] * dt;
     const sim::JointLimit& l = sim::Gen3Kinematics::limits()[j];
-    if (!l.continuous && (qRef_[j] > l.upper || qRef_[j] < l.lower)) {
-      qRef_[j] = std::clamp(qRef_[j], l.lower, l.upper);
+    // The reference stays 5 mrad inside the limits, out of the safety layer's hit zone.
+    const double lower = l.lower + kReferenceLimitMargin, upper = l.upper - kReferenceLimitMargin;
+    if (!l.continuous && (qRef_[j] > upper || qRef_[j] < lower)) {
+      qRef_[j] = std::clamp(qRef_[j], lower, upper);
       qdRef_[j] = 0;
     }
   }

@@ -105,6 +105,8 @@ class MujocoArm final : public RobotDriver {
   void latch(Fault f, const std::string& why);
   void runBlocking(double timeout, const char* what);
   sim::Gen3Kinematics::Vector7 command(const sim::Gen3Kinematics::Vector7& q);
+  /// How far before its limit each joint is frozen (twists and blocking pose moves).
+  sim::Gen3Kinematics::Vector7 limitMargins() const;
 
   MujocoWorld& world_;
   SimClock& clock_;

@@ -122,8 +122,8 @@ bool Gen3Kinematics::withinLimits(const Vector7& q) {
 }
 
 Gen3Kinematics::Vector7 Gen3Kinematics::twistToJointVelocities(const Vector7& q,
-                                                               const Twist6& twist,
-                                                               double damping) const {
+                                                               const Twist6& twist, double damping,
+                                                               const Vector7* margins) const {
   Jacobian j = jacobian(q);
   Vector7 qdot = Vector7::Zero();
   std::array<bool, kDof> frozen{};
@@ -138,7 +138,7 @@ Gen3Kinematics::Vector7 Gen3Kinematics::twistToJointVelocities(const Vector7& q,
     for (int i = 0; i < kDof; ++i) {
       const JointLimit& l = limits()[i];
       if (l.continuous || frozen[i]) continue;
-      const double margin = 1e-3;
+      const double margin = margins ? (*margins)[i] : 1e-3;
       if ((q[i] >= l.upper - margin && qdot[i] > 0) || (q[i] <= l.lower + margin && qdot[i] < 0)) {
         frozen[i] = true;
         changed = true;

@@ -53,7 +53,9 @@ class Gen3Kinematics {
   /// Joint velocities realising `twist` (base frame, at the TCP) by damped least squares.
   /// Joints at a position limit that the solution would push further are frozen and the rest
   /// re-solved; the result is scaled as a whole to respect every joint's speed limit.
-  Vector7 twistToJointVelocities(const Vector7& q, const Twist6& twist, double damping) const;
+  /// `margins` (rad per joint; null: 1e-3 each): how far before its limit a joint is frozen.
+  Vector7 twistToJointVelocities(const Vector7& q, const Twist6& twist, double damping,
+                                 const Vector7* margins = nullptr) const;
 
   /// Joint angles reaching `target` (TCP, base frame) by damped Newton steps from `seed`,
   /// respecting position limits; nothing when no solution within 0.1 mm / 0.05 deg is found.

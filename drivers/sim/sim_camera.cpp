@@ -30,13 +30,24 @@ Frame SimCamera::renderNow() {
 }
 
 Frame SimCamera::renderLocked() {
-  // The scene and the arm hold still while they are drawn.
-  const std::lock_guard state(arm_.stateMutex());
-  const Eigen::Isometry3d tool = arm_.toolLocked();
-  const Mesh gripper = arm_.gripper().mesh(arm_.openingLocked());
+  // The poses are copied under the arm's mutex and drawn outside it, so that a grab on another
+  // thread does not hold the simulation up (meshes never change: they are copied once).
+  Eigen::Isometry3d tool;
+  double opening = 0;
+  {
+    const std::lock_guard state(arm_.stateMutex());
+    if (!drawn_) drawn_ = scene_;
+    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+      drawn_->objects[i].pose = scene_.objects[i].pose;
+      drawn_->objects[i].joint = scene_.objects[i].joint;
+    }
+    tool = arm_.toolLocked();
+    opening = arm_.openingLocked();
+  }
+  const Mesh gripper = arm_.gripper().mesh(opening);
   const std::vector<Renderer::Extra> extras{{&gripper, tool}};
   Frame f;
-  renderer_.render(scene_, extras, tool * options_.mount, ++sequence_, f);
+  renderer_.render(*drawn_, extras, tool * options_.mount, ++sequence_, f);
   f.timestamp = clock_.now();
   return f;
 }

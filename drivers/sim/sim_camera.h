@@ -3,6 +3,7 @@
 #pragma once
 
 #include <mutex>
+#include <optional>
 
 #include "drivers/camera.h"
 #include "drivers/sim/renderer.h"
@@ -21,7 +22,8 @@ struct CameraOptions {
   static Eigen::Isometry3d defaultMount();
 };
 
-/// Any thread may grab (renders are serialised; each holds the arm's state mutex).
+/// Any thread may grab (renders are serialised; each copies the poses under the arm's state
+/// mutex and draws outside it).
 class SimCamera final : public Camera {
  public:
   SimCamera(SimClock& clock, const Scene& scene, const SimArm& arm,
@@ -42,7 +44,8 @@ class SimCamera final : public Camera {
   const SimArm& arm_;
   CameraOptions options_;
   Renderer renderer_;
-  std::mutex mutex_;  ///< one render at a time; guards what follows
+  std::mutex mutex_;            ///< one render at a time; guards what follows
+  std::optional<Scene> drawn_;  ///< the scene as last drawn: poses copied from `scene_`
   Frame last_;
   long lastSlot_ = -1;
   long sequence_ = 0;

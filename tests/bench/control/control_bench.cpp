@@ -11,6 +11,9 @@
 //                                     outcome (DIR: save the camera frames there as PNG)
 //   --sim NAME (anywhere)             the simulator of the tables and runs (drivers/factory.h;
 //                                     default: mujoco where built, else kinematic)
+//   --robot NAME (anywhere)           the same, spelled as rkgd's --robot (a driver name); the
+//                                     runs need a simulator's ground truth, so a real arm is
+//                                     refused
 #include <time.h>
 
 #include <algorithm>
@@ -268,7 +271,8 @@ int main(int argc, char** argv) {
   // --sim NAME may come anywhere; the rest are positional.
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
-    if (std::string(argv[i]) == "--sim" && i + 1 < argc) {
+    const std::string flag = argv[i];
+    if ((flag == "--sim" || flag == "--robot") && i + 1 < argc) {
       gDriver = argv[++i];
       continue;
     }
@@ -280,6 +284,12 @@ int main(int argc, char** argv) {
   if (!drivers::driverAvailable(gDriver)) {
     std::fprintf(stderr, "--sim %s: not available (drivers: %s)\n", gDriver.c_str(),
                  drivers::driverHelp().c_str());
+    return 2;
+  }
+  if (gDriver == "kortex") {
+    std::fprintf(stderr,
+                 "--robot kortex: the tables check each run against a simulator's ground truth "
+                 "(held object, containment); run them on kinematic or mujoco\n");
     return 2;
   }
   const std::string what = argc > 1 ? argv[1] : "all";

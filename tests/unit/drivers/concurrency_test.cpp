@@ -9,10 +9,11 @@ namespace rkg::drivers {
 namespace {
 
 /// Velocity commands at 15 Hz, then blocking moves and the gripper.
-void moveArm(Workcell& cell, const std::atomic<long>& frames) {
-  // Joint speeds at 15 Hz until the camera reader has rendered 3 frames (20 s at most).
-  for (int i = 0; i < 300 && (i < 15 || frames.load() < 3); ++i) {
-    cell.robot().sendJointVelocities(std::vector<double>{0, 0, 0, 0, 0, 0, i < 150 ? 0.4 : -0.4});
+void moveArm(Workcell& cell, const std::function<bool()>& enough) {
+  // Joint speeds at 15 Hz until the readers have done enough (200 s at most).
+  for (int i = 0; i < 3000 && (i < 15 || !enough()); ++i) {
+    cell.robot().sendJointVelocities(
+        std::vector<double>{0, 0, 0, 0, 0, 0, (i / 75) % 2 ? -0.4 : 0.4});
     cell.clock().sleepFor(1.0 / 15);
   }
   cell.robot().stop();
@@ -27,8 +28,8 @@ TEST(DriverConcurrency, KinematicStateReadsFromFourThreadsDuringAMove) {
   o.scene = std::string(RKG_SCENES_DIR) + "/marker_pen.json";
   o.seed = 2;
   const std::unique_ptr<Workcell> cell = openWorkcell(o);
-  const test::HammerResult r =
-      test::hammer(*cell, "pen", [&](const std::atomic<long>& frames) { moveArm(*cell, frames); });
+  const test::HammerResult r = test::hammer(
+      *cell, "pen", [&](const std::function<bool()>& enough) { moveArm(*cell, enough); });
   EXPECT_TRUE(r.sane);
   EXPECT_GT(r.reads, 20);
   EXPECT_GE(r.frames, 3);

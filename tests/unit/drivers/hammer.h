@@ -26,9 +26,10 @@ struct HammerResult {
 
 /// Runs `move` on this thread while 4 threads read `cell`'s state until it returns: three read
 /// the driver (joints, tool pose, gripper, fault), the safety status, the truth and the clock;
-/// one grabs camera frames (`move` sees how many so far: a render takes 0.1-0.6 s here).
+/// one grabs camera frames. `move` is told whether the readers have done enough yet (20 state
+/// reads and 3 frames: a render takes 0.1-0.6 s on a loaded machine).
 inline HammerResult hammer(Workcell& cell, const std::string& object,
-                           const std::function<void(const std::atomic<long>& frames)>& move) {
+                           const std::function<void(const std::function<bool()>& enough)>& move) {
   std::atomic<bool> done{false};
   std::atomic<long> reads{0}, frames{0}, distinct{0};
   std::atomic<bool> sane{true};
@@ -70,7 +71,7 @@ inline HammerResult hammer(Workcell& cell, const std::string& object,
       }
     });
   }
-  move(frames);
+  move([&] { return reads.load() >= 20 && frames.load() >= 3; });
   done = true;
   for (std::thread& t : readers) t.join();
   return {reads.load(), frames.load(), distinct.load(), sane.load()};

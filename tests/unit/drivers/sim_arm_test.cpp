@@ -150,7 +150,7 @@ TEST(SimArm, PullingTheDrawerHandleOpensIt) {
   auto w = world("drawer_ball.json");
   SimArm& arm = w->arm();
   SceneObject& drawer = w->scene().at("drawer");
-  const Eigen::Vector3d handle = drawer.pose * Eigen::Vector3d(-0.13, 0, 0.06);
+  const Eigen::Vector3d handle = drawer.pose * Eigen::Vector3d(-0.175, 0, 0.06);
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
   grasp.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;
   // Fingers close along world x onto the handle bar (thin in x).

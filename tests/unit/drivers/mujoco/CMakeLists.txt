@@ -14,6 +14,18 @@ target_include_directories(rkg_drivers_mujoco_tests SYSTEM PRIVATE ${MUJOCO_INCL
 target_compile_definitions(rkg_drivers_mujoco_tests PRIVATE RKG_SCENES_DIR="${RKG_SCENES_DIR}")
 gtest_discover_tests(rkg_drivers_mujoco_tests DISCOVERY_TIMEOUT 60)
 
+# Seeded colours rendered by MuJoCo and found by perception from their colour names (needs the
+# executor's perception library: not in an RKG_ONLY build without it).
+if(TARGET rkg_perception)
+  add_executable(rkg_mujoco_perception_tests colour_test.cpp)
+  target_link_libraries(rkg_mujoco_perception_tests PRIVATE rkg_drivers_mujoco rkg_perception
+                        ${MUJOCO_LIBRARY} GTest::gtest_main)
+  target_include_directories(rkg_mujoco_perception_tests SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_compile_definitions(rkg_mujoco_perception_tests PRIVATE
+                             RKG_SCENES_DIR="${RKG_SCENES_DIR}")
+  gtest_discover_tests(rkg_mujoco_perception_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 # Each public header compiles on its own.
 set(rkg_mujoco_headers
   drivers/mujoco/model.h drivers/mujoco/mujoco_arm.h drivers/mujoco/mujoco_camera.h

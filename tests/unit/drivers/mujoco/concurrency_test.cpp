@@ -12,10 +12,11 @@ namespace {
 TEST(MujocoConcurrency, StateReadsFromFourThreadsDuringAMove) {
   MujocoWorkcell cell(std::string(RKG_SCENES_DIR) + "/drink_can.json", 2,
                       safety::SafetyLimits::gen3());
-  const test::HammerResult r = test::hammer(cell, "can", [&](const std::atomic<long>& frames) {
-    // Joint speeds at 15 Hz until the camera reader has rendered 3 frames (20 s at most).
-    for (int i = 0; i < 300 && (i < 15 || frames.load() < 3); ++i) {
-      cell.robot().sendJointVelocities(std::vector<double>{0, 0, 0, 0, 0, 0, i < 150 ? 0.4 : -0.4});
+  const test::HammerResult r = test::hammer(cell, "can", [&](const std::function<bool()>& enough) {
+    // Joint speeds at 15 Hz until the readers have done enough (200 s at most).
+    for (int i = 0; i < 3000 && (i < 15 || !enough()); ++i) {
+      cell.robot().sendJointVelocities(
+          std::vector<double>{0, 0, 0, 0, 0, 0, (i / 75) % 2 ? -0.4 : 0.4});
       cell.clock().sleepFor(1.0 / 15);
     }
     cell.robot().stop();

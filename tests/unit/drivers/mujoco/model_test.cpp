@@ -173,21 +173,22 @@ TEST(MujocoModel, TheDrawerSlidesWhenItsHandleIsPulledAndCarriesTheBall) {
   const auto at = [](double x, double z) {
     return toPose(fromRpy({x, 0.08, z}, 180 * kDeg, 0, 0));
   };
-  // The fingers pre-closed to fit the 14 mm gap between the handle and the drawer's front.
-  arm.setGripper(0.79);
-  arm.moveToPose(at(0.52, 0.2));
-  arm.moveToPose(at(0.52, 0.064));
+  // The handle stands 65 mm off the drawer's front: the open fingers (85 mm) go down on both
+  // sides of it without touching the front or the cabinet, as a servoed approach does.
+  EXPECT_EQ(arm.gripperPosition(), 0.0);
+  arm.moveToPose(at(0.475, 0.2));
+  arm.moveToPose(at(0.475, 0.064));
   arm.setGripper(1.0);
   EXPECT_EQ(arm.heldObject(), "drawer");
   MoveOptions slow;
   slow.maxLinearSpeed = 0.05;
-  arm.moveToPose(at(0.40, 0.064), slow);
+  arm.moveToPose(at(0.355, 0.064), slow);
   sim::Scene& scene = world.scene();
   EXPECT_NEAR(scene.find("drawer")->joint->position, 0.12, 0.01);
   EXPECT_TRUE(scene.isInside("tennis_ball", "drawer"));
   EXPECT_NEAR(world.objectPose("tennis_ball").translation().x(), 0.60 - 0.12, 0.015);
   // Its travel ends at the joint's limit (0.16 m): pulling further holds the arm back.
-  EXPECT_THROW(arm.moveToPose(at(0.30, 0.064), slow), DriverError);
+  EXPECT_THROW(arm.moveToPose(at(0.255, 0.064), slow), DriverError);
   EXPECT_LE(world.scene().find("drawer")->joint->position, 0.165);
 }
 
