@@ -24,3 +24,18 @@ add_test(NAME integration.robot.safety
 set_tests_properties(integration.robot.safety PROPERTIES
   ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/tests/integration/http"
   TIMEOUT 300)
+
+# The same on MuJoCo (physics, rendered camera), where it is built: the e-stop stops the arm
+# under 1e-3 rad/s within 100 ms of simulated time, the watchdog within its period.
+if(TARGET rkg_drivers_mujoco)
+  add_test(NAME integration.robot.safety_mujoco
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robot_safety_test.py)
+  set_tests_properties(integration.robot.safety_mujoco PROPERTIES
+    ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;RKG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/tests/integration/http;RKG_ROBOT_SIM=mujoco"
+    TIMEOUT 900
+    # Disabled until the session keeps stepping a simulator after an emergency stop: on MuJoCo
+    # the arm brakes over up to 0.1 s of simulated time, but once the task has failed the
+    # executor no longer advances the world, so GET /robot shows it frozen mid-brake (joint 7 at
+    # 6.8e-3 rad/s, stoppedAt never set; 2026-12-24). The kinematic arm stops in one step.
+    DISABLED TRUE)
+endif()

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The safety layer through a real rkgd (issue 14 point 5), on the kinematic simulator: GET
+"""The safety layer through a real rkgd (issue 14 point 5), on the simulator RKG_ROBOT_SIM names
+(kinematic by default; CMake runs it on mujoco too when MuJoCo is built): GET
 /robot, the emergency stop (POST /robot/stop: joint speeds under 1e-3 rad/s within 100 ms of
 simulated time, the running task Failed with "emergency stop", "estop": true, new tasks refused
 until POST /robot/reset), the command watchdog (a test hook stalls the control loop while the
@@ -15,6 +16,11 @@ from rkgd_harness import Rkgd
 ROOT = os.environ.get("RKG_SOURCE_DIR",
                       os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TOKEN = "robot-safety-test-token"
+SIM = os.environ.get("RKG_ROBOT_SIM", "kinematic")
+# MuJoCo renders every camera frame (tens of ms a frame on a loaded machine): real time, and
+# longer waits for the tasks.
+SPEED = "2" if SIM == "kinematic" else "1"
+SLOW = 1 if SIM == "kinematic" else 4
 WATCHDOG = 0.25  # s, SafetyLimits::watchdog
 
 
@@ -28,8 +34,8 @@ class RobotSafety(unittest.TestCase):
         with open(token_file, "w") as f:
             f.write(TOKEN + "\n")
         # Real time x2: slow enough to catch the arm moving, fast enough for a short test.
-        cls.server = Rkgd("--sim-speed", "2", "--robot-test-hooks", "--token-file", token_file,
-                          "--sim", "kinematic", workdir=cls.dir)
+        cls.server = Rkgd("--sim-speed", SPEED, "--robot-test-hooks", "--token-file", token_file,
+                          "--sim", SIM, workdir=cls.dir)
 
     @classmethod
     def tearDownClass(cls):
@@ -63,7 +69,7 @@ class RobotSafety(unittest.TestCase):
         return json.loads(r.text)["id"]
 
     def wait_moving(self, task_id, timeout=60):
-        deadline = time.time() + timeout
+        deadline = time.time() + timeout * SLOW
         while time.time() < deadline:
             s = self.robot()
             if s["state"] == "moving" and max(abs(v) for v in s["jointVelocities"]) > 1e-3:
@@ -73,7 +79,7 @@ class RobotSafety(unittest.TestCase):
         self.fail("the arm never moved")
 
     def wait_done(self, task_id, timeout=120):
-        deadline = time.time() + timeout
+        deadline = time.time() + timeout * SLOW
         while time.time() < deadline:
             s = self.task(task_id)
             if s["state"] in ("Succeeded", "Failed", "Cancelled"):
@@ -88,7 +94,7 @@ class RobotSafety(unittest.TestCase):
         s = self.robot()
         for key in ("driver", "state", "estop", "jointPositions", "jointVelocities"):
             self.assertIn(key, s)
-        self.assertEqual(s["driver"], "kinematic")
+        self.assertEqual(s["driver"], SIM)
         self.assertFalse(s["estop"])
         self.assertEqual(self.server.request("GET", "/robot/camera.jpg").status, 404)
 
@@ -121,7 +127,7 @@ class RobotSafety(unittest.TestCase):
         self.assertGreaterEqual(s["estopAt"], 0, s)
         self.assertGreaterEqual(s["stoppedAt"], s["estopAt"], s)
         self.assertLessEqual(s["stoppedAt"] - s["estopAt"], 0.1, s)
-        print(f"e-stop: at rest {1000 * (s['stoppedAt'] - s['estopAt']):.1f} ms (simulated) "
+        print(f"{SIM} e-stop: at rest {1000 * (s['stoppedAt'] - s['estopAt']):.1f} ms (simulated) "
               f"after the stop was applied")
 
         # Latched: a new task fails at once until the reset.
@@ -135,7 +141,7 @@ class RobotSafety(unittest.TestCase):
 
     def wait_servoing(self, task_id, timeout=60):
         """Until the controller sends velocity commands (past its blocking exploration)."""
-        deadline = time.time() + timeout
+        deadline = time.time() + timeout * SLOW
         while time.time() < deadline:
             servo = json.loads(self.server.request("GET", "/robot/servo").text)
             s = self.robot()
@@ -150,7 +156,7 @@ class RobotSafety(unittest.TestCase):
         self.wait_servoing(task_id)
         r = self.post("/robot/test/stall?seconds=2")
         self.assertEqual(r.status, 200, r.text)
-        deadline = time.time() + 10
+        deadline = time.time() + 10 * SLOW
         stalled = None
         while time.time() < deadline:
             s = self.robot()
@@ -164,7 +170,7 @@ class RobotSafety(unittest.TestCase):
         self.assertLessEqual(stalled["watchdogAt"] - stalled["stalledAt"], WATCHDOG + 1e-3,
                              stalled)
         self.assertLessEqual(stalled["restAt"] - stalled["watchdogAt"], 0.1, stalled)
-        print(f"watchdog: command expired {1000 * (stalled['watchdogAt'] - stalled['stalledAt']):.0f}"
+        print(f"{SIM} watchdog: command expired {1000 * (stalled['watchdogAt'] - stalled['stalledAt']):.0f}"
               f" ms after the stall, arm at rest {1000 * (stalled['restAt'] - stalled['watchdogAt']):.0f}"
               " ms later (simulated)")
         done = self.wait_done(task_id)
