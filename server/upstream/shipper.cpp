@@ -307,6 +307,10 @@ void Shipper::loop() {
       for (const OutboxRow& r : rows) {
         if (r.op == OutboxOp::Resync) break;
         if (ut.quads() >= maxQuads_ || ut.bytes() >= options_.maxRequestBytes) break;
+        // One kind of operation a request (conservative: the fleet test once ended with a task's
+        // Queued state left upstream after its INSERT and DELETE were shipped; a small request
+        // doing both applies in order on Virtuoso 7.2, so that cause is not established).
+        if (used > 0 && r.op != rows[used - 1].op) break;
         ut.add(r);
         ++used;
         if (r.op != OutboxOp::Clear) ++quads;
