@@ -397,29 +397,42 @@ void LeftJoinOp::explain(std::string& out, int depth) const {
 
 // ---- Minus ----
 
-MinusOp::MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys)
-    : left_(std::move(left)), right_(std::move(right)), keys_(std::move(keys)) {}
+MinusOp::MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys, bool probe)
+    : left_(std::move(left)), right_(std::move(right)), keys_(std::move(keys)), probe_(probe) {}
 
 void MinusOp::open(ExecContext& ctx, const TermId* seed) {
   ctx_ = &ctx;
-  std::vector<TermId> none(width, 0);
-  table_.build(*right_, ctx, none.data(), keys_);
+  if (!probe_) {
+    std::vector<TermId> none(width, 0);
+    table_.build(*right_, ctx, none.data(), keys_);
+  }
   left_->open(ctx, seed);
   in_ = Batch(width);
+  probed_ = Batch(width);
+}
+
+bool MinusOp::matches(const TermId* l) {
+  if (probe_) {
+    // Seeded with the whole row: the right side's rows are its solutions compatible with
+    // `l`, and they share the key variables, so any one removes it.
+    right_->open(*ctx_, l);
+    const bool any = right_->next(probed_);
+    right_->close();
+    return any;
+  }
+  bool removed = false;
+  table_.probe(l, [&](const TermId* r) {
+    if (!removed && table_.sharesAndAgrees(l, r)) removed = true;
+  });
+  return removed;
 }
 
 bool MinusOp::next(Batch& out) {
   out.clear();
   while (out.empty()) {
     if (!left_->next(in_)) return false;
-    for (std::size_t i = 0; i < in_.rows(); ++i) {
-      const TermId* l = in_.row(i);
-      bool removed = false;
-      table_.probe(l, [&](const TermId* r) {
-        if (!removed && table_.sharesAndAgrees(l, r)) removed = true;
-      });
-      if (!removed) out.push(l);
-    }
+    for (std::size_t i = 0; i < in_.rows(); ++i)
+      if (!matches(in_.row(i))) out.push(in_.row(i));
   }
   return true;
 }
@@ -427,7 +440,8 @@ bool MinusOp::next(Batch& out) {
 void MinusOp::close() { left_->close(); }
 
 void MinusOp::explain(std::string& out, int depth) const {
-  line(out, depth, "Minus keys=" + slots(keys_), estimate);
+  line(out, depth, std::string(probe_ ? "Minus probe" : "Minus") + " keys=" + slots(keys_),
+       estimate);
   left_->explain(out, depth + 1);
   right_->explain(out, depth + 1);
 }

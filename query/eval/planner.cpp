@@ -857,8 +857,24 @@ class Planner : public std::enable_shared_from_this<Planner> {
     std::set<std::string> keys;
     for (auto& v : lv)
       if (rv.count(v)) keys.insert(v);
+    // An anti-join by probing when the left side is small: the right side opened with each
+    // left row (which binds the shared variables) instead of read whole into a hash table.
+    bool probe = false;
+    if (!keys.empty()) {
+      std::set<std::string> more = bound;
+      for (auto& v : lv) more.insert(v);
+      outerRows_ = std::max(1.0, l->estimate);
+      OperatorPtr rBound = plan(*m.right, g, more);
+      outerRows_ = 1;
+      const double probeCost = l->estimate * (1.0 + rBound->estimate);
+      const double hashCost = 20.0 + r->estimate + l->estimate * 0.05;
+      if (rBound->seedSafe && probeCost <= hashCost) {
+        probe = true;
+        r = std::move(rBound);
+      }
+    }
     double est = l->estimate;
-    auto o = std::make_unique<detail::MinusOp>(std::move(l), std::move(r), slotsOf(keys));
+    auto o = std::make_unique<detail::MinusOp>(std::move(l), std::move(r), slotsOf(keys), probe);
     annotate(*o, op, est);
     return o;
   }

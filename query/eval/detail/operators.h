@@ -402,16 +402,21 @@ class LeftJoinOp final : public Operator {
 /// MINUS: left rows with no compatible right row sharing a variable.
 class MinusOp final : public Operator {
  public:
-  MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys);
+  /// `probe`: instead of hashing the right side once, open it with each left row as its seed
+  /// (it must be seed-safe and share a certain variable with the left): any row removes it.
+  MinusOp(OperatorPtr left, OperatorPtr right, std::vector<int> keys, bool probe = false);
   void open(ExecContext& ctx, const TermId* seed) override;
   bool next(Batch& out) override;
   void close() override;
   void explain(std::string& out, int depth) const override;
 
  private:
+  bool matches(const TermId* l);
   OperatorPtr left_, right_;
   std::vector<int> keys_;
+  bool probe_;
   RowTable table_;
+  Batch probed_;
   ExecContext* ctx_ = nullptr;
   Batch in_;
 };

@@ -10,6 +10,8 @@
 #   env: SCALES="1000 10000"  ENGINES="virtuoso oxigraph_http oxigraph ours"
 #        RKG_BUILD_DIR=build (with server/rkgd and server/rkg)  RKG_BENCH_PORT=7878
 #        DATA=/tmp/bench-data  RESULTS=/tmp/rkg-query-mix  RUN_TIMEOUT=3600  ONLY="m17 q01"
+# oxigraph_http answers some NOT EXISTS queries of the mix in more than the kit's 600 s a
+# request (m17 at 1k tasks): drop it from ENGINES for a run that has to end within minutes.
 #        REPORT_ONLY=1 (print the report of the last run again)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -48,7 +50,9 @@ if [ -z "${REPORT_ONLY:-}" ]; then
   db="$out/rkg-{tasks}.db"
   export OURS_NAME=rkg OURS_ENDPOINT="http://127.0.0.1:$port/sparql"
   export OURS_LOAD_CMD="rm -f $db $db-wal $db-shm && $build/server/rkg load --quiet --db $db {nq}"
-  export OURS_SERVE_CMD="$build/server/rkgd --db $db --port $port --union-default-graph --log-level warn"
+  # The peers' query threads run in the normal scheduling class: so do rkgd's here (by default
+  # they run at SCHED_IDLE, which under a shared machine's load gets them almost no CPU).
+  export OURS_SERVE_CMD="$build/server/rkgd --db $db --port $port --union-default-graph --log-level warn --query-nice-only --query-nice 0"
   # BENCH_QUERIES: every runner and the kit's report read these .rq files; no write phase.
   BENCH_QUERIES="$queries" WRITE_SECONDS=0 SKIP_GEN=1 bash "$kit/run_all.sh" >&2
 fi

@@ -88,6 +88,22 @@ TEST_F(SidewaysTest, NotExistsIsPlannedWithTheOuterRowBound) {
   EXPECT_LT(byTree, byStatus) << plan;
 }
 
+TEST_F(SidewaysTest, MinusOverFewRowsProbesTheRightSide) {
+  const std::string query = q("SELECT ?n WHERE { ?n :in :t7 . MINUS { ?n :status :Fail } }");
+  expectRows(q("SELECT (COUNT(*) AS ?c) WHERE { ?n :in :t7 . MINUS { ?n :status :Fail } }"),
+             "?c\n7\n");
+  const std::string plan = explain(query);
+  EXPECT_NE(plan.find("Minus probe"), std::string::npos) << plan;
+  // Probed with the whole left row: a right solution that disagrees on another variable the
+  // left binds removes nothing; one that agrees removes the row.
+  expectRows(q("SELECT (COUNT(*) AS ?c) WHERE { ?n :in :t7 ; a ?k . "
+               "MINUS { ?n :status ?k } }"),
+             "?c\n10\n");
+  expectRows(q("SELECT (COUNT(*) AS ?c) WHERE { ?n :in :t7 . BIND(:Fail AS ?s) "
+               "MINUS { ?n :status ?s } }"),
+             "?c\n7\n");
+}
+
 TEST_F(SidewaysTest, ZeroLengthPathWithFreeEndsDoesNotDriveTheJoin) {
   const std::string query = q("SELECT ?n ?m WHERE { :t7 :root/:child* ?n . ?n :child? ?m }");
   CollectingSink s = run(query);
