@@ -23,6 +23,8 @@ add_library(rkg_server
   negotiation.cpp
   reply.cpp
   thread_policy.cpp
+  lifecycle.cpp
+  admin_routes.cpp
   upstream/update_text.cpp
   upstream/shipper.cpp
   upstream/replication.cpp
@@ -39,7 +41,7 @@ if(TARGET rkg_executor)
 endif()
 add_subdirectory(console)  # the web console: its assets and routes (server/console_routes.cpp)
 
-add_executable(rkg rkg_cli.cpp upstream/outbox_cli.cpp)
+add_executable(rkg rkg_cli.cpp upstream/outbox_cli.cpp lifecycle.cpp)
 target_link_libraries(rkg PRIVATE rkg_storage rkg_query)
 
 add_executable(rkgd rkgd_main.cpp)

@@ -2,6 +2,7 @@
 // Parsing rkgd's config file and command line into a ServerConfig.
 #include "server/config.h"
 
+#include "server/lifecycle.h"
 #include "storage/quad_store.h"
 
 #include <charconv>
@@ -97,6 +98,8 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.queryThreads = parseNumber<int>(key, v, 0, 4096);
   } else if (key == "query-nice-only") {
     c.queryNiceOnly = parseBool(key, v);
+  } else if (key == "query-nice") {
+    c.queryNice = parseNumber<int>(key, v, 0, 19);
   } else if (key == "retry-after") {
     c.retryAfterSeconds = parseNumber<int>(key, v, 0, 3600);
   } else if (key == "threads") {
@@ -119,6 +122,22 @@ void applyOption(std::string_view key, std::string_view value, ServerConfig& c) 
     c.corsOrigin = v;
   } else if (key == "load-dir") {
     c.loadDir = v;
+  } else if (key == "max-query-depth") {
+    c.maxQueryDepth = parseNumber<unsigned>(key, v, 8, 100000);
+  } else if (key == "max-tree-depth") {
+    c.maxTreeDepth = parseNumber<std::size_t>(key, v, 1, 10000);
+  } else if (key == "max-tree-nodes") {
+    c.maxTreeNodes = parseNumber<std::size_t>(key, v, 1, 10000000);
+  } else if (key == "retention") {
+    try {
+      c.retention = RetentionPolicy::parse(v).toString();
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+  } else if (key == "prune-interval-s") {
+    c.pruneIntervalSeconds = parseNumber<std::uint32_t>(key, v, 0, 86400 * 365);
+  } else if (key == "backup-dir") {
+    c.backupDir = v;
   } else if (key == "group-commit-batch") {
     c.groupCommitMaxBatch = parseNumber<int>(key, v, 1, 100000);
   } else if (key == "cheap-query-us") {
@@ -268,6 +287,10 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
                              order (default 0: one per core); each runs at SCHED_IDLE
   --query-nice-only          query threads at nice 19 instead of SCHED_IDLE (queries get more
                              of a CPU that writes keep busy; writes wait longer for it)
+  --query-nice N             the nice value of query threads (default 19). On a machine shared
+                             with other work, SCHED_IDLE or nice 19 queries get almost no CPU
+                             under its load: --query-nice-only --query-nice 0 runs them in
+                             the normal class (the writer stays SCHED_FIFO)
   --cheap-query-us N         a query whose last run on a query thread took at most N us of
                              CPU (and answered at most 64 KiB) runs on the HTTP thread next
                              time, skipping the hand-off (default 1000; 0: never)
@@ -291,6 +314,18 @@ GET /health, GET /metrics, GET /stats. Every option is also a config-file key (k
                              (default 256; 0: no cap)
   --cors-origin ORIGIN       send Access-Control-Allow-Origin: ORIGIN (default: no CORS)
   --load-dir DIR             LOAD <file:...> may read files under DIR only (default: no LOAD)
+  --retention POLICY         raw tick events (the history graphs <graphs>history/<id>) kept:
+                             forever (default), days:N (history of tasks that ended N days
+                             ago is dropped) or tasks:N (the N most recent tasks keep theirs);
+                             task graphs, abstracted experience and the knowledge base stay.
+                             Applied every prune-interval-s, by POST /admin/prune and by
+                             rkg prune; space is given back by incremental vacuum
+  --prune-interval-s N       how often rkgd applies the retention policy (default 3600; 0:
+                             never by itself)
+  --backup-dir DIR           where POST /admin/backup writes (default: backups/ beside the db)
+  --max-query-depth N        a query or update nested (or chained: FILTER(1+1+...), UNION
+                             branches, ...) deeper than N gets 400 naming the limit; every
+                             stage of the engine recurses at most this deep (default 400)
   --group-commit-batch N     writes that may share one commit (default 64)
   --group-commit-gather-us N once a queued write (a tick's events) reaches an idle writer,
                              wait up to N microseconds for more before committing: ticks that
@@ -332,6 +367,9 @@ Robot and task specification (the executor's):
                              context-only task needs it (default ontology/kb of the source tree)
   --load-kb                  load it at start-up instead (still only when absent)
   --no-kb                    neither load the knowledge base nor specify tasks from it
+  --max-tree-depth N         a task whose behaviour tree has more than N levels is refused
+                             with 400 before it is stored (default 64)
+  --max-tree-nodes N         likewise for more than N nodes in all (default 10000)
   --specify-method M         symbolic, canonical, image or combined (default combined): how a
                              task submitted with only a context is specified (POST /tasks
                              {"context": "grasp the marker pen"}); the reply explains the choice

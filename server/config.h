@@ -33,7 +33,8 @@ struct ServerConfig {
   std::uint64_t maxResultRows = 0;        ///< max-result-rows: rows per answer (0: no limit)
   int maxConcurrentQueries = 16;          ///< max-concurrent-queries: beyond, 503
   int queryThreads = 0;                   ///< query-threads: queries executing at once (0: cores)
-  bool queryNiceOnly = false;             ///< query-nice-only: nice 19, not SCHED_IDLE
+  bool queryNiceOnly = false;             ///< query-nice-only: nice only, not SCHED_IDLE
+  int queryNice = 19;                     ///< query-nice: the nice value of query threads
   std::uint32_t cheapQueryMicros = 1000;  ///< cheap-query-us: HTTP-thread runs (0: none)
   int retryAfterSeconds = 1;              ///< retry-after: Retry-After of a 503
   int threads = 64;                       ///< threads: HTTP worker threads at most
@@ -46,13 +47,20 @@ struct ServerConfig {
   int maxConnectionsPerClient = 256;      ///< max-connections-per-client (0: no cap)
   std::string corsOrigin;                 ///< cors-origin: Access-Control-Allow-Origin (off)
   std::string loadDir;                    ///< load-dir: folder LOAD <file:...> may read (off)
-  int groupCommitMaxBatch = 64;           ///< group-commit-batch: writes sharing a commit
-  int groupCommitGatherMicros = 0;        ///< group-commit-gather-us: wait for more (0: no wait)
-  bool synchronousFull = false;           ///< synchronous-full: fsync every commit (power loss)
-  int pageSize = 1024;                    ///< page-size: of a new store file, bytes
-  int walCapMiB = 1024;                   ///< wal-cap-mib: the log gate's cap (0: no gate)
-  int realtimePriority = 5;       ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)
-  std::string logLevel = "info";  ///< log-level: error, warn, info, debug
+  unsigned maxQueryDepth = 400;           ///< max-query-depth: deepest query/update AST, then 400
+  std::size_t maxTreeDepth = 64;          ///< max-tree-depth: levels of a task's tree, then 400
+  std::size_t maxTreeNodes = 10000;       ///< max-tree-nodes: nodes of a task's tree, then 400
+  // History lifecycle (issue 17): retention of raw tick events, backups.
+  std::string retention = "forever";          ///< retention: forever, days:N or tasks:N
+  std::uint32_t pruneIntervalSeconds = 3600;  ///< prune-interval-s: rkgd prunes this often
+  std::string backupDir;  ///< backup-dir: POST /admin/backup's folder (default: <db dir>/backups)
+  int groupCommitMaxBatch = 64;     ///< group-commit-batch: writes sharing a commit
+  int groupCommitGatherMicros = 0;  ///< group-commit-gather-us: wait for more (0: no wait)
+  bool synchronousFull = false;     ///< synchronous-full: fsync every commit (power loss)
+  int pageSize = 1024;              ///< page-size: of a new store file, bytes
+  int walCapMiB = 1024;             ///< wal-cap-mib: the log gate's cap (0: no gate)
+  int realtimePriority = 5;         ///< realtime-priority: SCHED_FIFO of writer/executor (0: off)
+  std::string logLevel = "info";    ///< log-level: error, warn, info, debug
   // The executor's robot, knowledge base and schema graph. An empty directory means the
   // built-in default (the source tree's, or the installed share/rkg one).
   std::string scene = "marker_pen.json";   ///< scene: default simulator scene of a task

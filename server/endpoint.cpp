@@ -138,6 +138,7 @@ Reply Endpoint::update(const HttpRequest& http, const UpdateRequest& request) {
   authorizeWrite(http);
   query::parse::Options po;
   po.baseIri = request.baseIri;
+  po.maxDepth = config_.maxQueryDepth;
   auto parsed = query::parse::parseUpdate(request.text, po);
   if (!request.usingGraphs.empty() || !request.usingNamedGraphs.empty())
     for (const auto& op : parsed.operations)  // SPARQL 1.1 Protocol 2.2.3: a malformed request
@@ -253,17 +254,30 @@ Reply Endpoint::graphWrite(const GraphStoreRequest& request) {
     req.graph = base + (base.back() == '/' ? "" : "/") + id;
   }
   std::vector<ParsedQuad> quads;
-  if (req.method != M::Delete) {
+  // One document, or each part of a multipart POST (its own blank nodes, its own syntax: its
+  // Content-Type, else its file name's extension).
+  auto parse = [&](const std::string& body, storage::RdfSyntax syntax) {
     storage::ParseOptions po;
-    po.syntax = bodySyntax(req.contentType);
+    po.syntax = syntax;
     po.baseIri = req.graph.value_or("http://localhost/data");
     po.blankPrefix = freshBlankPrefix();
     storage::parseString(
-        req.body, po,
+        body, po,
         [&](const storage::TermView& s, const storage::TermView& p, const storage::TermView& o,
             const storage::TermView&) {
           quads.push_back({Term::fromView(s), Term::fromView(p), Term::fromView(o)});
         });
+  };
+  if (req.method != M::Delete && req.parts.empty()) parse(req.body, bodySyntax(req.contentType));
+  for (const auto& part : req.parts) {
+    const std::string media = mediaTypeOf(part.contentType);
+    const bool untyped = media.empty() || media == "application/octet-stream";
+    const auto byName = storage::syntaxFromExtension(part.filename);
+    if (untyped && !byName)
+      throw ProtocolError(415, "multipart part '" + part.name +
+                                   "' has neither an RDF Content-Type nor a file name ending "
+                                   "in .ttl, .nt, .nq or .trig");
+    parse(part.content, untyped ? *byName : bodySyntax(media));
   }
   bool created = false, missing = false;
   writer_.run([&](storage::WriteTxn& txn) {

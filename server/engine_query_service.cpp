@@ -10,8 +10,9 @@ namespace {
 class EnginePreparedQuery final : public PreparedQuery {
  public:
   EnginePreparedQuery(const query::QueryEngine& engine, const QueryRequest& request,
-                      AnswerKind kind)
+                      AnswerKind kind, unsigned maxDepth)
       : engine_(engine), text_(request.text), kind_(kind) {
+    options_.maxDepth = maxDepth;
     options_.baseIri = request.baseIri;
     options_.unionDefaultGraph = request.unionDefaultGraph;
     options_.defaultGraphUris = request.defaultGraphs;
@@ -44,28 +45,31 @@ class EnginePreparedQuery final : public PreparedQuery {
 
 class EngineQueryService final : public QueryService {
  public:
+  explicit EngineQueryService(unsigned maxDepth) : maxDepth_(maxDepth) {}
   std::unique_ptr<PreparedQuery> prepare(const QueryRequest& request) override {
     query::parse::Options po;
     po.baseIri = request.baseIri;
+    po.maxDepth = maxDepth_;
     auto form = query::parse::parseQuery(request.text, po).form;
     AnswerKind kind = form == query::ast::QueryForm::Select ? AnswerKind::Solutions
                       : form == query::ast::QueryForm::Ask  ? AnswerKind::Boolean
                                                             : AnswerKind::Graph;
-    return std::make_unique<EnginePreparedQuery>(engine_, request, kind);
+    return std::make_unique<EnginePreparedQuery>(engine_, request, kind, maxDepth_);
   }
   std::unique_ptr<PreparedQuery> prepareKnown(const QueryRequest& request,
                                               AnswerKind kind) override {
-    return std::make_unique<EnginePreparedQuery>(engine_, request, kind);
+    return std::make_unique<EnginePreparedQuery>(engine_, request, kind, maxDepth_);
   }
 
  private:
   query::QueryEngine engine_;
+  unsigned maxDepth_;
 };
 
 }  // namespace
 
-std::unique_ptr<QueryService> makeEngineQueryService() {
-  return std::make_unique<EngineQueryService>();
+std::unique_ptr<QueryService> makeEngineQueryService(unsigned maxDepth) {
+  return std::make_unique<EngineQueryService>(maxDepth);
 }
 
 }  // namespace rkg::server

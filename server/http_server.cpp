@@ -3,6 +3,7 @@
 // request/response and ours.
 #include "server/http_server.h"
 
+#include "server/admin_routes.h"
 #include "server/console_routes.h"
 #if RKG_WITH_EXECUTOR
 #include "server/robot_routes.h"
@@ -330,12 +331,21 @@ httplib::Server::HandlerWithContentReader withBody(Route route) {
       r.body.append(data, n);
       return true;
     };
-    // A multipart body (the Graph Store's multipart POST) is read and dropped: no route takes
-    // one, and each answers its Content-Type with 415.
-    const bool read = req.is_multipart_form_data()
-                          ? content([](const httplib::MultipartFormData&) { return true; },
-                                    [](const char*, size_t) { return true; })
-                          : content(append);
+    // A multipart/form-data body (the Graph Store's multipart POST) arrives as its parts,
+    // each a header (name, file name, Content-Type) followed by its bytes.
+    const bool read =
+        req.is_multipart_form_data()
+            ? content(
+                  [&r](const httplib::MultipartFormData& part) {
+                    r.parts.push_back({part.name, part.filename, part.content_type, {}});
+                    return true;
+                  },
+                  [&r](const char* data, size_t n) {
+                    if (r.parts.empty()) return false;
+                    r.parts.back().content.append(data, n);
+                    return true;
+                  })
+            : content(append);
     if (!read) {
       const bool late = currentConnection != nullptr && currentConnection->bodyTimedOut();
       apply(late ? errorReply(408, "the request body did not arrive within body-timeout-ms")
@@ -464,6 +474,12 @@ void HttpServer::mountTasks(TaskRoutes& tasks) {
   });
 }
 #endif
+
+void HttpServer::mountAdmin(AdminRoutes& admin) {
+  auto& s = *http_;
+  s.Post("/admin/backup", withBody([&admin](const HttpRequest& r) { return admin.backup(r); }));
+  s.Post("/admin/prune", withBody([&admin](const HttpRequest& r) { return admin.prune(r); }));
+}
 
 void HttpServer::addMetrics(Metrics& metrics) {
   detail::ConnectionHub& hub = static_cast<Server&>(*http_).hub();

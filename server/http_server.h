@@ -17,6 +17,7 @@ namespace rkg::server {
 
 class TaskRoutes;
 class RobotRoutes;
+class AdminRoutes;
 
 /// Listens on config.bind:config.port and answers every request through `endpoint`. Accepted
 /// connections wait in an epoll front end (server/detail/connection_hub.h) until a request
@@ -40,6 +41,8 @@ class HttpServer {
   /// Adds the /robot routes (robot_routes.h; call before listen()).
   void mountRobot(RobotRoutes& robot);
 #endif
+  /// Adds POST /admin/backup and POST /admin/prune (admin_routes.h; call before listen()).
+  void mountAdmin(AdminRoutes& admin);
   /// Registers the connection figures (open, waiting, workers, closed by timeouts) in
   /// `metrics`; this server must outlive its use.
   void addMetrics(Metrics& metrics);

@@ -212,6 +212,14 @@ GraphStoreRequest parseGraphStoreRequest(const HttpRequest& r) {
   g.contentType = mediaTypeOf(r.header("content-type"));
   g.accept = r.header("accept");
   g.body = r.body;
+  if (g.contentType == "multipart/form-data") {
+    if (g.method != GraphStoreRequest::Method::Post)
+      throw ProtocolError(415,
+                          "a multipart/form-data body is taken by POST only (Graph Store "
+                          "Protocol 5.5); PUT one RDF document");
+    if (r.parts.empty()) throw ProtocolError(400, "a multipart/form-data body without parts");
+    g.parts = r.parts;
+  }
   return g;
 }
 

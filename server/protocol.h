@@ -13,6 +13,15 @@
 
 namespace rkg::server {
 
+/// One part of a multipart/form-data body (Graph Store Protocol 5.5: a POST may carry several
+/// RDF documents, each with its own media type).
+struct BodyPart {
+  std::string name;
+  std::string filename;
+  std::string contentType;  ///< as sent (may be empty)
+  std::string content;
+};
+
 /// A request as received: what the protocol parsers read. Header names are lower-case.
 struct HttpRequest {
   std::string method;
@@ -20,6 +29,8 @@ struct HttpRequest {
   std::string query;  ///< the raw query string after '?', still percent-encoded
   std::vector<std::pair<std::string, std::string>> headers;
   std::string body;
+  /// The parts of a multipart/form-data body (then `body` is empty: httplib parses them).
+  std::vector<BodyPart> parts;
 
   /// The first value of header `name` (lower-case), or "".
   std::string header(std::string_view name) const;
@@ -95,6 +106,9 @@ struct GraphStoreRequest {
   std::string contentType;  ///< media type of the body (PUT/POST)
   std::string accept;
   std::string body;
+  /// A POST of multipart/form-data: its documents, added to the graph together (contentType
+  /// is then "multipart/form-data" and body empty).
+  std::vector<BodyPart> parts;
   bool isWrite() const {
     return method == Method::Put || method == Method::Post || method == Method::Delete;
   }
@@ -102,7 +116,8 @@ struct GraphStoreRequest {
 
 /// Parses a request to /data: exactly one of ?graph=IRI (absolute) or ?default, or neither
 /// for a POST that creates a new graph. Throws
-/// ProtocolError: 405 with Allow for other methods, 400 for a bad target.
+/// ProtocolError: 405 with Allow for other methods, 400 for a bad target or a multipart body
+/// without parts, 415 for a multipart body to another method than POST.
 GraphStoreRequest parseGraphStoreRequest(const HttpRequest& request);
 
 /// The bearer token of an Authorization header, or nullopt.

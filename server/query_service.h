@@ -65,7 +65,8 @@ class QueryService {
   }
 };
 
-/// The query service over query/engine.h (QueryEngine).
-std::unique_ptr<QueryService> makeEngineQueryService();
+/// The query service over query/engine.h (QueryEngine); queries deeper than `maxDepth`
+/// (max-query-depth) fail with query::LimitExceeded.
+std::unique_ptr<QueryService> makeEngineQueryService(unsigned maxDepth = 400);
 
 }  // namespace rkg::server

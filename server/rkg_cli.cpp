@@ -26,6 +26,7 @@
 #endif
 #include "query/engine.h"
 #include "query/results/writer.h"
+#include "server/lifecycle.h"
 #include "server/upstream/outbox_cli.h"
 #include "storage/bulk_loader.h"
 #include "storage/quad_store.h"
@@ -43,6 +44,8 @@ Commands:
   stats   print counts of a store
   query   run a SPARQL query against a store
   outbox  show the replication outbox of a store (rkgd --upstream)
+  backup  copy a live store into one file, consistently, while writes go on
+  prune   drop raw tick history by a retention policy (days:N or tasks:N)
   simulate  run a manipulation scenario in the Kinova Gen3 simulator
   specify   choose constraints for a task context from the knowledge base
 
@@ -473,6 +476,10 @@ int main(int argc, char** argv) {
       auto rows = a.opts.find("rows");
       return rkg::server::upstream::printOutbox(
           requireDb(a), rows == a.opts.end() ? 0 : std::stoul(rows->second));
+    }
+    if (cmd == "backup" || cmd == "prune") {
+      const std::vector<std::string> rest(argv + 2, argv + argc);
+      return cmd == "backup" ? rkg::server::backupMain(rest) : rkg::server::pruneMain(rest);
     }
     if (cmd == "query")
       return cmdQuery(parseArgs(argc, argv, 2, {"explain", "union-default-graph"}));

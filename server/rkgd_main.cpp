@@ -28,6 +28,7 @@
 #include "executor/task_service.h"
 #endif
 #include "query/update/engine_evaluator.h"
+#include "server/admin_routes.h"
 #include "server/config.h"
 #include "server/endpoint.h"
 #include "server/http_server.h"
@@ -134,11 +135,15 @@ int main(int argc, char** argv) {
                               ": not permitted (needs CAP_SYS_NICE or RLIMIT_RTPRIO), the "
                               "writer and executor threads run in the normal class");
     Metrics metrics;
-    auto queries = makeEngineQueryService();
+    auto queries = makeEngineQueryService(config.maxQueryDepth);
     auto evaluator = rkg::query::update::makeEngineEvaluator();
     Endpoint endpoint(config, store, writer, *queries, evaluator.get(), tokens, metrics);
     HttpServer server(config, endpoint);
     server.addMetrics(metrics);
+    // Backups and the retention policy's pruning of raw tick history (issue 17).
+    AdminRoutes admin(config, store, writer, endpoint);
+    server.mountAdmin(admin);
+    if (!config.readOnly) admin.startPeriodicPruning();
     // Replication (issue 16): the outbox observes every commit from here on.
     auto replication = upstream::startReplication(config, store, writer, metrics);
     if (replication)
@@ -181,6 +186,7 @@ int main(int argc, char** argv) {
       // its group commits) with updates and Graph Store writes.
       events = std::make_unique<rkg::executor::StoreEventWriter>(writer);
       rkg::executor::bt::NodeRegistry registry = rkg::executor::bt::NodeRegistry::withBuiltins();
+      registry.setLimits({.maxDepth = config.maxTreeDepth, .maxNodes = config.maxTreeNodes});
       rkg::executor::ExecutorOptions eo;
       eo.writerQueue = &writer;
       eo.realtimePriority = writer.realtime() ? config.realtimePriority : 0;

@@ -14,6 +14,7 @@ ThreadPolicy threadPolicy(const ServerConfig& config) {
   ThreadPolicy p;
   p.realtimePriority = config.realtimePriority;
   p.queryIdle = !config.queryNiceOnly;
+  p.queryNice = config.queryNice;
   return p;
 }
 

@@ -17,7 +17,7 @@ struct ThreadPolicy {
   bool queryIdle = true;  ///< SCHED_IDLE and the idle I/O class for query threads
 };
 
-/// The policy `config` asks for (realtime-priority, query-nice-only).
+/// The policy `config` asks for (realtime-priority, query-nice-only, query-nice).
 ThreadPolicy threadPolicy(const ServerConfig& config);
 
 /// Puts the calling thread into the query class of `policy`.

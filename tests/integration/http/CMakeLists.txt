@@ -6,7 +6,7 @@ set(rkg_http_tests graph_store sparql_protocol security limits concurrency lifec
     idle_connections encoding)
 set(rkg_with_executor 0)
 if(TARGET rkg_executor)
-  list(APPEND rkg_http_tests tasks hardening)  # /tasks needs the executor
+  list(APPEND rkg_http_tests tasks hardening history_lifecycle)  # /tasks needs the executor
   set(rkg_with_executor 1)
 endif()
 foreach(t ${rkg_http_tests})

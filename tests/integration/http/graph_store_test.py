@@ -28,6 +28,34 @@ class GraphStore(RkgdTest):
         self.assertEqual(sorted(nt.splitlines()), sorted(again.splitlines()))
         self.assertEqual(len(again.splitlines()), 3)
 
+    def test_multipart_post_adds_every_part(self):
+        """Graph Store Protocol 5.5: a POST of multipart/form-data adds each part's RDF (its
+        Content-Type, else its file name's extension) to the graph, in one transaction."""
+        b = "a6fe4cd636164618814be9f8d3d1a0de"
+        parts = [("lastName.ttl", "text/turtle; charset=utf-8",
+                  "@prefix foaf: <http://xmlns.com/foaf/0.1/> .\n"
+                  "<http://ex/p1> foaf:familyName \"Doe\" ; foaf:knows [ foaf:name \"x\" ] .\n"),
+                 ("first.nt", "", "<http://ex/p1> <http://xmlns.com/foaf/0.1/givenName> \"Jane\" .\n")]
+        body = "".join(f"--{b}\r\nContent-Disposition: form-data; name=\"{n}\"; filename=\"{n}\"\r\n"
+                       + (f"Content-Type: {t}\r\n" if t else "") + f"\r\n{c}\r\n" for n, t, c in parts)
+        body += f"--{b}--\r\n"
+        mp = {"Content-Type": f"multipart/form-data; boundary={b}"}
+        s = self.server
+        self.assertStatus(s.request("POST", G, body, mp), 201)
+        nt = s.request("GET", G, headers={"Accept": "application/n-triples"}).text
+        self.assertIn('<http://xmlns.com/foaf/0.1/familyName> "Doe"', nt)
+        self.assertIn('<http://xmlns.com/foaf/0.1/givenName> "Jane"', nt)
+        self.assertEqual(len(nt.splitlines()), 4)
+        self.assertStatus(s.request("POST", G, body, mp), 204)  # the blank node is a new one
+        self.assertEqual(len(s.request("GET", G, headers={"Accept": "application/n-triples"}).text.splitlines()), 6)
+        # PUT takes one document; an untyped part without an RDF file name; bad RDF in a part.
+        self.assertError(s.request("PUT", G, body, mp), 415)
+        untyped = body.replace('filename="first.nt"', 'filename="first.txt"')
+        self.assertError(s.request("POST", G, untyped, mp), 415)
+        bad = body.replace('"Jane" .', '"Jane"')
+        self.assertError(s.request("POST", G, bad, mp), 400)
+        self.assertEqual(len(s.request("GET", G, headers={"Accept": "application/n-triples"}).text.splitlines()), 6)
+
     def test_status_codes(self):
         s = self.server
         self.assertError(s.request("GET", G), 404)

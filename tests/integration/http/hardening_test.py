@@ -8,17 +8,9 @@ import time
 import unittest
 import urllib.parse
 
-from rkgd_harness import RkgdTest
+from rkgd_harness import RkgdTest, rss_kib
 
 MAX_RSS_KIB = 512 * 1024
-
-
-def rss_kib(pid):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    return 0
 
 
 def nested(depth, leaf):
@@ -128,6 +120,44 @@ class Hardening(RkgdTest):
         self.assertSurvives(r, (500,))
         self.assertSurvives(self.server.update("DROP SILENT GRAPH <http://example.org/none>"),
                             (200,))
+
+
+class ConfiguredLimits(RkgdTest):
+    """max-query-depth, max-tree-depth and max-tree-nodes are rkgd flags: smaller values refuse
+    what the defaults accept, with a 400 naming the limit and its value."""
+    flags = ("--no-robot", "--no-kb", "--max-query-depth", "40", "--max-tree-depth", "5",
+             "--max-tree-nodes", "12")
+
+    def submit(self, tid, tree):
+        return self.server.request("POST", "/tasks", json.dumps({"id": tid, "tree": tree}),
+                                   {"Content-Type": "application/json"})
+
+    def test_query_depth(self):
+        ok = "ASK { FILTER(" + "+".join(["1"] * 20) + " > 0) }"
+        self.assertStatus(self.server.query(ok, "application/sparql-results+json"), 200)
+        deep = "ASK { FILTER(" + "+".join(["1"] * 60) + " > 0) }"
+        r = self.server.query(deep, "application/sparql-results+json")
+        self.assertError(r, 400)
+        self.assertIn("max-query-depth = 40", r.text)
+        update = "INSERT { <http://s> <http://p> ?x } WHERE { BIND(" + "+".join(["1"] * 60) + " AS ?x) }"
+        r = self.server.update(update)
+        self.assertError(r, 400)
+        self.assertIn("max-query-depth = 40", r.text)
+
+    def test_tree_depth_and_nodes(self):
+        leaf = {"type": "AlwaysSuccess", "name": "leaf"}
+        self.assertStatus(self.submit("ok", json.loads(nested(3, leaf).replace(
+            '"type": "Inverter"', '"type": "Inverter", "name": "i"', 1))), 201)
+        r = self.server.request("POST", "/tasks", '{"id": "deep", "tree": ' + nested(6, leaf) + "}",
+                                {"Content-Type": "application/json"})
+        self.assertError(r, 400)
+        self.assertIn("max-tree-depth 5", r.text)
+        wide = {"type": "Sequence", "name": "root",
+                "children": [{"type": "AlwaysSuccess", "name": f"l{i}"} for i in range(12)]}
+        r = self.submit("wide", wide)
+        self.assertError(r, 400)
+        self.assertIn("max-tree-nodes 12", r.text)
+        self.assertEqual(self.server.request("GET", "/tasks/wide").status, 404)
 
 
 if __name__ == "__main__":

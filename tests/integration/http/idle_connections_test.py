@@ -6,73 +6,15 @@ waiting; idle and slow connections are closed by their timeouts; the per-address
 the oldest idle connection to make room. (Limits here are generous against a loaded machine:
 tests/bench/server/idle_socket_probe.py measures the real figures.)"""
 import json
-import os
-import resource
 import socket
 import time
 import unittest
 import urllib.parse
 
-from rkgd_harness import Rkgd, RkgdTest
+from rkgd_harness import Rkgd, RkgdTest, raise_fd_limit, read_response, rss_kib
 
 ASK = "GET /sparql?" + urllib.parse.urlencode({"query": "ASK {}"}) + " HTTP/1.1\r\n" \
       "Host: 127.0.0.1\r\nAccept: application/sparql-results+json\r\n\r\n"
-
-
-def raise_fd_limit(n):
-    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
-    if soft < n:
-        resource.setrlimit(resource.RLIMIT_NOFILE, (min(n, hard), hard))
-    return resource.getrlimit(resource.RLIMIT_NOFILE)[0]
-
-
-def rss_kib(pid):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    return 0
-
-
-def read_response(sock, timeout=10):
-    """Status and body of one Content-Length response (or of what came before close)."""
-    sock.settimeout(timeout)
-    data = b""
-    while b"\r\n\r\n" not in data:
-        chunk = sock.recv(65536)
-        if not chunk:
-            break
-        data += chunk
-    head, _, body = data.partition(b"\r\n\r\n")
-    lines = head.decode("latin-1").split("\r\n")
-    status = int(lines[0].split()[1]) if lines and lines[0] else 0
-    length, chunked = 0, False
-    for line in lines[1:]:
-        k, _, v = line.partition(":")
-        if k.strip().lower() == "content-length":
-            length = int(v)
-        if k.strip().lower() == "transfer-encoding" and "chunked" in v.lower():
-            chunked = True
-    if chunked:  # a slow small answer may stream (rkgd waits 50 ms for it to finish)
-        while not body.endswith(b"0\r\n\r\n"):
-            chunk = sock.recv(65536)
-            if not chunk:
-                break
-            body += chunk
-        out = b""
-        while body:
-            size_line, _, rest = body.partition(b"\r\n")
-            size = int(size_line, 16)
-            if size == 0:
-                break
-            out, body = out + rest[:size], rest[size + 2:]
-        return status, out
-    while len(body) < length:
-        chunk = sock.recv(65536)
-        if not chunk:
-            break
-        body += chunk
-    return status, body
 
 
 class IdleConnections(RkgdTest):

@@ -16,13 +16,6 @@ STATUS = {"OK": 200, "Created": 201, "NoContent": 204, "NotFound": 404, "BadRequ
           "MethodNotAllowed": 405, "NotAcceptable": 406, "UnsupportedMediaType": 415}
 # Features rkgd leaves out, with the reason.
 UNSUPPORTED = {MF.DirectGraphIdentification: "graphs are named with ?graph= only"}
-# Request bodies rkgd does not take yet: a test whose request sends one and gets 415 is counted
-# as unsupported (printed, never a pass); once rkgd takes them the test is checked in full.
-UNSUPPORTED_BODIES = {"multipart/form-data": "multipart POST bodies (GSP 5.5) not implemented"}
-
-
-class Unsupported(Exception):
-    pass
 
 
 def status_code(node):
@@ -51,9 +44,6 @@ def run_test(server, g, test):
         if body is not None and "content-type" not in hdrs:
             hdrs["content-type"] = "text/turtle"
         r = server.request(method, path, body.encode() if body is not None else None, hdrs)
-        media = hdrs.get("content-type", "").split(";")[0].strip()
-        if r.status == 415 and media in UNSUPPORTED_BODIES:
-            raise Unsupported(f"request {i + 1} {method}: {UNSUPPORTED_BODIES[media]} (415)")
         resp = g.value(req, HT.resp)
         # Every status the manifest allows (a write may answer 200, 201 or 204 where it says so).
         allowed = {status_code(s) for s in g.objects(resp, MF.expectedStatus)}
@@ -81,7 +71,7 @@ def run_test(server, g, test):
 
 def main():
     g, entries = manifest_entries("sparql11/graph-store-protocol/manifest-indirect.ttl")
-    passed, failed, skipped, unsupported = 0, 0, 0, 0
+    passed, failed, skipped = 0, 0, 0
     # Each test runs on an empty store of its own.
     for test in entries:
         server = Rkgd()
@@ -93,10 +83,6 @@ def main():
                 print(f"SKIP {name}: {reason}")
                 continue
             why = run_test(server, g, test)
-        except Unsupported as e:
-            print(f"UNSUPPORTED {name}: {e}")
-            unsupported += 1
-            continue
         except OSError as e:
             why = repr(e)
         finally:
@@ -104,8 +90,7 @@ def main():
         print(("PASS " if not why else "FAIL ") + name + ("" if not why else ": " + why))
         passed += not why
         failed += bool(why)
-    print(f"graph store protocol (indirect): {passed} pass, {failed} fail, {skipped} skipped, "
-          f"{unsupported} unsupported")
+    print(f"graph store protocol (indirect): {passed} pass, {failed} fail, {skipped} skipped")
     return 0 if failed == 0 else 1
 
 

@@ -175,6 +175,35 @@ TEST(Config, ConnectionLimitsAreKeysAndFlags) {
   EXPECT_THROW(parseCommandLine({"--max-header-bytes", "10"}), ConfigError);
 }
 
+TEST(Config, RecursionLimitsAreKeysAndFlags) {
+  ServerConfig d;
+  EXPECT_EQ(d.maxQueryDepth, 400u);
+  EXPECT_EQ(d.maxTreeDepth, 64u);
+  EXPECT_EQ(d.maxTreeNodes, 10000u);
+  ServerConfig c;
+  applyConfigText("max-query-depth = 50\nmax-tree-depth = 8\nmax-tree-nodes = 100\n", c, "f");
+  EXPECT_EQ(c.maxQueryDepth, 50u);
+  EXPECT_EQ(c.maxTreeDepth, 8u);
+  EXPECT_EQ(c.maxTreeNodes, 100u);
+  c = parseCommandLine({"--max-query-depth", "1000", "--max-tree-nodes", "20"}).config;
+  EXPECT_EQ(c.maxQueryDepth, 1000u);
+  EXPECT_EQ(c.maxTreeNodes, 20u);
+  EXPECT_THROW(parseCommandLine({"--max-query-depth", "0"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--max-tree-depth", "0"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--max-tree-nodes", "-1"}), ConfigError);
+  EXPECT_EQ(parseCommandLine({"--query-nice", "0"}).config.queryNice, 0);
+  EXPECT_EQ(d.retention, "forever");
+  EXPECT_EQ(parseCommandLine({"--retention", "days:30"}).config.retention, "days:30");
+  ServerConfig r;
+  applyConfigText("retention = tasks:100\nprune-interval-s = 60\nbackup-dir = /b\n", r, "f");
+  EXPECT_EQ(r.retention, "tasks:100");
+  EXPECT_EQ(r.pruneIntervalSeconds, 60u);
+  EXPECT_EQ(r.backupDir, "/b");
+  EXPECT_THROW(parseCommandLine({"--retention", "30"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--retention", "days:"}), ConfigError);
+  EXPECT_THROW(parseCommandLine({"--query-nice", "20"}), ConfigError);
+}
+
 TEST(Config, UsageListsEveryKeyAsAFlag) {
   const std::string text = usage();
   for (const char* flag : {"--db",
@@ -198,6 +227,13 @@ TEST(Config, UsageListsEveryKeyAsAFlag) {
                            "--max-connections-per-client",
                            "--cors-origin",
                            "--load-dir",
+                           "--max-query-depth",
+                           "--query-nice",
+                           "--retention",
+                           "--prune-interval-s",
+                           "--backup-dir",
+                           "--max-tree-depth",
+                           "--max-tree-nodes",
                            "--group-commit-batch",
                            "--synchronous-full",
                            "--realtime-priority",

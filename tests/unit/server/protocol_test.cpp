@@ -153,6 +153,31 @@ TEST(GraphStoreRequest, TargetsAndMethods) {
   EXPECT_EQ(status("DELETE", "graph=http://a"), 200);
 }
 
+TEST(GraphStoreRequest, MultipartBodiesArePostOnly) {
+  HttpRequest r = make("POST", "graph=http%3A%2F%2Fex%2Fg", "multipart/form-data; boundary=x", "");
+  r.path = "/data";
+  r.parts.push_back({"a.ttl", "a.ttl", "text/turtle", "<a> <b> <c> ."});
+  r.parts.push_back({"b", "b.nt", "", "<a> <b> <d> ."});
+  auto g = parseGraphStoreRequest(r);
+  EXPECT_EQ(g.contentType, "multipart/form-data");
+  ASSERT_EQ(g.parts.size(), 2u);
+  EXPECT_EQ(g.parts[1].filename, "b.nt");
+  auto status = [](HttpRequest x) {
+    try {
+      parseGraphStoreRequest(x);
+    } catch (const ProtocolError& e) {
+      return e.status;
+    }
+    return 200;
+  };
+  HttpRequest put = r;
+  put.method = "PUT";
+  EXPECT_EQ(status(put), 415);
+  HttpRequest empty = r;
+  empty.parts.clear();
+  EXPECT_EQ(status(empty), 400);
+}
+
 TEST(Auth, BearerToken) {
   HttpRequest r;
   EXPECT_FALSE(bearerToken(r));
