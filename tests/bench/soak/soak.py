@@ -36,6 +36,7 @@ import json
 import os
 import random
 import shutil
+import signal
 import socket
 import statistics
 import subprocess
@@ -65,10 +66,17 @@ def parse_args():
     a.add_argument("--writers", type=int, default=2)
     a.add_argument("--write-pause", type=float, default=0.02)
     a.add_argument("--tick-rate", type=float, default=1000.0)
+    a.add_argument("--task-seconds", type=float, default=None,
+                   help="length of each task (default: one task for the whole run)")
+    a.add_argument("--prune-every", type=float, default=0,
+                   help="POST /admin/prune?retention=RETENTION this often, s (0: never)")
+    a.add_argument("--retention", default="tasks:1")
     a.add_argument("--gsp-pause", type=float, default=2.0)
     a.add_argument("--idle", type=int, default=200)
     a.add_argument("--slow", type=int, default=10)
     a.add_argument("--rss-tolerance", type=float, default=0.10)
+    a.add_argument("--max-store-gib", type=float, default=16.0,
+                   help="stop (a failure) when the store and its log pass this on disk")
     a.add_argument("--assert-vmrss", action="store_true",
                    help="assert VmRSS flat too (it includes the mapped store's pages)")
     a.add_argument("--rkgd", default=os.environ.get("RKGD", os.path.join(ROOT, "build", "server", "rkgd")))
@@ -188,6 +196,11 @@ def main():
            "--max-concurrent-queries", str(max(16, 2 * args.query_clients)),
            "--max-connections-per-client", "0"] + args.rkgd_args.split()
     proc = subprocess.Popen(cmd, stdout=log, stderr=log)
+
+    def interrupted(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupted)
     stats = Stats()
     stop = threading.Event()
     try:
@@ -207,6 +220,7 @@ def main():
         return report(args, port, proc, db, stats)
     finally:
         stop.set()
+        cancel_task(port)
         if proc.poll() is None:
             proc.terminate()
             try:
@@ -310,7 +324,7 @@ def gsp_client(port, args, stats, stop):
 def task_runner(port, args, stats, stop):
     c = Client(port)
     leaves = [{"type": "Sleep", "name": f"n{i}", "params": {"sleepMs": 20}} for i in range(48)]
-    cycles = max(1, round((args.duration + 60) / (48 * 20 / 1000)))
+    cycles = max(1, round(((args.task_seconds or args.duration + 60)) / (48 * 20 / 1000)))
     while not stop.is_set():
         tid = f"soak{len(task_ids)}"
         task = {"id": tid, "actor": "robot_1", "place": "table", "tickRate": args.tick_rate,
@@ -403,6 +417,35 @@ def slow_socket(port, args, stats, stop):
 
 
 samples = []
+prunes = []  # the reports of POST /admin/prune
+
+
+def pruner(port, args, stats, stop):
+    c = Client(port)
+    while not stop.wait(args.prune_every):
+        try:
+            status, data = c.call("POST", "/admin/prune?" + urllib.parse.urlencode({"retention": args.retention}))
+            if status != 200:
+                stats.error(f"prune {status}: {data[:200]!r}")
+                continue
+            r = json.loads(data)
+            prunes.append({"t": time.time(), "graphs": len(r["graphs"]), "quads": r["quads"],
+                           "longestStepMs": r["longestStepMs"], "longestRunMs": r["longestRunMs"],
+                           "seconds": r["seconds"], "freePages": r["freePages"]})
+            print(f"  prune: {len(r['graphs'])} graphs, {r['quads']} quads in {r['seconds']:.1f} s, longest step "
+                  f"{r['longestStepMs']:.1f} ms (run {r['longestRunMs']:.1f} ms), {r['freePages']} free pages",
+                  flush=True)
+        except (OSError, ValueError, http.client.HTTPException) as e:
+            stats.error(f"prune: {e}")
+
+
+def cancel_task(port):
+    """Ends the ticking (rkgd's shutdown would wait for the task)."""
+    if task_ids:
+        try:
+            Client(port).call("POST", f"/tasks/{task_ids[-1][0]}/cancel")
+        except (OSError, http.client.HTTPException):
+            pass
 
 
 def run(args, port, proc, db, stats, stop):
@@ -413,6 +456,8 @@ def run(args, port, proc, db, stats, stop):
     threads += [threading.Thread(target=gsp_client, args=(port, args, stats, stop)),
                 threading.Thread(target=idle_sockets, args=(port, args, stats, stop))]
     threads += [threading.Thread(target=slow_socket, args=(port, args, stats, stop)) for _ in range(args.slow)]
+    if args.prune_every > 0:
+        threads.append(threading.Thread(target=pruner, args=(port, args, stats, stop)))
     for t in threads:
         t.daemon = True
         t.start()
@@ -428,7 +473,8 @@ def run(args, port, proc, db, stats, stop):
     next_at = start + args.sample
     while True:
         end = start + args.duration
-        stop.wait(max(0.0, min(next_at, end) - time.time()))
+        while time.time() < min(next_at, end):  # short sleeps: signals are handled between them
+            time.sleep(min(1.0, max(0.0, min(next_at, end) - time.time())))
         if proc.poll() is not None:
             stats.error(f"rkgd exited with {proc.returncode}")
             break
@@ -450,10 +496,15 @@ def run(args, port, proc, db, stats, stop):
               f"{s['db_bytes'] / 2**20:6.0f}  {s['wal_bytes'] / 2**20:7.0f}  "
               f"{len(w):7d}  {s['qps']:4.0f}  {s['p50_ms']:7.2f}  {s['p99_ms']:7.2f}  {s['writes']:6d}  "
               f"{s['gsp']:3d}  {errors:6d}  {s['load']:4.1f}", flush=True)
+        if (s["db_bytes"] + s["wal_bytes"]) / 2**30 > args.max_store_gib:
+            stats.error(f"the store and its write-ahead log passed --max-store-gib {args.max_store_gib:g}"
+                        f" ({s['db_bytes'] / 2**30:.1f} + {s['wal_bytes'] / 2**30:.1f} GiB): stopped")
+            break
         if now >= end - 0.5:
             break
         next_at += args.sample
     stop.set()
+    cancel_task(port)
     for t in threads:
         t.join(timeout=90)
 
@@ -465,13 +516,21 @@ def report(args, port, proc, db, stats):
     missing = None
     if alive:
         c = Client(port)
-        status, data = c.call("POST", "/sparql", urllib.parse.urlencode({
-            "query": f"SELECT (COUNT(*) AS ?n) WHERE {{ GRAPH <{WRITER_GRAPH}> {{ ?s ?p ?o }} }}"}),
-            {"Content-Type": "application/x-www-form-urlencoded", "Accept": "text/csv"})
-        stored = int(data.decode().split()[-1]) if status == 200 else -1
-        missing = 12 * len(acked) - stored
-        if missing != 0:
-            failures.append(f"acknowledged writes: {12 * len(acked)} triples acknowledged, {stored} stored")
+        stored = None
+        for _ in range(5):  # the count itself may miss its deadline on a loaded machine
+            status, data = c.call("POST", "/sparql", urllib.parse.urlencode({
+                "query": f"SELECT (COUNT(*) AS ?n) WHERE {{ GRAPH <{WRITER_GRAPH}> {{ ?s ?p ?o }} }}"}),
+                {"Content-Type": "application/x-www-form-urlencoded", "Accept": "text/csv"})
+            if status == 200:
+                stored = int(data.decode().split()[-1])
+                break
+            time.sleep(5)
+        if stored is None:
+            failures.append(f"the count of acknowledged writes failed: {status} {data[:100]!r}")
+        else:
+            missing = 12 * len(acked) - stored
+            if missing != 0:
+                failures.append(f"acknowledged writes: {12 * len(acked)} triples acknowledged, {stored} stored")
     else:
         failures.append("rkgd is not running at the end")
     after = [s for s in samples if s["t"] >= args.warmup]
@@ -497,6 +556,8 @@ def report(args, port, proc, db, stats):
                "acknowledged_writes": len(acked), "missing_triples": missing,
                "max_over_min_after_warmup": ratios,
                "query_p50_ms": quantile(lat, 0.5) * 1e3, "query_p99_ms": quantile(lat, 0.99) * 1e3,
+               "prunes": prunes,
+               "longest_prune_step_ms": max((p["longestStepMs"] for p in prunes), default=None),
                "failures": failures}
     print(json.dumps(summary, indent=1))
     if args.out:
