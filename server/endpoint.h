@@ -62,6 +62,9 @@ class Endpoint {
   /// compared in constant time (SHA-256 digests of both sides, so not even its length leaks).
   void authorizeWrite(const HttpRequest& request) const;
 
+  /// The store, for routes that read it without the query engine (the console's statuses).
+  const storage::QuadStore& store() const { return store_; }
+
  private:
   Reply query(const QueryRequest& request, Clock::time_point received);
   Reply update(const HttpRequest& http, const UpdateRequest& request);

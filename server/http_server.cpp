@@ -450,6 +450,12 @@ HttpServer::HttpServer(const ServerConfig& config, Endpoint& endpoint)
   });
   s.Get("/stats",
         [this](const httplib::Request&, httplib::Response& res) { apply(endpoint_.stats(), res); });
+  s.Get("/ui/api/statuses", [this](const httplib::Request& req, httplib::Response& res) {
+    apply(consoleStatuses(endpoint_.store(), toRequest(req)), res);
+  });
+  s.Get("/ui/api/graph", [this](const httplib::Request& req, httplib::Response& res) {
+    apply(consoleGraph(endpoint_.store(), toRequest(req)), res);
+  });
   s.Get(R"(/|/ui(/.*)?)", [](const httplib::Request& req, httplib::Response& res) {
     apply(consoleReply(toRequest(req)), res);
   });

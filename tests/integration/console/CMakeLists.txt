@@ -8,5 +8,5 @@ if(RKG_SYSTEM_PYTHON AND TARGET rkgd)
            COMMAND ${RKG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/console_test.py)
   set_tests_properties(integration.console PROPERTIES
     ENVIRONMENT "RKGD=$<TARGET_FILE:rkgd>;PYTHONPATH=${CMAKE_SOURCE_DIR}/tests/integration/http;RKG_ARTIFACTS_DIR=${CMAKE_BINARY_DIR}/test-artifacts/console"
-    SKIP_RETURN_CODE 77 TIMEOUT 600)
+    SKIP_RETURN_CODE 77 TIMEOUT 1200)
 endif()

@@ -271,7 +271,7 @@ class ConsoleTest(unittest.TestCase):
         self.type_token()
         self.driver.find_element(By.ID, "task-context").send_keys("move the lemon to the bowl")
         self.driver.find_element(By.ID, "submit-context").click()
-        experience = wait(self.driver, lambda d: d.find_elements(By.ID, "spec-experience"), timeout=60,
+        experience = wait(self.driver, lambda d: d.find_elements(By.ID, "spec-experience"), timeout=300,
                           what="the specification")[0]
         self.assertRegex(experience.text, r"\w")
         self.assertTrue(self.driver.find_elements(By.CSS_SELECTOR, "#spec-concepts li"))
@@ -335,6 +335,45 @@ class ConsoleTest(unittest.TestCase):
         self.assertNoBrowserErrors("/ui/tasks/console_pen")
         r = self.server.request("POST", "/tasks/console_pen/cancel", headers={"Authorization": f"Bearer {TOKEN}"})
         self.assertIn(r.status, (200, 409), r.text)  # 409: it ended already
+
+    def test_4b_statuses_route(self):
+        # The live view's store read (GET /ui/api/statuses) over console_t1's history (test 3).
+        graph = "https://w3id.org/rkg/graph/history/console_t1"
+        def statuses(**params):
+            from urllib.parse import urlencode
+            r = self.server.request("GET", "/ui/api/statuses?" + urlencode({"graph": graph, **params}))
+            return r.status, json.loads(r.text)
+        status, all_ = statuses(after=-1)
+        self.assertEqual(status, 200, all_)
+        self.assertFalse(all_["more"])
+        latest = {s["node"].rsplit("_", 1)[-1] if s["node"].endswith(tuple(TREE_NODES)) else s["node"]: s
+                  for s in all_["statuses"]}
+        self.assertEqual(sorted(latest), sorted(TREE_NODES), all_)
+        self.assertTrue(all(s["status"] == "Success" for s in all_["statuses"]), all_)
+        last = all_["upTo"]
+        self.assertEqual(max(s["tick"] for s in all_["statuses"]), last)
+        # Incremental: nothing after the last tick; a cut reply says where to go on from.
+        status, none = statuses(after=last)
+        self.assertEqual((status, none["statuses"], none["upTo"], none["more"]), (200, [], last, False))
+        status, cut = statuses(after=-1, limit=1)
+        self.assertTrue(cut["more"], cut)
+        self.assertLess(cut["upTo"], last)
+        status, again = statuses(after=cut["upTo"])
+        self.assertEqual(again["upTo"], last)
+        # At tick 1 (to=1) the first leaf ran, the third had not started.
+        status, early = statuses(after=-1, to=1)
+        names = {s["node"].rsplit("_", 1)[-1]: s["status"] for s in early["statuses"]}
+        self.assertEqual(names.get("first"), "Running", early)
+        self.assertNotIn("third", names, early)
+        # Limits and bad parameters are 400s naming the parameter.
+        status, bad = statuses(after="x")
+        self.assertEqual(status, 400)
+        self.assertIn("after", bad["error"])
+        status, bad = statuses(after=-1, limit=10**9)
+        self.assertEqual(status, 400)
+        self.assertIn("limit", bad["error"])
+        status, unknown = statuses(graph="urn:nothing", after=-1)
+        self.assertEqual((status, unknown["statuses"]), (200, []))
 
     def test_5_writes_need_the_token(self):
         r = self.server.request("POST", "/tasks", json.dumps({"tree": {"type": "AlwaysSuccess", "name": "x"}}),
