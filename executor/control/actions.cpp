@@ -295,7 +295,26 @@ StepStatus ApproachAction::step() {
     velocity_ = {v.x(), v.y(), v.z()};
     drivers::Twist twist;
     twist.linear = velocity_;
-    ctx_.robot.sendTwist(twist, drivers::ReferenceFrame::Tool);
+    try {
+      ctx_.robot.sendTwist(twist, drivers::ReferenceFrame::Tool);
+    } catch (const drivers::DriverError& e) {
+      if (e.fault() != drivers::Fault::JointLimit) throw;
+      // A joint reached its limit under the twists (the safety layer faults velocity commands
+      // there): the rest is one move planned by the driver, which keeps to the limits and
+      // ends short, as the open-loop approach did.
+      ctx_.robot.clearFaults();
+      velocity_ = {0, 0, 0};
+      drivers::MoveOptions mo;
+      mo.maxLinearSpeed = options_.speed;
+      try {
+        ctx_.robot.moveRelative(translation(r.x(), r.y(), r.z()), drivers::ReferenceFrame::Tool,
+                                mo);
+      } catch (const drivers::DriverError& m) {
+        if (m.fault() != drivers::Fault::Unreachable && m.fault() != drivers::Fault::Timeout) throw;
+      }
+      reason_ = "reached (a joint at its limit: the last part planned by the driver)";
+      return StepStatus::Success;
+    }
   } catch (const drivers::DriverError& e) {
     return fail(e.what());
   }
