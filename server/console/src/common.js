@@ -61,11 +61,45 @@ export function header(current) {
   document.body.prepend(bar);
 }
 
+/// rkgd's reachability, shown in a banner under the header: a request that gets no answer at
+/// all (connection refused or reset: rkgd down or restarting) shows it and polls /health
+/// every 2 s until rkgd answers again. Pages that care listen for 'rkg-online'.
+let offline = false;
+function showOffline(err) {
+  if (offline) return;
+  offline = true;
+  const banner = h('div', { class: 'offline', id: 'offline', role: 'alert' },
+    `rkgd is not answering (${err?.message ?? err}); what this page shows may be out of date. Retrying every 2 s…`);
+  document.body.querySelector('header.bar')?.after(banner);
+  const timer = setInterval(async () => {
+    try {
+      const res = await fetch('/health', { cache: 'no-store' });
+      if (!res.ok) return;
+    } catch {
+      return;
+    }
+    clearInterval(timer);
+    offline = false;
+    banner.remove();
+    window.dispatchEvent(new Event('rkg-online'));
+  }, 2000);
+}
+
+/// fetch, reporting a request that got no answer to the offline banner.
+export async function request(path, init) {
+  try {
+    return await fetch(path, init);
+  } catch (err) {
+    showOffline(err);
+    throw new Error(`rkgd did not answer ${path.split('?')[0]} (${err.message})`);
+  }
+}
+
 /// A JSON request to rkgd; throws an Error with the server's message on a non-2xx status.
 export async function api(path, { method = 'GET', body, type = 'application/json' } = {}) {
   const headers = { Accept: 'application/json', ...authHeaders() };
   if (body !== undefined) headers['Content-Type'] = type;
-  const res = await fetch(path, { method, headers, body });
+  const res = await request(path, { method, headers, body });
   const text = await res.text();
   let json = null;
   try {
@@ -81,7 +115,7 @@ export async function api(path, { method = 'GET', body, type = 'application/json
 export async function select(query, { union = false } = {}) {
   const form = new URLSearchParams({ query: PREFIXES + query });
   if (union) form.set('union-default-graph', 'true');
-  const res = await fetch('/sparql', {
+  const res = await request('/sparql', {
     method: 'POST',
     headers: { Accept: 'application/sparql-results+json', 'Content-Type': 'application/x-www-form-urlencoded' },
     body: form,
@@ -103,6 +137,44 @@ export async function select(query, { union = false } = {}) {
 /// The local name of an IRI (after the last '#' or '/').
 export function localName(iri) {
   return iri.slice(Math.max(iri.lastIndexOf('#'), iri.lastIndexOf('/')) + 1);
+}
+
+export const SKOS = 'http://www.w3.org/2004/02/skos/core#';
+export const RDFS = 'http://www.w3.org/2000/01/rdf-schema#';
+
+/// The label of each IRI, from any graph: skos:prefLabel, else rdfs:label (an English or
+/// untagged one first). Map iri -> label; IRIs without a label are not in it.
+export async function labelsOf(iris) {
+  const wanted = [...new Set(iris.filter((i) => typeof i === 'string' && /^[a-z][a-z0-9+.-]*:[^\s<>"{}|^`\\]*$/i.test(i)))];
+  const out = new Map();
+  for (let k = 0; k < wanted.length; k += 200) {
+    const values = wanted.slice(k, k + 200).map((i) => `<${i}>`).join(' ');
+    const rows = await select(`SELECT ?x ?p ?l WHERE { VALUES ?x { ${values} } VALUES ?p { <${SKOS}prefLabel> <${RDFS}label> }
+  ?x ?p ?l . FILTER(isLiteral(?l) && (LANG(?l) = "" || LANGMATCHES(LANG(?l), "en"))) }`, { union: true });
+    const rank = (r) => (r.p === `${SKOS}prefLabel` ? 0 : 1);
+    rows.sort((a, b) => rank(a) - rank(b));
+    for (const r of rows) if (!out.has(r.x)) out.set(r.x, r.l);
+  }
+  return out;
+}
+
+/// What to show for an IRI: its label, else its local name made readable (percent escapes
+/// decoded, '_' as a space).
+export function iriText(iri, labels) {
+  const l = labels?.get(iri);
+  if (l) return l;
+  let name = localName(iri) || iri;
+  try {
+    name = decodeURIComponent(name);
+  } catch {
+    /* not an escape: as it is */
+  }
+  return name.replace(/_/g, ' ');
+}
+
+/// An IRI as a link showing its label, the IRI itself on hover (title) and as the target.
+export function iriLink(iri, labels, attrs = {}) {
+  return h('a', { href: iri, title: iri, rel: 'noreferrer', class: 'iri', 'data-iri': iri, ...attrs }, iriText(iri, labels));
 }
 
 /// A status IRI or word as one of Idle, Running, Success, Failure, Halted.

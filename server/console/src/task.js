@@ -4,10 +4,10 @@
 // something happened (tick, current node, root status); the statuses of the other nodes come
 // from the store (the events since the last poll only), so memory stays flat over any run.
 import './common.css';
-import { api, fmtTime, h, header, select, showError, statusName, throttle } from './common.js';
+import { api, fmtTime, h, header, KGS, select, showError, statusName, throttle } from './common.js';
 import { cameraPanel, ROBOT_NODES } from './camera.js';
 import { drawGraph, legend } from './graph.js';
-import { eventGraph, lastTick, loadTree, nodeName, statusesAt, statusesSince, treeGraph } from './tree.js';
+import { eventGraph, lastTick, loadTree, nodeName, statusesAt, statusesSince, statusesSinceSparql, treeGraph } from './tree.js';
 
 header('/ui/tasks');
 const id = decodeURIComponent(location.pathname.split('/').pop());
@@ -15,9 +15,13 @@ const main = document.getElementById('main');
 const FINISHED = ['Succeeded', 'Failed', 'Cancelled'];
 const REDRAW_MS = 33; // ~30 redraws a second at most
 const POLL_MS = 200; // store reads while running at most 5 a second
+// ?reads=sparql: the live reads as SPARQL queries (the way before /ui/api/statuses), to compare.
+const SPARQL_READS = new URLSearchParams(location.search).get('reads') === 'sparql';
 
 /// Counters for tests and for measuring (window.rkgStats in the browser's console).
-const stats = { sseEvents: 0, ticks: 0, redraws: 0, polls: 0, lastPollMs: 0 };
+/// tick: the latest tick the stream told of; polledUpTo: the latest whose events the store read
+/// gave; pollMs: the last 64 store reads' round trips (a ring).
+const stats = { sseEvents: 0, ticks: 0, tick: 0, redraws: 0, polls: 0, lastPollMs: 0, polledUpTo: -1, pollMs: [] };
 window.rkgStats = stats;
 
 const info = h('div', { class: 'panel', id: 'summary' });
@@ -116,35 +120,47 @@ function scheduleRedraw() {
 /// poll asked for while one runs follows it (so the last one after the end sees every tick).
 let pollChain = Promise.resolve();
 async function readSince() {
-  if (!summary) return;
+  if (!summary || !resynced) return; // the first read (resync) says where to go on from
+  // Further behind than a resync reads (a store slower than the task): skip ahead to the last
+  // RESYNC_TICKS ticks instead of reading every event in between, which would never catch up.
+  if (tick - polledUpTo > RESYNC_TICKS) return resync();
   const t0 = performance.now();
   try {
-    const since = await statusesSince(summary.historyGraph, polledUpTo);
+    const since = await (SPARQL_READS ? statusesSinceSparql : statusesSince)(summary.historyGraph, polledUpTo);
     stats.polls++;
-    for (const [iri, { status, tick: i }] of since) {
-      if (!replaying) setStatus(iri, status, i);
-      polledUpTo = Math.max(polledUpTo, i);
-    }
+    for (const [iri, { status, tick: i }] of since.statuses) if (!replaying) setStatus(iri, status, i);
+    polledUpTo = Math.max(polledUpTo, since.upTo);
+    stats.polledUpTo = polledUpTo;
     if (!replaying) scheduleRedraw();
   } catch (e) {
     liveLine.textContent = `store read failed: ${e.message}`;
   } finally {
     stats.lastPollMs = Math.round(performance.now() - t0);
+    stats.pollMs[stats.polls % 64] = stats.lastPollMs;
   }
 }
 /// Every node's latest status from the store (at start and back from a replay), without
-/// reading the whole history: the last ticks, then older ones only for nodes not in them.
+/// reading the whole history: the last RESYNC_TICKS ticks through /ui/api/statuses, then
+/// (SPARQL, after the first redraw) older ones only for the nodes not ticked in them.
+const RESYNC_TICKS = 2000;
+let resynced = false;
 async function resync() {
   if (!tree?.root) return;
+  resynced = true;
   const upTo = Math.max(tick, polledUpTo, summary.ticks);
-  const at = await statusesAt(summary.historyGraph, upTo, [...tree.nodes.keys()]);
+  const from = Math.max(-1, upTo - RESYNC_TICKS);
+  const recent = await statusesSince(summary.historyGraph, from);
   statuses.clear();
-  for (const [iri, s] of at) {
-    statuses.set(iri, s);
-    polledUpTo = Math.max(polledUpTo, s.tick);
-  }
-  for (const iri of tree.nodes.keys()) if (!statuses.has(iri)) statuses.set(iri, { status: 'Idle', tick: -1 });
+  for (const [iri, s] of recent.statuses) statuses.set(iri, s);
+  polledUpTo = Math.max(polledUpTo, recent.upTo);
+  const missing = [...tree.nodes.keys()].filter((iri) => !statuses.has(iri));
+  for (const iri of missing) statuses.set(iri, { status: 'Idle', tick: -1 });
   scheduleRedraw();
+  if (missing.length && from >= 0) {
+    const older = await statusesAt(summary.historyGraph, from, missing, 0);
+    for (const [iri, s] of older) setStatus(iri, s.status, s.tick);
+    scheduleRedraw();
+  }
 }
 
 function poll() {
@@ -168,6 +184,7 @@ function connect() {
     stats.ticks++;
     const t = JSON.parse(ev.data);
     tick = t.tick;
+    stats.tick = tick;
     current = t.currentNode ?? '';
     rootStatus = t.status ?? '';
     if (!replaying && tree?.root) {
@@ -294,8 +311,20 @@ async function drawEvents() {
   }
 }
 
-async function loadAndDrawTree() {
-  tree = await loadTree(summary.taskGraph, id);
+/// Reads and draws the tree once (the start and the stream's first state event may both ask;
+/// a task without a tree yet is read again at the next ask).
+let treeLoading = null;
+function loadAndDrawTree() {
+  treeLoading ??= readAndDrawTree().finally(() => {
+    if (!tree?.root) treeLoading = null;
+  });
+  return treeLoading;
+}
+
+async function readAndDrawTree() {
+  const read = await loadTree(summary.taskGraph, id);
+  if (tree?.root) return; // drawn meanwhile
+  tree = read;
   if (!tree.root) {
     treeBox.replaceChildren(h('p', { class: 'muted' }, 'no tree yet (the task is specified when it starts)'));
     return;
@@ -304,7 +333,9 @@ async function loadAndDrawTree() {
   drawing = drawGraph(nodes, edges, { rankdir: 'TB' });
   treeBox.replaceChildren(drawing.svg);
   if (!camera && [...tree.nodes.values()].some((n) => ROBOT_NODES.includes(n.type))) {
-    const rate = await select(`SELECT ?r WHERE { GRAPH <${summary.taskGraph}> { ?t kgs:tickRate ?r } } LIMIT 1`);
+    const rate = tree.triples
+      ? tree.triples.filter((t) => t[1] === `${KGS}tickRate`).map(([, , r]) => ({ r }))
+      : await select(`SELECT ?r WHERE { GRAPH <${summary.taskGraph}> { ?t kgs:tickRate ?r } } LIMIT 1`);
     camera = cameraPanel(Number(rate[0]?.r ?? 1));
     treeBox.closest('.panel').after(camera.el);
     if (summary.state === 'Executing') camera.start();
@@ -316,10 +347,10 @@ async function start() {
   try {
     summary = await api(`/tasks/${encodeURIComponent(id)}`);
     renderSummary();
-    await loadAndDrawTree();
     tick = summary.ticks;
-    // The stream first: the store read below may wait behind a busy query pool.
+    // The stream first: it keeps the view moving whatever the store reads wait for.
     if (!FINISHED.includes(summary.state)) connect();
+    await loadAndDrawTree();
     await resync();
     if (FINISHED.includes(summary.state)) {
       liveLine.textContent = `${summary.state} after ${summary.ticks} ticks`;

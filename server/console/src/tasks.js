@@ -2,7 +2,7 @@
 // /ui/tasks: the tasks with state, ticks, begin and end; submit one (JSON, or only a context:
 // the reply's specification is shown) and cancel. Writes send the token from the header.
 import './common.css';
-import { api, fmtTime, h, header, showError } from './common.js';
+import { api, fmtTime, h, header, iriLink, iriText, labelsOf, showError } from './common.js';
 
 header('/ui/tasks');
 const main = document.getElementById('main');
@@ -38,20 +38,53 @@ main.append(
   h('div', { class: 'panel' }, h('h2', {}, 'All tasks'), list),
 );
 
-/// The specification's explanation: the experience, the concepts and their taxonomy paths.
-function explanation(spec) {
+/// A taxonomy path ([subject, predicate, object] steps) as labels, each a link with its IRI
+/// on hover: "lemon —broader→ citrus —broader→ edible fruit ←broader— apple" (a step whose
+/// object is where the path stands is walked down, against its arrow).
+function taxonomyPath(path, labels) {
+  const out = [];
+  let at = null;
+  path.forEach(([s, p, o]) => {
+    const step = (text) => h('span', { class: 'step', title: p }, text);
+    if (s === at) {
+      out.push(step(` —${iriText(p, labels)}→ `), iriLink(o, labels));
+      at = o;
+    } else if (o === at) {
+      out.push(step(` ←${iriText(p, labels)}— `), iriLink(s, labels));
+      at = s;
+    } else {
+      out.push(at === null ? '' : ' · ', iriLink(s, labels), step(` —${iriText(p, labels)}→ `), iriLink(o, labels));
+      at = o;
+    }
+  });
+  return out;
+}
+
+/// The specification's explanation: the experience, the concepts and their taxonomy paths
+/// (labels instead of IRIs; the IRIs on hover).
+function explanation(spec, labels) {
   const ex = spec.explanation ?? {};
   const concepts = (ex.concepts ?? []).map((c) =>
-    h('li', {}, h('b', {}, c.mention ?? ''), ` → ${c.matched ?? '—'} (via ${c.via ?? ''})`,
-      c.path?.length ? h('div', { class: 'muted' }, 'taxonomy path: ', c.path.map((p) => p.join(' ')).join(' / ')) : null));
+    h('li', {}, h('b', {}, c.mention ?? ''), ' → ', c.matched ? iriLink(c.matched, labels) : '—', ` (via ${c.via ?? ''})`,
+      c.path?.length ? h('div', { class: 'muted taxonomy-path' }, 'taxonomy path: ', taxonomyPath(c.path, labels)) : null));
   const ranking = (ex.experiences ?? []).slice(0, 5).map((e) =>
-    h('tr', {}, [e.experience, e.context, e.score?.toFixed?.(3) ?? e.score, (e.matched ?? []).join(', ')].map((v) => h('td', {}, String(v ?? '')))));
+    h('tr', {}, h('td', {}, e.experience ? iriLink(e.experience, labels) : ''), h('td', {}, String(e.context ?? '')),
+      h('td', {}, String(e.score?.toFixed?.(3) ?? e.score ?? '')),
+      h('td', {}, (e.matched ?? []).flatMap((m, k) => [k ? ', ' : null, iriLink(m, labels)]))));
   return h('div', { class: 'spec', id: 'specification' },
-    h('p', {}, 'Experience: ', h('b', { id: 'spec-experience' }, spec.experience || '—'), ` (method ${spec.method}, decided by ${spec.decidedBy || '—'})`),
+    h('p', {}, 'Experience: ', h('b', { id: 'spec-experience', title: spec.experience || null }, spec.experience ? iriText(spec.experience, labels) : '—'), ` (method ${spec.method}, decided by ${spec.decidedBy || '—'})`),
     h('p', {}, `Action: ${spec.action ?? ''} · constraints: ${(spec.constraints ?? []).map((c) => `${c.type} ${c.node}`).join(', ')}`),
     h('h3', {}, 'Concepts'), h('ul', { id: 'spec-concepts' }, concepts),
     ranking.length ? h('table', { class: 'grid' }, h('tr', {}, ['experience', 'context', 'score', 'matched'].map((c) => h('th', {}, c))), ranking) : null,
     spec.tree ? h('pre', { class: 'json' }, spec.tree) : null);
+}
+
+/// The labels of every IRI a specification's concepts name (none when the read fails: the
+/// local names are shown then).
+async function specLabels(spec) {
+  const iris = [...(spec.explanation?.concepts ?? []).flatMap((c) => [c.matched, ...(c.path ?? []).flat()]),
+    ...(spec.explanation?.experiences ?? []).flatMap((e) => e.matched ?? [])];
+  return labelsOf(iris).catch(() => new Map());
 }
 
 async function submit(body) {
@@ -60,7 +93,7 @@ async function submit(body) {
     const s = await api('/tasks', { method: 'POST', body });
     reply.replaceChildren(
       h('p', {}, 'Submitted ', h('a', { href: `/ui/tasks/${encodeURIComponent(s.id)}`, id: 'submitted-link' }, s.id), ` (${s.state})`),
-      ...(s.specification ? [explanation(s.specification)] : []));
+      ...(s.specification ? [explanation(s.specification, await specLabels(s.specification))] : []));
     await refresh();
   } catch (e) {
     showError(reply, e);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // A behaviour tree and its tick history read from the store with SPARQL.
-import { KGS, localName, select, statusName } from './common.js';
+import { KGS, localName, request, select, statusName } from './common.js';
 
 /// The node's name as the task graph codec gives it: the local name without "<task id>_".
 export function nodeName(iri, taskId) {
@@ -8,9 +8,39 @@ export function nodeName(iri, taskId) {
   return taskId && local.startsWith(`${taskId}_`) ? local.slice(taskId.length + 1) : local;
 }
 
-/// The tree in `graph`: {root, nodes: Map iri -> {iri, name, type, cls, children: [iri]}}.
+/// Every triple of a small graph ([s, p, o] values) through rkgd's /ui/api/graph (one scan of
+/// the store, never waiting for a query thread); null when the graph is too large for it.
+export async function graphTriples(graph) {
+  const res = await request(`/ui/api/graph?graph=${encodeURIComponent(graph)}`, { cache: 'no-store' });
+  const reply = await res.json().catch(() => null);
+  if (res.status === 413) return null;
+  if (!res.ok) throw new Error(reply?.error ?? `graph: HTTP ${res.status}`);
+  return reply.triples;
+}
+
+const RDF_TYPE = 'http://www.w3.org/1999/02/22-rdf-syntax-ns#type';
+
+/// The tree's rows (n, type, cls, parent, index) from a graph's triples, as the SPARQL below.
+function treeRows(triples) {
+  const by = (p) => triples.filter((t) => t[1] === p);
+  const types = new Map(by(`${KGS}nodeType`).map(([n, , o]) => [n, o]));
+  const parent = new Map(by(`${KGS}hasChild`).map(([p, , c]) => [c, p]));
+  const index = new Map(by(`${KGS}childIndex`).map(([n, , i]) => [n, i]));
+  const classes = by(RDF_TYPE).filter(([n]) => types.has(n));
+  const rows = [];
+  for (const [n, type] of types) {
+    const base = { n, type, parent: parent.get(n), index: index.get(n) };
+    const cls = classes.filter(([m]) => m === n).map(([, , c]) => c);
+    if (!cls.length) rows.push(base);
+    for (const c of cls) rows.push({ ...base, cls: c });
+  }
+  return rows;
+}
+
+/// The tree in `graph`: {root, nodes: Map iri -> {iri, name, type, cls, children: [iri]}, triples}.
 export async function loadTree(graph, taskId) {
-  const rows = await select(`SELECT ?n ?type ?cls ?parent ?index WHERE { GRAPH <${graph}> {
+  const triples = await graphTriples(graph);
+  const rows = triples ? treeRows(triples) : await select(`SELECT ?n ?type ?cls ?parent ?index WHERE { GRAPH <${graph}> {
   ?n kgs:nodeType ?type .
   OPTIONAL { ?n a ?cls }
   OPTIONAL { ?parent kgs:hasChild ?n }
@@ -26,7 +56,7 @@ export async function loadTree(graph, taskId) {
   for (const [child, parent] of parents) nodes.get(parent)?.children.push(child);
   for (const n of nodes.values()) n.children.sort((a, b) => nodes.get(a).index - nodes.get(b).index);
   const root = [...nodes.keys()].find((iri) => !parents.has(iri)) ?? null;
-  return { root, nodes };
+  return { root, nodes, triples };
 }
 
 /// The tree as graph.js nodes and edges, in depth-first order (children by childIndex).
@@ -69,19 +99,48 @@ async function statusesOf(history, latest) {
   return out;
 }
 
-/// The statuses of the nodes ticked after tick `after` (live updates): Map iri -> {status,
-/// tick}. Cost: the events of the ticks since `after`, not the whole history.
-export async function statusesSince(history, after) {
-  return statusesOf(history, await latestIndex(history, after, null));
+/// statusesSince through SPARQL, as the view read before /ui/api/statuses (its text changes
+/// with every poll, so rkgd's cheap-query fast path never knows it): the page takes it with
+/// `?reads=sparql`, to compare the two (tests/bench/console/live_latency.py).
+export async function statusesSinceSparql(history, after) {
+  const statuses = await statusesOf(history, await latestIndex(history, after, null));
+  let upTo = after;
+  for (const s of statuses.values()) upTo = Math.max(upTo, s.tick);
+  return { statuses, upTo };
+}
+
+/// The statuses of the nodes ticked after tick `after` (live updates): {statuses: Map iri ->
+/// {status, tick}, upTo: the last tick read}. Read through rkgd's /ui/api/statuses, which scans
+/// the store's indexes for the events since `after` (no SPARQL: a request of constant shape
+/// that never waits for the query threads); a reply cut at its event limit is followed by
+/// the next one.
+export async function statusesSince(history, after, to = null) {
+  const out = new Map();
+  let upTo = after;
+  const through = to !== null ? `&to=${to}` : '';
+  for (;;) {
+    const res = await request(`/ui/api/statuses?graph=${encodeURIComponent(history)}&after=${upTo}${through}`, { cache: 'no-store' });
+    const reply = await res.json().catch(() => null);
+    if (!res.ok) throw new Error(reply?.error ?? `statuses: HTTP ${res.status}`);
+    for (const { node, status, tick } of reply.statuses) {
+      const old = out.get(node);
+      if (!old || tick >= old.tick) out.set(node, { status: statusName(status), tick });
+    }
+    upTo = reply.upTo;
+    if (!reply.more) return { statuses: out, upTo };
+  }
 }
 
 /// Every node's latest status at tick `k` (the replay): the last `window` ticks first, then
 /// older ticks only for the nodes not ticked in them.
 export async function statusesAt(history, k, nodeIris, window = 500) {
-  const latest = await latestIndex(history, Math.max(-1, k - window), k);
-  const missing = nodeIris.filter((n) => !latest.has(n));
-  if (missing.length && k - window >= 0) for (const [n, i] of await latestIndex(history, null, k - window, missing)) latest.set(n, i);
-  return statusesOf(history, latest);
+  const recent = window > 0 ? (await statusesSince(history, Math.max(-1, k - window), k)).statuses : new Map();
+  const missing = nodeIris.filter((n) => !recent.has(n));
+  if (missing.length && k - window >= 0) {
+    const older = await statusesOf(history, await latestIndex(history, null, k - window, missing));
+    for (const [n, s] of older) recent.set(n, s);
+  }
+  return recent;
 }
 
 /// The event graph of ticks a..b (paper Fig. 3): the tick instances with their node and
