@@ -14,6 +14,7 @@
 #include "executor/specify/context_parser.h"
 #include "executor/specify/detail/sparql_text.h"
 #include "storage/bulk_loader.h"
+#include "storage/term.h"
 
 namespace rkg::executor::specify {
 
@@ -29,24 +30,7 @@ std::string synsetIri(std::string_view offset) {
 
 void appendLiteral(std::string& out, std::string_view text) {
   out += '"';
-  for (char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        out += c;
-    }
-  }
+  storage::appendEscapedString(out, text);
   out += "\"@en";
 }
 
