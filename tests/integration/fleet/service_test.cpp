@@ -18,27 +18,13 @@
 #include "server/service_client.h"
 #include "storage/quad_store.h"
 #include "storage/rdf_syntax.h"
+#include "tests/unit/storage/test_util.h"
 
 namespace {
 
 using namespace rkg;
 
-class TempDb {
- public:
-  TempDb() {
-    static int n = 0;
-    path_ = (std::filesystem::temp_directory_path() /
-             ("rkg-service-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++) + ".db"))
-                .string();
-  }
-  ~TempDb() {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using storage::testing::TempDb;
 
 void load(storage::QuadStore& store, const std::string& trig) {
   auto txn = store.write();

@@ -19,6 +19,7 @@
 #include "storage/outbox.h"
 #include "storage/quad_store.h"
 #include "storage/writer_queue.h"
+#include "tests/unit/storage/test_util.h"
 
 namespace {
 
@@ -28,25 +29,7 @@ using storage::Term;
 using storage::TermId;
 using storage::WriteTxn;
 
-class TempDb {
- public:
-  TempDb() {
-    static int n = 0;
-    path_ = (std::filesystem::temp_directory_path() /
-             ("rkg-fleet-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++) + ".db"))
-                .string();
-    remove();
-  }
-  ~TempDb() { remove(); }
-  const std::string& path() const { return path_; }
-
- private:
-  void remove() {
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
-      std::filesystem::remove(path_ + suffix);
-  }
-  std::string path_;
-};
+using storage::testing::TempDb;
 
 /// Every quad of a store as N-Quads text, blank nodes and graphs mapped as the shipper maps
 /// them (so that a robot's store and the upstream compare as sets).
