@@ -8,20 +8,6 @@
 namespace rkg::drivers {
 namespace {
 
-/// Velocity commands at 15 Hz, then blocking moves and the gripper.
-void moveArm(Workcell& cell, const std::function<bool()>& enough) {
-  // Joint speeds at 15 Hz until the readers have done enough (200 s at most).
-  for (int i = 0; i < 3000 && (i < 15 || !enough()); ++i) {
-    cell.robot().sendJointVelocities(
-        std::vector<double>{0, 0, 0, 0, 0, 0, (i / 75) % 2 ? -0.4 : 0.4});
-    cell.clock().sleepFor(1.0 / 15);
-  }
-  cell.robot().stop();
-  cell.robot().moveRelative(Pose{{0, 0, 0.04}, {1, 0, 0, 0}}, ReferenceFrame::Base);
-  cell.robot().setGripper(0.5);
-  cell.robot().setGripper(0.0);
-}
-
 TEST(DriverConcurrency, KinematicStateReadsFromFourThreadsDuringAMove) {
   WorkcellOptions o;
   o.driver = "kinematic";
@@ -29,7 +15,7 @@ TEST(DriverConcurrency, KinematicStateReadsFromFourThreadsDuringAMove) {
   o.seed = 2;
   const std::unique_ptr<Workcell> cell = openWorkcell(o);
   const test::HammerResult r = test::hammer(
-      *cell, "pen", [&](const std::function<bool()>& enough) { moveArm(*cell, enough); });
+      *cell, "pen", [&](const std::function<bool()>& enough) { test::moveArm(*cell, enough); });
   EXPECT_TRUE(r.sane);
   EXPECT_GT(r.reads, 20);
   EXPECT_GE(r.frames, 3);

@@ -77,4 +77,18 @@ inline HammerResult hammer(Workcell& cell, const std::string& object,
   return {reads.load(), frames.load(), distinct.load(), sane.load()};
 }
 
+/// The control thread's part of a hammer run: velocity commands at 15 Hz until the readers have
+/// done enough (200 s at most), then a stop, a blocking move and the gripper.
+inline void moveArm(Workcell& cell, const std::function<bool()>& enough) {
+  for (int i = 0; i < 3000 && (i < 15 || !enough()); ++i) {
+    cell.robot().sendJointVelocities(
+        std::vector<double>{0, 0, 0, 0, 0, 0, (i / 75) % 2 ? -0.4 : 0.4});
+    cell.clock().sleepFor(1.0 / 15);
+  }
+  cell.robot().stop();
+  cell.robot().moveRelative(Pose{{0, 0, 0.04}, {1, 0, 0, 0}}, ReferenceFrame::Base);
+  cell.robot().setGripper(0.5);
+  cell.robot().setGripper(0.0);
+}
+
 }  // namespace rkg::drivers::test

@@ -12,18 +12,8 @@ namespace {
 TEST(MujocoConcurrency, StateReadsFromFourThreadsDuringAMove) {
   MujocoWorkcell cell(std::string(RKG_SCENES_DIR) + "/drink_can.json", 2,
                       safety::SafetyLimits::gen3());
-  const test::HammerResult r = test::hammer(cell, "can", [&](const std::function<bool()>& enough) {
-    // Joint speeds at 15 Hz until the readers have done enough (200 s at most).
-    for (int i = 0; i < 3000 && (i < 15 || !enough()); ++i) {
-      cell.robot().sendJointVelocities(
-          std::vector<double>{0, 0, 0, 0, 0, 0, (i / 75) % 2 ? -0.4 : 0.4});
-      cell.clock().sleepFor(1.0 / 15);
-    }
-    cell.robot().stop();
-    cell.robot().moveRelative(Pose{{0, 0, 0.04}, {1, 0, 0, 0}}, ReferenceFrame::Base);
-    cell.robot().setGripper(0.5);
-    cell.robot().setGripper(0.0);
-  });
+  const test::HammerResult r = test::hammer(
+      cell, "can", [&](const std::function<bool()>& enough) { test::moveArm(cell, enough); });
   std::printf("%ld state reads, %ld frames, %ld positions seen\n", r.reads, r.frames,
               r.distinctPositions);
   EXPECT_TRUE(r.sane);
